@@ -1,0 +1,86 @@
+"""The command lines whose JSON output is the behaviour snapshot (tests/test_snapshot.py).
+
+Recorded with `python -m tests.snapshots.cases` and kept in ``redesign.json``: every number each
+command printed, so that a restructuring of the code can be shown to change none of them.
+"""
+
+import contextlib
+import io
+import json
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+SNAPSHOT = HERE / "redesign.json"
+
+# Keys that measure the machine, not the answer.
+VOLATILE = {"elapsed_s", "runs_per_s", "model_path", "version", "workers", "out"}
+
+NOMINAL_TW = {"F-4": "0.52", "A-10": "0.34", "F-15": "0.71", "F-16": "0.57"}
+LAWS = ("constant-psi", "optimum-alpha")
+MC_ERRORS = ["--thrust-error-sigma", "0.03", "--speed-error-sigma-kt", "3", "--weight-error-sigma", "0.02",
+             "--temp-offset-sigma-c", "5"]
+
+
+def commands() -> list[list[str]]:
+    out = []
+    for name, tw in NOMINAL_TW.items():
+        for law in LAWS:
+            for ramp in ("8", "12", "16"):
+                out.append(["qsolve", "--aircraft", name, "--tw", tw, "--ramp", ramp, "--law", law, "--json"])
+    out.append(["qfamily", "--aircraft", "A-10", "--law", "constant-psi", "--vary", "ramp", "--values", "6:20:2",
+                "--json"])
+    out.append(["qfamily", "--aircraft", "F-15", "--law", "optimum-alpha", "--vary", "tw", "--values", "0.6:2.0:0.2",
+                "--json"])
+    for name, tw in NOMINAL_TW.items():
+        for law in LAWS:
+            for controller in ("ideal", "default"):
+                out.append(["launch-speed", "--aircraft", name, "--tw", tw, "--ramp", "15", "--law", law,
+                            "--method", "time", "--controller", controller, "--json"])
+    for law, v in (("constant-psi", "100"), ("optimum-alpha", "95")):
+        for integrator in ("rk4", "dop853"):
+            out.append(["simulate", "--aircraft", "F-4", "--tw", "0.6", "--ramp", "12", "--law", law, "--v-exit-kt", v,
+                        "--integrator", integrator, "--json"])
+    out.append(["simulate", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi",
+                "--v-exit-kt", "100", "--max-sink-ft", "3", "--json"])
+    out.append(["crosscheck", "jsbsim", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi",
+                "--json"])
+    out.append(["montecarlo", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi",
+                "--margin-kt", "5", "--runs", "5000", "--seed", "3", *MC_ERRORS, "--workers", "1", "--quiet",
+                "--json"])
+    out.append(["montecarlo", "--aircraft", "F-15", "--tw", "0.71", "--ramp", "15", "--law", "optimum-alpha",
+                "--margin-kt", "8", "--runs", "600", "--seed", "5", *MC_ERRORS, "--workers", "1", "--quiet", "--json"])
+    out.append(["margin", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi",
+                "--p-fail", "0.05", "--runs", "400", "--seed", "2", *MC_ERRORS, "--workers", "1", "--json"])
+    return out
+
+
+def run_json(argv: list[str]):
+    """The command run in this process (as `skijump ARGV`): its JSON output."""
+    from skijump.cli import main
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        code = main(argv)
+    assert code in (0, None), (argv, code)
+    return json.loads(buf.getvalue())
+
+
+def strip(value):
+    if isinstance(value, dict):
+        return {k: strip(v) for k, v in value.items() if k not in VOLATILE}
+    if isinstance(value, list):
+        return [strip(v) for v in value]
+    return value
+
+
+def main():
+    records = []
+    for argv in commands():
+        print(" ".join(argv), file=sys.stderr, flush=True)
+        records.append({"argv": argv, "output": strip(run_json(argv))})
+    SNAPSHOT.write_text(json.dumps(records, indent=1) + "\n")
+    print(f"{len(records)} commands kept in {SNAPSHOT}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
