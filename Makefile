@@ -23,9 +23,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
 bench: $(STAMP)
-	$(BIN)/python -m validation.bench_qdomain
-	$(BIN)/python -m validation.bench_sim
-	$(BIN)/python -m validation.bench_montecarlo
+	$(BIN)/python -m validation.benchmarks
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .ruff_cache *.egg-info

@@ -1,12 +1,17 @@
-"""Aircraft definitions, aerodynamic models and the standard atmosphere.
+"""Aircraft definitions, aerodynamic and propulsion models, the standard atmosphere, and what every
+layer shares: the project's errors (``errors``), its defaults and ranges (``defaults``) and atomic
+file writing (``files``).
 
 The bottom layer of skijump: it depends on nothing else in the project.
 Angles are radians in code and degrees in files and at the command line.
 """
 
+from . import defaults
 from .aero import AnalyticAero, LinearPitch, TabulatedAero, TabulatedPitch
 from .atmosphere import SEA_LEVEL, Atmosphere, AtmosphereError
 from .constants import DEG, FT_S_PER_KT, G0_FT_S2, RHO_SL_SLUG_FT3, fps_to_kt, kt_to_fps
+from .errors import InfeasibleError, InputError, RuntimeFailure, SkijumpError
+from .files import AtomicFile, jsonable, write_atomic, write_csv_atomic, write_text_atomic
 from .loader import (
     AircraftFileError,
     UnknownAircraftError,
@@ -16,10 +21,13 @@ from .loader import (
     shipped_aircraft_names,
 )
 from .model import Aircraft, PitchData, PitchEffector, ThrustTable
+from .propulsion import THRUST_MODELS, ConstantThrust, Propulsion, TabulatedThrust, make_propulsion
 
 __all__ = [
-    "DEG", "FT_S_PER_KT", "G0_FT_S2", "RHO_SL_SLUG_FT3", "SEA_LEVEL", "Aircraft", "AircraftFileError",
-    "AnalyticAero", "Atmosphere", "AtmosphereError", "LinearPitch", "PitchData", "PitchEffector",
-    "TabulatedAero", "TabulatedPitch", "ThrustTable", "UnknownAircraftError", "fps_to_kt", "kt_to_fps",
-    "load_aircraft", "load_aircraft_file", "shipped_aircraft_files", "shipped_aircraft_names",
+    "DEG", "FT_S_PER_KT", "G0_FT_S2", "RHO_SL_SLUG_FT3", "SEA_LEVEL", "THRUST_MODELS", "Aircraft",
+    "AircraftFileError", "AnalyticAero", "AtomicFile", "Atmosphere", "AtmosphereError", "ConstantThrust",
+    "InfeasibleError", "InputError", "LinearPitch", "PitchData", "PitchEffector", "Propulsion", "RuntimeFailure",
+    "SkijumpError", "TabulatedAero", "TabulatedPitch", "TabulatedThrust", "ThrustTable", "UnknownAircraftError",
+    "defaults", "fps_to_kt", "jsonable", "kt_to_fps", "load_aircraft", "load_aircraft_file", "make_propulsion",
+    "shipped_aircraft_files", "shipped_aircraft_names", "write_atomic", "write_csv_atomic", "write_text_atomic",
 ]

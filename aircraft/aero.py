@@ -20,6 +20,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline, RegularGridInterpolator
 
 from .constants import DEG
+from .errors import InputError
 
 INTERPOLATIONS = ("linear", "cubic")
 
@@ -30,6 +31,7 @@ class LiftDragModel(Protocol):
 
     ``take(indices)`` serves batches that stack several aircraft: a stacked model holds one
     parameter set per batch member and ``take`` selects members; a plain model returns itself.
+    Models with equal ``stack_key`` can be stacked into one by ``type(model).stack(models)``.
     """
 
     alpha_min_rad: float
@@ -47,6 +49,9 @@ class LiftDragModel(Protocol):
     def drag_curvature(self, alpha_rad) -> np.ndarray: ...
 
     def take(self, indices) -> "LiftDragModel": ...
+
+    @property
+    def stack_key(self): ...
 
 
 @dataclass(frozen=True)
@@ -93,11 +98,16 @@ class AnalyticAero:
             return self
         return AnalyticAero(*(np.asarray(getattr(self, f))[indices] for f in _ANALYTIC_FIELDS))
 
-    @staticmethod
-    def stack(models) -> "AnalyticAero":
+    @property
+    def stack_key(self) -> str:
+        """Every analytic model stacks with every other."""
+        return "analytic"
+
+    @classmethod
+    def stack(cls, models) -> "AnalyticAero":
         """One model whose parameters are arrays, element i those of ``models[i]``: batches of
         several aircraft then evaluate in one set of numpy operations."""
-        return AnalyticAero(*(np.array([getattr(m, f) for m in models], dtype=float) for f in _ANALYTIC_FIELDS))
+        return cls(*(np.array([getattr(m, f) for m in models], dtype=float) for f in _ANALYTIC_FIELDS))
 
     def tabulate(self, alpha_deg) -> "TabulatedAero":
         """The same model as a table at the given angles of attack (degrees)."""
@@ -122,11 +132,11 @@ class TabulatedAero:
     def __post_init__(self):
         alpha = np.asarray(self.alpha_rad, dtype=float)
         if alpha.ndim != 1 or alpha.size < 2 or np.any(np.diff(alpha) <= 0):
-            raise ValueError("table alpha must be a strictly increasing list of at least 2 values")
+            raise InputError("table alpha must be a strictly increasing list of at least 2 values")
         if self.interpolation not in INTERPOLATIONS:
-            raise ValueError(f"interpolation must be one of {', '.join(INTERPOLATIONS)}")
+            raise InputError(f"interpolation must be one of {', '.join(INTERPOLATIONS)}")
         if self.interpolation == "cubic" and alpha.size < 4:
-            raise ValueError("cubic interpolation needs at least 4 table rows")
+            raise InputError("cubic interpolation needs at least 4 table rows")
         splines = ()
         if self.interpolation == "cubic":
             splines = (CubicSpline(alpha, self.cl_table), CubicSpline(alpha, self.cd_table))
@@ -185,6 +195,18 @@ class TabulatedAero:
     def take(self, indices) -> "TabulatedAero":
         return self
 
+    @property
+    def stack_key(self) -> int:
+        """A table stacks only with itself."""
+        return id(self)
+
+    @classmethod
+    def stack(cls, models) -> "TabulatedAero":
+        first = models[0]
+        if any(m is not first for m in models):
+            raise ValueError("tables stack only with themselves: group members by stack_key")
+        return first
+
 
 class PitchMomentModel(Protocol):
     def cm(self, alpha_rad, delta_rad, qhat) -> np.ndarray: ...
@@ -223,7 +245,7 @@ class TabulatedPitch:
     def __post_init__(self):
         grid = np.asarray(self.cm_grid, dtype=float)
         if grid.shape != (len(self.alpha_rad), len(self.delta_rad)):
-            raise ValueError("C_m grid shape does not match its alpha and delta axes")
+            raise InputError("C_m grid shape does not match its alpha and delta axes")
         interp = RegularGridInterpolator((np.asarray(self.alpha_rad), np.asarray(self.delta_rad)), grid,
                                          method="linear", bounds_error=False, fill_value=None)
         object.__setattr__(self, "_interp", interp)

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .constants import LAPSE_K_PER_FT, PRESSURE_EXPONENT, RHO_SL_SLUG_FT3, T_SL_K, TROPOPAUSE_FT
+from .errors import InputError
 
 ALTITUDE_MIN_FT = -1000.0
 TEMP_OFFSET_LIMIT_C = 60.0
@@ -22,7 +23,7 @@ def density_slug_ft3(altitude_ft, temp_offset_c):
     return RHO_SL_SLUG_FT3 * pressure_ratio * T_SL_K / (t_std + temp_offset_c)
 
 
-class AtmosphereError(ValueError):
+class AtmosphereError(InputError):
     """An altitude or temperature offset outside the model's range."""
 
 

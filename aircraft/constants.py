@@ -31,6 +31,11 @@ DEG = math.pi / 180.0
 """Radians in one degree (multiply degrees by DEG to get radians)."""
 
 
+def deg_out(angle_rad) -> float:
+    """Degrees for output, rounded to 1e-10 deg so that 15 deg in comes back as 15."""
+    return round(float(angle_rad) / DEG, 10)
+
+
 def kt_to_fps(v_kt):
     """Knots to ft/s."""
     return v_kt * FT_S_PER_KT

@@ -15,16 +15,17 @@ import numpy as np
 
 from .aero import INTERPOLATIONS, AnalyticAero, LinearPitch, TabulatedAero, TabulatedPitch
 from .constants import DEG
+from .errors import InputError
 from .model import Aircraft, PitchData, PitchEffector, ThrustTable
 
 SCHEMA_VERSION = 1
 
 
-class AircraftFileError(ValueError):
+class AircraftFileError(InputError):
     """A broken aircraft file: the message names the file, the field and what is allowed."""
 
 
-class UnknownAircraftError(ValueError):
+class UnknownAircraftError(InputError):
     """A name that is neither a shipped aircraft nor a readable file."""
 
 
@@ -276,7 +277,23 @@ def shipped_aircraft_names() -> list[str]:
 
 
 def load_aircraft(name_or_path: str | Path) -> Aircraft:
-    """A shipped aircraft by name (``F-15``, ``f15``: case and dashes ignored) or a file by path."""
+    """A shipped aircraft by name or an aircraft file by path.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        ``F-15``, ``f15`` (case and dashes ignored), or the path of a ``.toml`` aircraft file.
+
+    Returns
+    -------
+    Aircraft
+        Angles in radians, weights in lb, areas in ft^2; every number's source in ``sources``.
+
+    Raises
+    ------
+    UnknownAircraftError, AircraftFileError
+        Both InputError: the message names the file, the field and what is allowed.
+    """
     text = str(name_or_path)
     files = shipped_aircraft_files()
     if _key(text) in files and not Path(text).suffix:

@@ -5,7 +5,7 @@ from .execute import SchedulerError
 from .margin import MarginResult, failure_curve, margin_study, required_margin
 from .runner import StudyResult, fly_range, run_study
 from .stats import CI_METHOD, wilson_interval
-from .study import ErrorModel, Study, StudyError, draw
+from .study import ErrorModel, Study, draw, nominal_study
 
-__all__ = ["CI_METHOD", "ErrorModel", "MarginResult", "SchedulerError", "Study", "StudyError", "StudyResult",
-           "draw", "failure_curve", "fly_range", "margin_study", "required_margin", "run_study", "wilson_interval"]
+__all__ = ["CI_METHOD", "ErrorModel", "MarginResult", "SchedulerError", "Study", "StudyResult", "draw", "failure_curve",
+           "fly_range", "margin_study", "nominal_study", "required_margin", "run_study", "wilson_interval"]

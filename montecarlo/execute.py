@@ -9,8 +9,10 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor
 from concurrent.futures import wait as wait_futures
 
+from aircraft import InputError
 
-class SchedulerError(ValueError):
+
+class SchedulerError(InputError):
     """The Dask scheduler cannot be used (unreachable, or the extra is not installed)."""
 
 
@@ -50,7 +52,7 @@ def connect(address: str, timeout_s: float = 5.0):
     try:
         from distributed import Client
     except ImportError:
-        raise SchedulerError("--scheduler needs the distributed extra: pip install 'skijump[distributed]'") from None
+        raise SchedulerError("`scheduler` needs the distributed extra: pip install 'skijump[distributed]'") from None
     try:
         return Client(address, timeout=timeout_s, set_as_default=False)
     except (OSError, TimeoutError) as exc:

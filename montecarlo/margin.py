@@ -13,15 +13,14 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from aircraft import InfeasibleError, InputError
+from aircraft.defaults import MARGIN_CHUNK_RUNS, MARGIN_SEARCH_REL_TOL
 from sim import launch_speeds
 
 from .execute import connect, default_workers, run_dask, run_local
 from .runner import chunk_ranges
 from .stats import CI_METHOD, min_runs_to_show, wilson_interval
-from .study import Study, StudyError, draw
-
-MARGIN_CHUNK_RUNS = 2048
-SEARCH_REL_TOL = 1e-5  # about 0.001 kt on a 100 kt launch speed
+from .study import Study, draw
 
 
 def critical_margins(study: Study, bounds: tuple[int, int]) -> pd.DataFrame:
@@ -30,7 +29,7 @@ def critical_margins(study: Study, bounds: tuple[int, int]) -> pd.DataFrame:
     start, stop = bounds
     inputs = draw(study, start, stop)
     found = launch_speeds(study.flyout, inputs["tw"].to_numpy(), weight_lb=inputs["weight_lb"].to_numpy(),
-                          max_sink_ft=study.flyout.max_sink_ft, dt=study.dt_s, rel_tol=SEARCH_REL_TOL,
+                          max_sink_ft=study.flyout.max_sink_ft, dt=study.dt_s, rel_tol=MARGIN_SEARCH_REL_TOL,
                           rho=inputs["density_slug_ft3"].to_numpy(),
                           guess_kt=study.v_exit_kt * np.sqrt(study.atmosphere.density_slug_ft3
                                                              / inputs["density_slug_ft3"].to_numpy()))
@@ -74,21 +73,37 @@ def required_margin(critical: np.ndarray, p_fail: float) -> float:
     _, hi = wilson_interval(k, n)
     allowed = k[hi <= p_fail]
     if allowed.size == 0:
-        raise StudyError(f"{n} runs cannot show p_fail <= {p_fail:g} at 95 % confidence even with no failure: "
+        raise InputError(f"{n} runs cannot show p_fail <= {p_fail:g} at 95 % confidence even with no failure: "
                          f"use at least {min_runs_to_show(p_fail)} runs")
     k_max = int(allowed.max())  # failures that may remain
     c = np.sort(critical)[::-1]  # largest first
     if not np.isfinite(c[k_max]):
-        raise StudyError(f"more than {k_max} of {n} runs fail at any exit speed up to the search limit: "
+        raise InfeasibleError(f"more than {k_max} of {n} runs fail at any exit speed up to the search limit: "
                          f"no margin reaches p_fail <= {p_fail:g}")
     return max(0.0, float(c[k_max]))  # at M = c[k_max] exactly k_max runs remain above M
 
 
 def margin_study(study: Study, p_fail: float, workers: int | None = None, scheduler: str | None = None,
                  chunk_runs: int = MARGIN_CHUNK_RUNS) -> MarginResult:
-    """The margin for ``p_fail`` and the curve p_fail(margin); ``study.v_exit_kt`` must be V_q."""
+    """The margin of safety for a failure probability, and the whole curve p_fail(margin).
+
+    Parameters
+    ----------
+    study : Study
+        Its ``v_exit_kt`` must be the Q-domain launch speed V_q (margin zero): see ``nominal_study``.
+    p_fail : float
+        Allowed failure probability, in (0, 1), met by the Wilson 95 % upper bound.
+    workers, scheduler, chunk_runs
+        As ``run_study``.
+
+    Returns
+    -------
+    MarginResult
+        ``margin_kt`` (kt above V_q), ``curve`` (margin_kt, p_fail, ci_low, ci_high), ``table`` (per run: its
+        inputs and critical margin, kt), ``summary``.
+    """
     if not 0 < p_fail < 1:
-        raise StudyError(f"--p-fail {p_fail:g} is not allowed: it must be between 0 and 1")
+        raise InputError(f"`p_fail` {p_fail:g} is not allowed: it must be between 0 and 1")
     workers = default_workers() if workers is None else workers
     ranges = chunk_ranges(study.runs, chunk_runs)
     fun = _Margins(study)

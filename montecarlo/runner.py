@@ -9,15 +9,15 @@ from pathlib import Path
 
 import pandas as pd
 
-from aircraft.constants import DEG
-from sim import OUTCOMES, fly_rk4
-from sim.results import FLYAWAY
+from aircraft import AtomicFile, InputError
+from aircraft.constants import DEG, deg_out
+from aircraft.defaults import STUDY_CHUNK_RUNS
+from sim import OUTCOMES, Outcome, fly_rk4
 
 from .execute import connect, default_workers, run_dask, run_local
 from .stats import CI_METHOD, percentiles, sensitivity, wilson_interval
-from .study import ERROR_NAMES, Study, StudyError, draw, runs_of
+from .study import ERROR_NAMES, Study, draw, runs_of
 
-CHUNK_RUNS = 8192
 COMPACT = ("run", *ERROR_NAMES, "failed", "outcome", "max_sink_ft", "min_theta_deg", "max_alpha_deg", "max_nz_g",
            "t_trim_s", "x_trim_ft", "saturation_s")
 """The columns kept in memory for the summary (the whole table goes to the output file)."""
@@ -32,7 +32,7 @@ def fly_range(study: Study, bounds: tuple[int, int]) -> pd.DataFrame:
     inputs = draw(study, start, stop)
     met = fly_rk4(study.flyout, runs_of(inputs), dt=study.dt_s).metrics
     out = inputs.assign(
-        outcome=pd.Categorical.from_codes(met.outcome, categories=OUTCOMES), failed=met.outcome != FLYAWAY,
+        outcome=pd.Categorical.from_codes(met.outcome, categories=OUTCOMES), failed=met.outcome != Outcome.FLYAWAY,
         max_sink_ft=met.max_sink_ft,
         drop_below_exit_ft=met.drop_below_exit_ft, min_theta_deg=met.min_theta_rad / DEG,
         max_alpha_deg=met.max_alpha_rad / DEG, max_nz_g=met.max_nz_g, t_trim_s=met.t_trim_s,
@@ -78,43 +78,43 @@ class Progress:
 
 
 class _Writer:
-    """Per-run rows streamed to Parquet or CSV under a temporary name, renamed when complete."""
+    """Per-run rows streamed to Parquet or CSV in a temporary file of a unique name beside the target,
+    renamed over it when complete (aircraft.files.AtomicFile)."""
 
     def __init__(self, path: Path | None):
         self.path = None if path is None else Path(path)
         if self.path is not None and self.path.suffix not in (".parquet", ".csv"):
-            raise StudyError(f"--out {self.path}: the file must end in .parquet or .csv")
-        self.tmp = None if self.path is None else self.path.with_name(f".{self.path.name}.part")
+            raise InputError(f"`out` {self.path}: the file must end in .parquet or .csv")
+        self.target = None if self.path is None else AtomicFile(self.path)
         self.parquet = None
         self.wrote_header = False
 
     def write(self, frame: pd.DataFrame):
-        if self.path is None:
+        if self.target is None:
             return
-        self.path.parent.mkdir(parents=True, exist_ok=True)
         if self.path.suffix == ".parquet":
             import pyarrow as pa
             import pyarrow.parquet as pq
             table = pa.Table.from_pandas(frame, preserve_index=False)
             if self.parquet is None:
-                self.parquet = pq.ParquetWriter(self.tmp, table.schema)
+                self.parquet = pq.ParquetWriter(self.target.tmp, table.schema)
             self.parquet.write_table(table)
         else:
-            frame.to_csv(self.tmp, mode="a" if self.wrote_header else "w", header=not self.wrote_header,
+            frame.to_csv(self.target.tmp, mode="a" if self.wrote_header else "w", header=not self.wrote_header,
                          index=False, float_format="%.10g")
             self.wrote_header = True
 
     def commit(self):
         if self.parquet is not None:
             self.parquet.close()
-        if self.tmp is not None and self.tmp.exists():
-            self.tmp.replace(self.path)
+        if self.target is not None:
+            self.target.commit()
 
     def abort(self):
         if self.parquet is not None:
             self.parquet.close()
-        if self.tmp is not None:
-            self.tmp.unlink(missing_ok=True)
+        if self.target is not None:
+            self.target.abort()
 
 
 @dataclass(frozen=True)
@@ -124,16 +124,39 @@ class StudyResult:
     summary: dict
 
 
-def run_study(study: Study, chunk_runs: int = CHUNK_RUNS, workers: int | None = None, scheduler: str | None = None,
-              out: Path | None = None, progress: bool = False, keep_table: bool = False,
+def run_study(study: Study, chunk_runs: int = STUDY_CHUNK_RUNS, workers: int | None = None,
+              scheduler: str | None = None, out: Path | None = None, progress: bool = False, keep_table: bool = False,
               q_launch_kt: float | None = None) -> StudyResult:
     """Fly every run of ``study`` and summarise. Identical runs whatever chunk_runs, workers or
-    scheduler (each run's inputs depend only on the seed and its index)."""
+    scheduler (each run's inputs depend only on the seed and its index).
+
+    Parameters
+    ----------
+    study : Study
+    chunk_runs : int
+        Runs per unit of work.
+    workers : int, optional
+        Local worker processes (default: one per core); ignored with ``scheduler``.
+    scheduler : str, optional
+        A Dask scheduler address (``tcp://host:8786``).
+    out : Path, optional
+        Stream every run (inputs and outcomes) to this .parquet or .csv file.
+    keep_table : bool
+        Keep every column of every run in memory (default: the columns the summary needs).
+    q_launch_kt : float, optional
+        The Q-domain launch speed, kt, for the margin in the summary.
+
+    Returns
+    -------
+    StudyResult
+        ``summary``: failure probability with its Wilson 95 % interval, outcomes, percentiles (units in the
+        names), sensitivity; ``table``: one row per run.
+    """
     if not (isinstance(chunk_runs, int) and chunk_runs > 0):
-        raise StudyError(f"chunk size {chunk_runs} is not allowed: it must be > 0")
+        raise InputError(f"`chunk_runs` {chunk_runs} is not allowed: it must be > 0")
     workers = default_workers() if workers is None else workers
     if workers < 1:
-        raise StudyError(f"--workers {workers} is not allowed: it must be >= 1")
+        raise InputError(f"`workers` {workers} is not allowed: it must be >= 1")
     ranges = chunk_ranges(study.runs, chunk_runs)
     fun = _Fly(study)
     client = connect(scheduler) if scheduler else None
@@ -173,7 +196,7 @@ def summarize(study: Study, table: pd.DataFrame, elapsed_s: float, q_launch_kt=N
     counts = table["outcome"].value_counts()
     return {
         "aircraft": fo.aircraft.name, "law": fo.law.name, "controller": fo.controller.name, "tw": study.tw,
-        "ramp_deg": round(fo.ramp_rad / DEG, 10), "weight_lb": study.weight_lb,
+        "ramp_deg": deg_out(fo.ramp_rad), "weight_lb": study.weight_lb,
         "altitude_ft": study.atmosphere.altitude_ft, "temp_offset_c": study.atmosphere.temp_offset_c,
         "v_nominal_kt": study.v_exit_kt, "q_launch_kt": q_launch_kt,
         "margin_kt": None if q_launch_kt is None else study.v_exit_kt - q_launch_kt,

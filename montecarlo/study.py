@@ -13,17 +13,15 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from aircraft import Atmosphere
+from aircraft import SEA_LEVEL, Atmosphere, InfeasibleError, InputError
 from aircraft.atmosphere import density_slug_ft3
 from aircraft.constants import kt_to_fps
-from sim import DT_S, Flyout, Runs, SimInputError
+from aircraft.defaults import DT_S
+from qdomain import QCase, solve
+from sim import Flyout, Runs
 
 SEED_BLOCK = 4096
 ERROR_NAMES = ("thrust_error", "weight_error", "speed_error_kt", "temp_error_c")
-
-
-class StudyError(ValueError):
-    """A study that cannot be run as asked (a usage error)."""
 
 
 @dataclass(frozen=True)
@@ -36,13 +34,12 @@ class ErrorModel:
     temp_sigma_c: float = 0.0
 
     def __post_init__(self):
-        for name, value in (("--thrust-error-sigma", self.thrust_sigma), ("--weight-error-sigma", self.weight_sigma),
-                            ("--speed-error-sigma-kt", self.speed_sigma_kt),
-                            ("--temp-offset-sigma-c", self.temp_sigma_c)):
+        for name, value in (("thrust_sigma", self.thrust_sigma), ("weight_sigma", self.weight_sigma),
+                            ("speed_sigma_kt", self.speed_sigma_kt), ("temp_sigma_c", self.temp_sigma_c)):
             if not (math.isfinite(value) and value >= 0):
-                raise StudyError(f"{name} {value:g} is not allowed: a 1-sigma error must be >= 0")
+                raise InputError(f"`{name}` {value:g} is not allowed: a 1-sigma error must be >= 0")
         if self.thrust_sigma > 0.3 or self.weight_sigma > 0.3:
-            raise StudyError("thrust and weight sigmas are fractions of nominal and must be <= 0.3")
+            raise InputError("`thrust_sigma` and `weight_sigma` are fractions of nominal and must be <= 0.3")
 
     @property
     def sigmas(self) -> np.ndarray:
@@ -65,19 +62,55 @@ class Study:
 
     def __post_init__(self):
         if not (isinstance(self.runs, int) and self.runs > 0):
-            raise StudyError(f"--runs {self.runs} is not allowed: the number of runs must be > 0")
+            raise InputError(f"`runs` {self.runs} is not allowed: the number of runs must be > 0")
         if not (isinstance(self.seed, int) and self.seed >= 0):
-            raise StudyError(f"--seed {self.seed} is not allowed: the seed must be an integer >= 0")
+            raise InputError(f"`seed` {self.seed} is not allowed: the seed must be an integer >= 0")
         if not (self.v_exit_kt > 0 and math.isfinite(self.v_exit_kt)):
-            raise StudyError(f"nominal exit speed {self.v_exit_kt:g} kt is not allowed: it must be > 0")
+            raise InputError(f"nominal exit speed {self.v_exit_kt:g} kt is not allowed: it must be > 0")
         if not (self.tw > 0 and self.weight_lb > 0):
-            raise StudyError("nominal T/W and weight must be > 0")
+            raise InputError("nominal T/W and weight must be > 0")
+
+
+def nominal_study(flyout: Flyout, tw: float, errors: ErrorModel, runs: int, seed: int, *,
+                  margin_kt: float | None = None, v_exit_kt: float | None = None, weight_lb: float | None = None,
+                  atmosphere: Atmosphere = SEA_LEVEL, dt_s: float = DT_S) -> tuple[Study, float]:
+    """A study around the nominal case, and that case's Q-domain launch speed V_q (kt).
+
+    Parameters
+    ----------
+    flyout : Flyout
+        Aircraft, ramp, law, controller; its ``max_sink_ft`` is the failure criterion.
+    tw : float
+        Nominal thrust/weight.
+    errors : ErrorModel
+        1-sigma errors of thrust, weight, exit speed and temperature.
+    runs, seed : int
+        Number of runs and the seed they are drawn from.
+    margin_kt, v_exit_kt : float, optional
+        Nominal exit speed: V_q + ``margin_kt``, or ``v_exit_kt`` (kt); neither: V_q itself.
+    weight_lb : float, optional
+        Nominal weight, lb (default the aircraft's).
+
+    Returns
+    -------
+    (Study, float)
+        The study and V_q in kt. Raises InfeasibleError when the nominal case has no launch speed.
+    """
+    if margin_kt is not None and v_exit_kt is not None:
+        raise InputError("give `margin_kt` or `v_exit_kt`, not both")
+    if v_exit_kt is not None and not v_exit_kt > 0:
+        raise InputError(f"`v_exit_kt` {v_exit_kt:g} is not allowed: the exit speed must be > 0 kt")
+    q = solve(QCase(flyout.aircraft, tw, flyout.ramp_rad, flyout.law, atmosphere, weight_lb))
+    if not q.feasible:
+        raise InfeasibleError(f"the nominal case is infeasible: {q.reason}")
+    v = v_exit_kt if v_exit_kt is not None else q.v_launch_kt + (margin_kt or 0.0)
+    return Study(flyout, tw, q.case.weight, atmosphere, v, errors, runs, seed, dt_s), q.v_launch_kt
 
 
 def draw(study: Study, start: int, stop: int) -> pd.DataFrame:
     """The sampled inputs of runs [start, stop): errors and the resulting T/W, weight, speed, density."""
     if not 0 <= start <= stop <= study.runs:
-        raise StudyError(f"run range [{start}, {stop}) outside 0..{study.runs}")
+        raise InputError(f"run range [{start}, {stop}) outside 0..{study.runs}")
     z = np.empty((4, 0))
     if stop > start:
         first, last = start // SEED_BLOCK, (stop - 1) // SEED_BLOCK
@@ -101,6 +134,6 @@ def runs_of(inputs: pd.DataFrame) -> Runs:
     """The simulator's per-run inputs from drawn inputs (an exit speed at or below zero is an error)."""
     v = inputs["v_exit_kt"].to_numpy()
     if np.any(v <= 0):
-        raise SimInputError("a drawn exit speed is <= 0 kt: the speed error is too large for the nominal speed")
+        raise InputError("a drawn exit speed is <= 0 kt: the speed error is too large for the nominal speed")
     return Runs(kt_to_fps(v), inputs["tw"].to_numpy(), inputs["weight_lb"].to_numpy(),
                 inputs["density_slug_ft3"].to_numpy())

@@ -5,11 +5,12 @@ each family is one vectorized batch.
 """
 
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import pandas as pd
 
-from aircraft import load_aircraft, shipped_aircraft_names
+from aircraft import InputError, load_aircraft, shipped_aircraft_names
+from aircraft.constants import DEG
 
 from .laws import ConstantPitch, OptimumAlpha
 from .solver import QCase, QSolution, solve_batch
@@ -34,6 +35,48 @@ def family_frame(solutions: Sequence[QSolution]) -> pd.DataFrame:
     """One row per solution, units in the column names."""
     rows = [{k: s.summary()[k] for k in FAMILY_COLUMNS} for s in solutions]
     return pd.DataFrame(rows, columns=FAMILY_COLUMNS)
+
+
+VARIES = ("tw", "ramp")
+
+
+@dataclass(frozen=True)
+class Family:
+    """A family of solutions: ``base`` with one parameter (``vary``: "tw" or "ramp") set to each value
+    (T/W, or ramp angles in deg). Infeasible members are solutions with their reason."""
+
+    base: QCase
+    vary: str
+    values: tuple[float, ...]
+    solutions: tuple[QSolution, ...]
+
+    def to_frame(self) -> pd.DataFrame:
+        return family_frame(self.solutions)
+
+
+def solve_family(base: QCase, vary: str, values: Sequence[float], **solve_kwargs) -> Family:
+    """The report's two kinds of run: ``base`` over a list of T/W (``vary="tw"``) or of ramp angles in
+    degrees (``vary="ramp"``; a constant-psi law with psi unset flies psi = each ramp angle).
+
+    Parameters
+    ----------
+    base : QCase
+        The case whose T/W or ramp angle is replaced.
+    vary : {"tw", "ramp"}
+    values : sequence of float
+        T/W values, or ramp angles in degrees.
+
+    Returns
+    -------
+    Family
+        The solutions in the order of ``values``; ``.to_frame()`` for pandas.
+    """
+    if vary not in VARIES:
+        raise InputError(f"`vary` {vary!r} is not allowed: one of {', '.join(VARIES)}")
+    values = tuple(float(v) for v in values)
+    sols = (tw_family(base, values, **solve_kwargs) if vary == "tw"
+            else ramp_family(base, [v * DEG for v in values], **solve_kwargs))
+    return Family(base, vary, values, tuple(sols))
 
 
 

@@ -1,28 +1,70 @@
-"""The two angle-of-attack laws of the report (section 3; SPEC section 2).
+"""Angle-of-attack laws: each is one class that acts, behind one protocol (report section 3; SPEC 2).
 
-``optimum_alpha`` is the one implementation of the "best dtheta/dQ" law: the Q-domain solver
-integrates with it and the time-domain controller takes its alpha command from it.
+A law says what alpha (or attitude) it commands at a flight state, where it trims, what inputs it
+accepts and how it describes itself. The Q-domain solver, the time-domain controller, the JSBSim
+fly-out and the command line call these methods without knowing which law they have; adding a law
+is one class, its tests and one line in ``LAWS``.
+
+Batches: ``stack(laws, ramps)`` makes one law whose parameters are arrays (one element per batch
+member, the ramp angle resolved), and ``take(idx)`` selects members, as the aerodynamic models do.
 """
 
+import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import ClassVar, Protocol
 
 import numpy as np
 
-from aircraft.constants import DEG
+from aircraft import Aircraft, InputError
+from aircraft.constants import DEG, deg_out
+from aircraft.defaults import ALPHA_MAX_DEG
 
-from .equations import (
-    along_path_accel_curvature,
-    along_path_accel_slope,
-    normal_accel_curvature,
-    normal_accel_slope,
-    path_accels_g,
-)
+from .equations import path_accels_g
+from .optimum import AlphaChoice, optimum_alpha
 
-OPTIMUM_GRID_POINTS = 9
-"""Angles of attack sampled from the model's lowest alpha to alpha_max before the best one is
-refined. N/F is assumed to have one maximum at most within two neighbouring sample intervals
-(true of the report's analytic aerodynamics; a table with sharper features needs more points)."""
+
+class Law(Protocol):
+    """What every law does. Angles in radians; arrays elementwise."""
+
+    name: ClassVar[str]
+    options: ClassVar[tuple[str, ...]]  # the keyword options of ``from_options`` (degrees)
+
+    @classmethod
+    def from_options(cls, **options) -> "Law": ...
+
+    def check(self, aircraft: Aircraft, ramp_rad: float) -> None:
+        """Raise InputError when the law cannot be flown by this aircraft from this ramp."""
+
+    def trim_alpha(self, ramp_rad: float) -> float: ...
+
+    def describe(self, ramp_rad: float | None) -> str:
+        """One line for people; ``ramp_rad`` None: for a family over ramp angles."""
+
+    def summary(self, ramp_rad: float) -> dict:
+        """The law's own parameters for output, units in the names."""
+
+    def held_attitude(self, ramp_rad: float) -> float | None:
+        """The pitch attitude the law holds constant, if it holds one."""
+
+    @classmethod
+    def stack(cls, laws: Sequence["Law"], ramps_rad: Sequence[float]) -> "Law": ...
+
+    def take(self, idx) -> "Law": ...
+
+    def choose(self, aero, tau, alpha_e, q, theta) -> AlphaChoice:
+        """Q domain: the alpha at (Q, theta) with N, F there (a stacked law, see the module docstring)."""
+
+    def flown_alpha(self, aero, tau, alpha_e, q, theta, ramp_rad: float, q_trim) -> np.ndarray:
+        """Time domain: the alpha the law commands at (Q, theta), trim Q ``q_trim`` (the law flown exactly)."""
+
+    def attitude_command(self, aero, tau, alpha_e, q, theta, theta_dot: Callable, ramp_rad: float, q_trim):
+        """Time domain: (psi_cmd, psi_dot_cmd) for a pitch controller; ``theta_dot()`` gives the flight-path
+        angle rate when the law needs it."""
+
+
+def _scalar_or_take(value, idx):
+    return value if np.ndim(value) == 0 else np.asarray(value)[idx]
 
 
 @dataclass(frozen=True)
@@ -31,266 +73,141 @@ class ConstantPitch:
 
     psi_rad: float | None = None
     name: ClassVar[str] = "constant-psi"
+    options: ClassVar[tuple[str, ...]] = ("psi_deg",)
+
+    @classmethod
+    def from_options(cls, psi_deg: float | None = None) -> "ConstantPitch":
+        return cls(None if psi_deg is None else psi_deg * DEG)
 
     def psi(self, ramp_rad: float) -> float:
         return ramp_rad if self.psi_rad is None else self.psi_rad
 
+    def check(self, aircraft: Aircraft, ramp_rad: float) -> None:
+        aero = aircraft.aero
+        lo, hi = aero.alpha_min_rad / DEG, aero.alpha_max_rad / DEG
+        psi = self.psi(ramp_rad) / DEG
+        if not lo <= psi <= hi:
+            raise InputError(f"pitch attitude psi {psi:g} deg is outside {aircraft.name}'s aerodynamic data: "
+                             f"allowed {lo:g} to {hi:g} deg")
+
     def trim_alpha(self, ramp_rad: float) -> float:
         return self.psi(ramp_rad)
 
-    def describe(self, ramp_rad: float) -> str:
+    def describe(self, ramp_rad: float | None) -> str:
+        if ramp_rad is None and self.psi_rad is None:
+            return "constant pitch attitude psi = ramp angle"
         return f"constant pitch attitude psi = {self.psi(ramp_rad) / DEG:g} deg"
+
+    def summary(self, ramp_rad: float) -> dict:
+        return {"psi_deg": deg_out(self.psi(ramp_rad))}
+
+    def held_attitude(self, ramp_rad: float) -> float:
+        return self.psi(ramp_rad)
+
+    @classmethod
+    def stack(cls, laws, ramps_rad) -> "ConstantPitch":
+        return cls(np.array([law.psi(r) for law, r in zip(laws, ramps_rad, strict=True)], dtype=float))
+
+    def take(self, idx) -> "ConstantPitch":
+        return ConstantPitch(_scalar_or_take(self.psi_rad, idx))
+
+    def choose(self, aero, tau, alpha_e, q, theta) -> AlphaChoice:
+        alpha = self.psi_rad - theta
+        normal, along = path_accels_g(aero, tau, alpha_e, q, alpha, theta)
+        return AlphaChoice(alpha, normal, along, np.zeros(np.shape(alpha), dtype=bool))
+
+    def flown_alpha(self, aero, tau, alpha_e, q, theta, ramp_rad, q_trim):
+        return self.psi(ramp_rad) - theta
+
+    def attitude_command(self, aero, tau, alpha_e, q, theta, theta_dot, ramp_rad, q_trim):
+        return self.psi(ramp_rad), 0.0
 
 
 @dataclass(frozen=True)
 class OptimumAlpha:
     """Best dtheta/dQ with alpha <= alpha_max, trimmed at alpha_trim (None: alpha_trim = alpha_max)."""
 
-    alpha_max_rad: float = 15 * DEG
+    alpha_max_rad: float = ALPHA_MAX_DEG * DEG
     alpha_trim_rad: float | None = None
     name: ClassVar[str] = "optimum-alpha"
+    options: ClassVar[tuple[str, ...]] = ("alpha_max_deg", "alpha_trim_deg")
+
+    @classmethod
+    def from_options(cls, alpha_max_deg: float | None = None, alpha_trim_deg: float | None = None) -> "OptimumAlpha":
+        alpha_max = ALPHA_MAX_DEG if alpha_max_deg is None else alpha_max_deg
+        return cls(alpha_max * DEG, None if alpha_trim_deg is None else alpha_trim_deg * DEG)
+
+    def check(self, aircraft: Aircraft, ramp_rad: float) -> None:
+        aero = aircraft.aero
+        lo, hi = aero.alpha_min_rad / DEG, aero.alpha_max_rad / DEG
+        amax, atrim = self.alpha_max_rad / DEG, self.trim_alpha() / DEG
+        if not lo < amax <= hi:
+            raise InputError(f"alpha_max {amax:g} deg is outside {aircraft.name}'s aerodynamic data: "
+                             f"allowed above {lo:g} and up to {hi:g} deg")
+        if self.trim_alpha() > self.alpha_max_rad:
+            raise InputError(f"alpha_trim {atrim:g} deg is above alpha_max {amax:g} deg: "
+                             "alpha_trim must be <= alpha_max")
+        if atrim < lo:
+            raise InputError(f"alpha_trim {atrim:g} deg is below {aircraft.name}'s aerodynamic data (from {lo:g} deg)")
 
     def trim_alpha(self, ramp_rad: float = 0.0) -> float:
         return self.alpha_max_rad if self.alpha_trim_rad is None else self.alpha_trim_rad
 
-    def describe(self, ramp_rad: float = 0.0) -> str:
+    def describe(self, ramp_rad: float | None = None) -> str:
         return (f"optimum alpha, alpha_max = {self.alpha_max_rad / DEG:g} deg, "
                 f"alpha_trim = {self.trim_alpha() / DEG:g} deg")
 
+    def summary(self, ramp_rad: float) -> dict:
+        return {"alpha_max_deg": deg_out(self.alpha_max_rad)}
 
-LAWS = {ConstantPitch.name: ConstantPitch, OptimumAlpha.name: OptimumAlpha}
+    def held_attitude(self, ramp_rad: float) -> None:
+        return None
 
+    @classmethod
+    def stack(cls, laws, ramps_rad) -> "OptimumAlpha":
+        return cls(np.array([law.alpha_max_rad for law in laws], dtype=float),
+                   np.array([law.trim_alpha() for law in laws], dtype=float))
 
-@dataclass(frozen=True)
-class AlphaChoice:
-    """What a law picks at each (Q, theta): alpha (rad), N and F there (g), and whether the
-    point is in level flight (some alpha <= alpha_max holds N = 0: theta stays put)."""
+    def take(self, idx) -> "OptimumAlpha":
+        return OptimumAlpha(_scalar_or_take(self.alpha_max_rad, idx),
+                            None if self.alpha_trim_rad is None else _scalar_or_take(self.alpha_trim_rad, idx))
 
-    alpha_rad: np.ndarray
-    normal_g: np.ndarray
-    along_g: np.ndarray
-    level: np.ndarray
+    def choose(self, aero, tau, alpha_e, q, theta) -> AlphaChoice:
+        return optimum_alpha(aero, tau, alpha_e, q, theta, self.alpha_max_rad)
 
+    def flown_alpha(self, aero, tau, alpha_e, q, theta, ramp_rad, q_trim):
+        """The Q-domain solution ends at the trim point; in time the fly-out goes on, and from the trim
+        speed on the law holds alpha_trim (the trimmed condition, from which the aircraft climbs away),
+        as constant psi holds its psi. Where no alpha keeps F > 0 the law has no answer and the command
+        stays at alpha_max."""
+        alpha = optimum_alpha(aero, tau, alpha_e, q, theta, self.alpha_max_rad).alpha_rad
+        alpha = np.where(np.isfinite(alpha), alpha, self.alpha_max_rad)
+        return np.where(q >= q_trim, self.trim_alpha(), alpha)
 
-def _safeguarded_newton(fun, lo, hi, x, lo_sign, iterations=60, xtol=1e-14):
-    """Root of g in [lo, hi] (elementwise), g(lo) having sign ``lo_sign`` and g(hi) the other:
-    Newton steps from x, replaced by bisection wherever they leave the shrinking bracket.
-    ``fun(x)`` returns (g, dg/dx)."""
-    for _ in range(iterations):
-        value, slope = fun(x)
-        same = np.sign(value) == lo_sign
-        lo, hi = np.where(same, x, lo), np.where(same, hi, x)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            new = x - value / slope
-        new = np.where(~np.isfinite(new) | (new <= lo) | (new >= hi), 0.5 * (lo + hi), new)
-        new = np.where(value == 0.0, x, new)
-        done = np.abs(new - x) <= xtol
-        x = new
-        if np.all(done):
-            break
-    return x
+    def attitude_command(self, aero, tau, alpha_e, q, theta, theta_dot, ramp_rad, q_trim):
+        return self.flown_alpha(aero, tau, alpha_e, q, theta, ramp_rad, q_trim) + theta, theta_dot()
 
 
-def _normal_and_slope(aero, tau, alpha_e, q, theta):
-    def fun(a):
-        n, _ = path_accels_g(aero, tau, alpha_e, q, a, theta)
-        return n, normal_accel_slope(tau, q, a, alpha_e, aero.lift_slope(a))
-    return fun
+LAWS: dict[str, type[Law]] = {ConstantPitch.name: ConstantPitch, OptimumAlpha.name: OptimumAlpha}
+"""Every law by its name (the command line's ``--law``)."""
 
 
-def _along_and_slope(aero, tau, alpha_e, q, theta):
-    def fun(a):
-        _, f = path_accels_g(aero, tau, alpha_e, q, a, theta)
-        return f, along_path_accel_slope(tau, q, a, alpha_e, aero.drag_slope(a))
-    return fun
+def make_law(name: str, **options) -> Law:
+    """The law ``name`` (a key of LAWS) from its options (degrees; None: the law's default).
 
-
-def _ratio_slope(aero, tau, alpha_e, q, theta):
-    """a -> (h, dh/da) with h = N' F - N F', the numerator of d(N/F)/d alpha (so its sign)."""
-    def fun(a):
-        n, f = path_accels_g(aero, tau, alpha_e, q, a, theta)
-        dn = normal_accel_slope(tau, q, a, alpha_e, aero.lift_slope(a))
-        df = along_path_accel_slope(tau, q, a, alpha_e, aero.drag_slope(a))
-        d2n = normal_accel_curvature(tau, q, a, alpha_e, aero.lift_curvature(a))
-        d2f = along_path_accel_curvature(tau, q, a, alpha_e, aero.drag_curvature(a))
-        return dn * f - n * df, d2n * f - n * d2f  # the dn*df terms cancel in the derivative
-    return fun
-
-
-def _level_alpha(aero, tau, alpha_e, q, theta, lo, hi):
-    """alpha in [lo, hi] with N(alpha) = 0, given N(hi) >= 0 (lo itself where N(lo) >= 0)."""
-    fun = _normal_and_slope(aero, tau, alpha_e, q, theta)
-    n_lo, _ = fun(lo)
-    root = _safeguarded_newton(fun, lo.copy(), hi.copy(), hi.copy(), -1.0)
-    return np.where(n_lo >= 0.0, lo, root)
-
-
-def _golden_max(fun, lo, hi, iterations=60):
-    """Vectorized golden-section search for the maximum of fun on [lo, hi] (elementwise)."""
-    r = 0.5 * (np.sqrt(5.0) - 1.0)
-    c, d = hi - r * (hi - lo), lo + r * (hi - lo)
-    fc, fd = fun(c), fun(d)
-    for _ in range(iterations):
-        left = fc > fd  # the maximum lies in [lo, d]
-        hi = np.where(left, d, hi)
-        lo = np.where(left, lo, c)
-        new_c = np.where(left, hi - r * (hi - lo), d)
-        new_d = np.where(left, c, lo + r * (hi - lo))
-        f_new = fun(np.where(left, new_c, new_d))
-        fc, fd = np.where(left, f_new, fd), np.where(left, fc, f_new)
-        c, d = new_c, new_d
-    return 0.5 * (lo + hi)
-
-
-def _flat(*arrays):
-    shape = np.broadcast_shapes(*(np.shape(a) for a in arrays))
-    return shape, [np.broadcast_to(np.asarray(a, dtype=float), shape).ravel() for a in arrays]
-
-
-def optimum_alpha(aero, tau, alpha_e, q, theta, alpha_max) -> AlphaChoice:
-    """The optimum-alpha law at (Q, theta): elementwise over arrays, radians.
-
-    Where some alpha <= alpha_max gives N >= 0 with F > 0, level flight is possible: the
-    choice is the alpha with N = 0 and dtheta/dQ = 0. Elsewhere it is the alpha in
-    [aero.alpha_min_rad, alpha_max] that maximizes N / F over F > 0, i.e. dtheta/dQ closest
-    to zero from below. Where F <= 0 at every alpha, alpha is NaN.
-    ``aero`` may be a stacked model with one parameter set per element (see ``take``).
-    """
-    shape, (q, theta, tau, alpha_e, amax) = _flat(q, theta, tau, alpha_e, alpha_max)
-    amin = np.broadcast_to(np.asarray(aero.alpha_min_rad, dtype=float), shape).ravel()
-    alpha = np.full(q.shape, np.nan)
-    n_hi, f_hi = path_accels_g(aero, tau, alpha_e, q, amax, theta)
-    level = (n_hi >= 0.0) & (f_hi > 0.0)
-    if level.any():
-        i = np.nonzero(level)[0]
-        sub = aero.take(i)
-        a_level = _level_alpha(sub, tau[i], alpha_e[i], q[i], theta[i], amin[i], amax[i])
-        _, f_level = path_accels_g(sub, tau[i], alpha_e[i], q[i], a_level, theta[i])
-        ok = f_level > 0.0
-        alpha[i[ok]] = a_level[ok]
-        level[i[~ok]] = False
-    r = np.nonzero(~level)[0]
-    if r.size:
-        alpha[r] = _best_ratio_alpha(aero.take(r), tau[r], alpha_e[r], q[r], theta[r], amin[r], amax[r])
-    normal, along = path_accels_g(aero, tau, alpha_e, q, alpha, theta)
-    return AlphaChoice(alpha.reshape(shape), normal.reshape(shape), along.reshape(shape), level.reshape(shape))
-
-
-def _search_grid(aero, amin, amax):
-    """(k, m) sorted angles per element: evenly spaced from amin to amax, plus the model's
-    breakpoints, so that between neighbouring samples the model is smooth."""
-    frac = np.linspace(0.0, 1.0, OPTIMUM_GRID_POINTS)
-    grid = amin[:, None] + (amax - amin)[:, None] * frac[None, :]
-    grid[:, -1] = amax
-    kinks = np.asarray(aero.breakpoints_rad, dtype=float)
-    if kinks.size:
-        grid = np.sort(np.concatenate([grid, np.clip(kinks[None, :], amin[:, None], amax[:, None])], axis=1), axis=1)
-    return grid
-
-
-def _best_ratio_alpha(aero, tau, alpha_e, q, theta, amin, amax):
-    """argmax of N/F over alpha in [amin, amax] with F > 0 (NaN where F <= 0 everywhere)."""
-    grid = _search_grid(aero, amin, amax)
-    k, m = grid.shape
-    rep = np.repeat(np.arange(k), m)
-    n, f = path_accels_g(aero.take(rep), tau[rep], alpha_e[rep], q[rep], grid.ravel(), theta[rep])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(f > 0.0, n / f, -np.inf).reshape(k, m)
-    best = np.argmax(ratio, axis=1)  # first of equal values: grid[best - 1] < grid[best]
-    rows = np.arange(k)
-    feasible = np.isfinite(ratio[rows, best])
-    mid = grid[rows, best]
-    result = mid.copy()
-    # The usual answer: N/F still rising into alpha_max, which is then the choice exactly.
-    slope_at_max, _ = _ratio_slope(aero, tau, alpha_e, q, theta)(amax)
-    refine = np.nonzero(feasible & ~((mid == amax) & (slope_at_max >= 0.0)))[0]
-    if refine.size:
-        j = refine
-        i_lo = np.maximum(best[j] - 1, 0)
-        i_hi = np.minimum(np.sum(grid[j] <= mid[j, None], axis=1), m - 1)  # next sample strictly above
-        lo, hi = grid[j, i_lo], grid[j, i_hi]
-        c = np.clip(best[j], 1, m - 2)  # three samples around the best, inside the grid
-        start = _parabola_vertex(*(grid[j, c + d] for d in (-1, 0, 1)), *(ratio[j, c + d] for d in (-1, 0, 1)))
-        result[j] = _refine_max(aero.take(j), tau[j], alpha_e[j], q[j], theta[j], lo, mid[j], hi, amin[j], amax[j],
-                                start)
-    return np.where(feasible, result, np.nan)
-
-
-def _parabola_vertex(x0, x1, x2, y0, y1, y2):
-    """Vertex of the parabola through three samples (divided differences; NaN or inf where there
-    is none): only a starting point for Newton."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        f01 = (y1 - y0) / (x1 - x0)
-        f012 = ((y2 - y1) / (x2 - x1) - f01) / (x2 - x0)
-        return 0.5 * (x0 + x1) - f01 / (2.0 * f012)
-
-
-def _inside_positive_f(aero, tau, alpha_e, q, theta, inner, end):
-    """``end`` moved towards ``inner`` (where F > 0) up to F = 0, wherever F <= 0 at ``end``."""
-    _, f_end = path_accels_g(aero, tau, alpha_e, q, end, theta)
-    k = np.nonzero(~(f_end > 0.0))[0]
-    if k.size == 0:
-        return end
-    up = end[k] > inner[k]
-    lo, hi = np.where(up, inner[k], end[k]), np.where(up, end[k], inner[k])
-    fun = _along_and_slope(aero.take(k), tau[k], alpha_e[k], q[k], theta[k])
-    out = end.copy()
-    out[k] = _safeguarded_newton(fun, lo, hi, 0.5 * (lo + hi), np.where(up, 1.0, -1.0), xtol=ROOT_XTOL_RAD)
-    return out
-
-
-ROOT_XTOL_RAD = 1e-12  # the optimum is flat in alpha: N/F there is then exact to ~1e-24
-ONE_SIDE_RAD = 1e-9  # offset for one-sided slopes at a sample (a table row may be a kink)
-
-
-def _refine_max(aero, tau, alpha_e, q, theta, lo, mid, hi, amin, amax, start):
-    """The maximum of N/F near the best sample ``mid`` (F > 0 there), its neighbours lo < mid < hi
-    enclosing no kink of the model other than possibly ``mid`` itself; ``start`` is a guess.
-
-    One-sided slopes at mid say which side the maximum is on, or that it is at mid (a kink, or an
-    end of [amin, amax]). On that side the model is smooth: an end where F <= 0 is moved in to F = 0
-    (where N/F falls to -inf), then Newton on the slope of N/F inside the bracket; golden section
-    on N/F is the last resort where the slope does not change sign across it.
-    """
-    slope = _ratio_slope(aero, tau, alpha_e, q, theta)
-    has_left, has_right = mid > amin, mid < amax
-    s_minus, _ = slope(np.where(has_left, mid - ONE_SIDE_RAD, mid))
-    s_plus, _ = slope(np.where(has_right, mid + ONE_SIDE_RAD, mid))
-    rising = has_right & (s_plus > 0.0)
-    falling = ~rising & has_left & (s_minus < 0.0)
-    result = mid.copy()  # neither: the maximum is at mid
-    side = np.nonzero(rising | falling)[0]
-    if side.size == 0:
-        return result
-    r = rising[side]
-    b_lo = np.where(r, mid[side], lo[side])
-    b_hi = np.where(r, hi[side], mid[side])
-    sub = aero.take(side)
-    args = (tau[side], alpha_e[side], q[side], theta[side])
-    b_lo = _inside_positive_f(sub, *args, mid[side], b_lo)
-    b_hi = _inside_positive_f(sub, *args, mid[side], b_hi)
-    fun = _ratio_slope(sub, *args)
-    s_lo = np.where(r, s_plus[side], fun(b_lo + ONE_SIDE_RAD)[0])
-    s_hi = np.where(r, fun(b_hi - ONE_SIDE_RAD)[0], s_minus[side])
-    at_upper = r & (b_hi == amax[side]) & (s_hi >= 0.0)  # still rising at alpha_max
-    bracketed = ~at_upper & (s_lo > 0.0) & (s_hi < 0.0)
-    out = np.where(at_upper, b_hi, mid[side])
-    i = np.nonzero(bracketed)[0]
-    if i.size:
-        fi = _ratio_slope(sub.take(i), *(a[i] for a in args))
-        guess = start[side][i]
-        inside = np.isfinite(guess) & (guess > b_lo[i]) & (guess < b_hi[i])
-        out[i] = _safeguarded_newton(fi, b_lo[i], b_hi[i], np.where(inside, guess, 0.5 * (b_lo[i] + b_hi[i])), 1.0,
-                                     xtol=ROOT_XTOL_RAD)
-    g = np.nonzero(~bracketed & ~at_upper)[0]
-    if g.size:
-        sg = sub.take(g)
-
-        def ratio(a):
-            n, f = path_accels_g(sg, *(x[g] for x in args[:3]), a, args[3][g])
-            with np.errstate(divide="ignore", invalid="ignore"):
-                return np.where(f > 0.0, n / f, -np.inf)
-
-        out[g] = _golden_max(ratio, b_lo[g], b_hi[g])
-    result[side] = out
-    return result
+    An option that belongs to another law is an input error naming it and its law."""
+    if name not in LAWS:
+        raise InputError(f"`law` {name!r} is not known: allowed {', '.join(LAWS)}")
+    law = LAWS[name]
+    given = {k: v for k, v in options.items() if v is not None}
+    foreign = [k for k in given if k not in law.options]
+    if foreign:
+        owners = sorted({other.name for other in LAWS.values() for k in foreign if k in other.options})
+        names = " and ".join(f"`{k}`" for k in foreign)
+        verb = "belongs" if len(foreign) == 1 else "belong"
+        where = f"`law` {' or '.join(owners)}" if owners else "no law"
+        raise InputError(f"{names} {verb} to {where}, not to `law` {name}")
+    for k, v in given.items():
+        if not math.isfinite(v):
+            raise InputError(f"`{k}` {v:g} is not allowed: it must be a finite angle in degrees")
+    return law.from_options(**given)

@@ -15,69 +15,60 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import pandas as pd
 
-from aircraft import SEA_LEVEL, Aircraft, AnalyticAero, Atmosphere
-from aircraft.constants import DEG, fps_to_kt
+from aircraft import SEA_LEVEL, Aircraft, Atmosphere, InputError
+from aircraft.constants import DEG, deg_out, fps_to_kt
+from aircraft.defaults import RAMP_MAX_DEG, TW_MAX
 
 from .batch_ivp import REACHED_END, SINGULAR, TERMINAL_EVENT, DenseSegments, Event, solve_batch_ivp
 from .equations import airspeed_from_q, distance_scale_ft, dtheta_dq, path_accels_g, time_scale_s, trim_q
-from .laws import AlphaChoice, ConstantPitch, OptimumAlpha, optimum_alpha
+from .laws import ConstantPitch, Law
+from .optimum import AlphaChoice
 
 RTOL, ATOL = 1e-10, 1e-12
 """Default integration tolerances (relative, absolute) in the Q domain."""
 
-TW_MAX = 10.0
-RAMP_MAX_DEG = 60.0
 Q_FLOOR_FRACTION = 1e-6  # integrate down to this fraction of Q_trim at most
 PATH_SAMPLES = 200  # evenly spaced points added to the step nodes of a returned path
 
 
-class CaseError(ValueError):
-    """An input out of its allowed range (a usage error, not an infeasible case)."""
-
-
 @dataclass(frozen=True)
 class QCase:
-    """One fly-out in the Q domain. Angles in radians; ``weight_lb=None`` is the aircraft's weight.
+    """One fly-out in the Q domain.
 
     Only tau = T/W and the aerodynamics enter the Q-domain solution; weight, wing area and the
     atmosphere turn Q into airspeed, distance and time.
+
+    Parameters
+    ----------
+    aircraft : Aircraft
+    tw : float
+        Thrust/weight, in (0, TW_MAX].
+    ramp_rad : float
+        Ramp exit angle, rad, in (0, RAMP_MAX_DEG) deg.
+    law : Law
+        The angle-of-attack law (``ConstantPitch``, ``OptimumAlpha``, ...); checked against the aircraft.
+    atmosphere : Atmosphere
+        Altitude and temperature offset (air density).
+    weight_lb : float, optional
+        Weight, lb; None: the aircraft's.
     """
 
     aircraft: Aircraft
     tw: float
     ramp_rad: float
-    law: ConstantPitch | OptimumAlpha = field(default_factory=ConstantPitch)
+    law: Law = field(default_factory=ConstantPitch)
     atmosphere: Atmosphere = SEA_LEVEL
     weight_lb: float | None = None
 
     def __post_init__(self):
-        aero = self.aircraft.aero
-        lo, hi = aero.alpha_min_rad / DEG, aero.alpha_max_rad / DEG
         if not (math.isfinite(self.tw) and 0.0 < self.tw <= TW_MAX):
-            raise CaseError(f"T/W {self.tw:g} is not allowed: T/W must be > 0 and <= {TW_MAX:g}")
+            raise InputError(f"T/W {self.tw:g} is not allowed: T/W must be > 0 and <= {TW_MAX:g}")
         if not (math.isfinite(self.ramp_rad) and 0.0 < self.ramp_rad < RAMP_MAX_DEG * DEG):
-            raise CaseError(f"ramp angle {self.ramp_rad / DEG:g} deg is not allowed: it must be in (0, "
-                            f"{RAMP_MAX_DEG:g}) deg")
+            raise InputError(f"ramp angle {self.ramp_rad / DEG:g} deg is not allowed: it must be in (0, "
+                             f"{RAMP_MAX_DEG:g}) deg")
         if self.weight_lb is not None and not (math.isfinite(self.weight_lb) and self.weight_lb > 0):
-            raise CaseError(f"weight {self.weight_lb:g} lb is not allowed: it must be > 0")
-        if isinstance(self.law, ConstantPitch):
-            psi = self.law.psi(self.ramp_rad) / DEG
-            if not lo <= psi <= hi:
-                raise CaseError(f"pitch attitude psi {psi:g} deg is outside {self.aircraft.name}'s "
-                                f"aerodynamic data: allowed {lo:g} to {hi:g} deg")
-        elif isinstance(self.law, OptimumAlpha):
-            amax, atrim = self.law.alpha_max_rad / DEG, self.law.trim_alpha() / DEG
-            if not lo < amax <= hi:
-                raise CaseError(f"alpha_max {amax:g} deg is outside {self.aircraft.name}'s aerodynamic data: "
-                                f"allowed above {lo:g} and up to {hi:g} deg")
-            if self.law.trim_alpha() > self.law.alpha_max_rad:
-                raise CaseError(f"alpha_trim {atrim:g} deg is above alpha_max {amax:g} deg: "
-                                "alpha_trim must be <= alpha_max")
-            if atrim < lo:
-                raise CaseError(f"alpha_trim {atrim:g} deg is below {self.aircraft.name}'s aerodynamic data "
-                                f"(from {lo:g} deg)")
-        else:
-            raise CaseError(f"unknown law {self.law!r}: use ConstantPitch or OptimumAlpha")
+            raise InputError(f"weight {self.weight_lb:g} lb is not allowed: it must be > 0")
+        self.law.check(self.aircraft, self.ramp_rad)
 
     @property
     def weight(self) -> float:
@@ -190,11 +181,11 @@ class QSolution:
         """The headline numbers with units in their names (degrees at this edge)."""
         c = self.case
         out = {
-            "aircraft": c.aircraft.name, "law": c.law.name, "tw": c.tw, "ramp_deg": _deg(c.ramp_rad),
+            "aircraft": c.aircraft.name, "law": c.law.name, "tw": c.tw, "ramp_deg": deg_out(c.ramp_rad),
             "feasible": self.feasible, "reason": self.reason,
             "q_trim": float(self.q_trim), "q_launch": float(self.q_launch),
             "v_trim_kt": self.v_trim_kt, "v_launch_kt": self.v_launch_kt,
-            "alpha_trim_deg": _deg(c.alpha_trim_rad), "alpha_launch_deg": _deg(self.alpha_launch_rad),
+            "alpha_trim_deg": deg_out(c.alpha_trim_rad), "alpha_launch_deg": deg_out(self.alpha_launch_rad),
             "accel_along_g": self.accel_along_g, "accel_normal_g": self.accel_normal_g,
             "dtheta_dq": self.dtheta_dq, "level_at_launch": self.level_at_launch,
             "distance_to_trim_ft": self.distance_to_trim_ft,
@@ -202,12 +193,13 @@ class QSolution:
             "height_gain_ft": self.height_gain_ft, "time_to_trim_s": self.time_to_trim_s,
             "weight_lb": c.weight, "altitude_ft": c.atmosphere.altitude_ft,
             "temp_offset_c": c.atmosphere.temp_offset_c, "density_slug_ft3": c.rho,
+            **c.law.summary(c.ramp_rad),
         }
-        if isinstance(c.law, ConstantPitch):
-            out["psi_deg"] = _deg(c.law.psi(c.ramp_rad))
-        else:
-            out["alpha_max_deg"] = _deg(c.law.alpha_max_rad)
         return out
+
+    def to_frame(self) -> pd.DataFrame:
+        """The summary as one row (see ``path_frame`` for the whole path)."""
+        return pd.DataFrame([self.summary()])
 
     def path_frame(self) -> pd.DataFrame:
         """The whole path as a table with units in the column names (degrees, kt, ft, s),
@@ -227,43 +219,36 @@ class QSolution:
         })
 
 
-def _deg(angle_rad: float) -> float:
-    """Degrees for output, rounded to 1e-10 deg so that 15 deg in comes back as 15."""
-    return round(float(angle_rad) / DEG, 10)
-
-
 class _Members:
-    """Per-member parameters of one batch: one tabulated model, or analytic models stacked."""
+    """Per-member parameters of one batch: one tabulated model, or analytic models stacked; the laws
+    stacked by class (each class evaluates its members in one set of numpy operations)."""
 
     def __init__(self, cases):
         aeros = [c.aircraft.aero for c in cases]
-        self.aero = AnalyticAero.stack(aeros) if isinstance(aeros[0], AnalyticAero) else aeros[0]
+        self.aero = type(aeros[0]).stack(aeros)
         self.tau = np.array([c.tw for c in cases])
         self.alpha_e = np.array([c.aircraft.thrust_angle_rad for c in cases])
         self.ramp = np.array([c.ramp_rad for c in cases])
-        self.optimum = np.array([isinstance(c.law, OptimumAlpha) for c in cases])
-        self.psi = np.array([c.law.psi(c.ramp_rad) if not o else np.nan for c, o in zip(cases, self.optimum,
-                                                                                         strict=True)])
-        self.alpha_max = np.array([c.law.alpha_max_rad if o else np.nan for c, o in zip(cases, self.optimum,
-                                                                                         strict=True)])
+        kinds = [type(c.law) for c in cases]
+        self.laws = []  # (stacked law, member mask, position of each member within its law's stack)
+        for kind in dict.fromkeys(kinds):
+            mask = np.array([k is kind for k in kinds])
+            members = np.nonzero(mask)[0]
+            position = np.full(len(cases), -1)
+            position[members] = np.arange(members.size)
+            self.laws.append((kind.stack([cases[i].law for i in members], self.ramp[members]), mask, position))
 
     def choose(self, q, theta, idx) -> AlphaChoice:
         """The law's alpha at (q, theta) for members idx, with N, F and the level flag."""
-        opt = self.optimum[idx]
         alpha = np.empty_like(q)
         level = np.zeros(q.shape, dtype=bool)
         normal, along = np.empty_like(q), np.empty_like(q)
-        c = ~opt
-        if c.any():
-            ic = idx[c]
-            alpha[c] = self.psi[ic] - theta[c]
-            normal[c], along[c] = path_accels_g(self.aero.take(ic), self.tau[ic], self.alpha_e[ic], q[c], alpha[c],
-                                                theta[c])
-        if opt.any():
-            io = idx[opt]
-            ch = optimum_alpha(self.aero.take(io), self.tau[io], self.alpha_e[io], q[opt], theta[opt],
-                               self.alpha_max[io])
-            alpha[opt], normal[opt], along[opt], level[opt] = ch.alpha_rad, ch.normal_g, ch.along_g, ch.level
+        for law, mask, position in self.laws:
+            sel = mask[idx]
+            if sel.any():
+                i = idx[sel]
+                ch = law.take(position[i]).choose(self.aero.take(i), self.tau[i], self.alpha_e[i], q[sel], theta[sel])
+                alpha[sel], normal[sel], along[sel], level[sel] = ch.alpha_rad, ch.normal_g, ch.along_g, ch.level
         return AlphaChoice(alpha, normal, along, level)
 
     def rhs(self, q, y, idx):
@@ -303,15 +288,28 @@ def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: b
                 theta_stop_rad=None, q_stop=None) -> list[QSolution]:
     """Solve many cases: one vectorized integration for all analytic models, one per table.
 
-    ``theta_stop_rad``/``q_stop`` (scalars or one per case) continue a path past the launch point
-    (for plotting curves to a given climb angle or Q); the launch values are unaffected.
+    Parameters
+    ----------
+    cases : iterable of QCase
+    rtol, atol : float
+        Integration tolerances (relative, absolute).
+    record_path : bool
+        Keep each solution's whole path (``QSolution.path``, ``path_frame()``).
+    theta_stop_rad, q_stop : float or sequence of float, optional
+        Continue a path past the launch point, to this climb angle (rad) or Q (for plotting); the launch
+        values are unaffected.
+
+    Returns
+    -------
+    list of QSolution
+        In the order of ``cases``; an infeasible case is a solution with ``feasible`` False and its reason.
     """
     cases = list(cases)
     n = len(cases)
     stop_theta = np.broadcast_to(np.asarray(np.nan if theta_stop_rad is None else theta_stop_rad, float), (n,))
     stop_q = np.broadcast_to(np.asarray(np.nan if q_stop is None else q_stop, float), (n,))
     results: list[QSolution | None] = [None] * n
-    groups: dict[int, list[int]] = {}
+    groups: dict[object, list[int]] = {}
     trims = {}
     for i, case in enumerate(cases):
         q_t, reason = _trim_check(case)
@@ -319,8 +317,7 @@ def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: b
             results[i] = _infeasible(case, reason, q_t)
         else:
             trims[i] = q_t
-            aero = case.aircraft.aero
-            groups.setdefault("analytic" if isinstance(aero, AnalyticAero) else id(aero), []).append(i)
+            groups.setdefault(case.aircraft.aero.stack_key, []).append(i)
     for members in groups.values():
         sub = [cases[i] for i in members]
         for i, sol in zip(members, _solve_group(sub, np.array([trims[i] for i in members]), stop_theta[members],
@@ -330,7 +327,20 @@ def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: b
 
 
 def solve(case: QCase, **kwargs) -> QSolution:
-    """Solve one case (a batch of one); ``record_path`` defaults to True here."""
+    """Solve one case exactly (a batch of one; ``record_path`` defaults to True here).
+
+    Parameters
+    ----------
+    case : QCase
+    **kwargs
+        As ``solve_batch``.
+
+    Returns
+    -------
+    QSolution
+        Launch and trim Q and airspeeds (kt), alpha at launch (rad), the accelerations (g), distance (ft)
+        and time (s) to trim; ``summary()`` with units in the names, ``to_frame()``, ``path_frame()``.
+    """
     kwargs.setdefault("record_path", True)
     return solve_batch([case], **kwargs)[0]
 

@@ -1,31 +1,52 @@
 """Time-domain fly-out: equations 2.2-2.4 with a pitch controller, flown off the ramp.
 
-Depends on ``aircraft`` and ``qdomain`` (the optimum-alpha law and the trim point come from there).
+Depends on ``aircraft`` and ``qdomain`` (the laws and the trim point come from there).
 Angles in radians; speeds ft/s inside, knots at the edges.
 
 One interface, two integrators: ``fly(flyout, runs, method="rk4")`` advances a whole batch with
 fixed-step RK4 (the Monte Carlo engine); ``method="dop853"`` flies each run with scipy's
-solve_ivp and its event location (the reference).
+solve_ivp and its event location (the reference). Both feed one fly-out monitor (``sim.monitor``),
+which owns the outcome rules.
 """
 
-from .engine import DT_S, FlyoutResult, fly_rk4
-from .launch import LaunchSpeed, launch_speed, launch_speeds
-from .reference import fly_dop853
-from .results import OUTCOMES, History, Metrics
-from .setup import CONTROLLERS, Flyout, Ideal, PitchController, Runs, SimInputError
+from aircraft import InputError
+from aircraft.defaults import DT_S
 
-METHODS = ("rk4", "dop853")
+from .control import CONTROLLERS, Controller, Ideal, PitchController
+from .engine import FlyoutResult, fly_rk4
+from .launch import METHODS, LaunchSpeed, launch_speed, launch_speeds
+from .monitor import FlyoutMonitor, Sample, pass_margin
+from .reference import fly_dop853
+from .results import OUTCOMES, History, Metrics, Outcome
+from .setup import Flyout, Runs
 
 
 def fly(flyout: Flyout, runs: Runs, method: str = "rk4", dt: float = DT_S, record=()) -> FlyoutResult:
-    """Fly ``runs`` with the batch RK4 engine (step ``dt``) or the DOP853 reference."""
+    """Fly a batch of runs from the ramp exit.
+
+    Parameters
+    ----------
+    flyout : Flyout
+        What the runs share (aircraft, ramp, law, controller, propulsion).
+    runs : Runs
+        Per-run exit speed (ft/s), T/W, weight (lb) and air density (slug/ft^3).
+    method : {"rk4", "dop853"}
+        The batch RK4 engine (step ``dt``, s) or the DOP853 reference.
+    record : iterable of int
+        Runs whose time histories to keep.
+
+    Returns
+    -------
+    FlyoutResult
+        Per-run metrics (angles in rad, sink in ft, times in s) and the histories asked for.
+    """
     if method == "rk4":
         return fly_rk4(flyout, runs, dt=dt, record=record)
     if method == "dop853":
         return fly_dop853(flyout, runs, record=record)
-    raise SimInputError(f"integrator {method!r}: allowed {', '.join(METHODS)}")
+    raise InputError(f"integrator {method!r}: allowed {', '.join(METHODS)}")
 
 
-__all__ = ["CONTROLLERS", "DT_S", "METHODS", "OUTCOMES", "Flyout", "FlyoutResult", "History", "Ideal", "LaunchSpeed",
-           "Metrics", "PitchController", "Runs", "SimInputError", "fly", "fly_dop853", "fly_rk4", "launch_speed",
-           "launch_speeds"]
+__all__ = ["CONTROLLERS", "DT_S", "METHODS", "OUTCOMES", "Controller", "Flyout", "FlyoutMonitor", "FlyoutResult",
+           "History", "Ideal", "LaunchSpeed", "Metrics", "Outcome", "PitchController", "Runs", "Sample", "fly",
+           "fly_dop853", "fly_rk4", "launch_speed", "launch_speeds", "pass_margin"]

@@ -2,8 +2,8 @@
 
 The state is a (7, n) array, one column per run (each component contiguous, which is what makes
 large batches fast): x, h (ft), vx, vy (ft/s), psi (rad, pitch attitude), q (rad/s, pitch rate),
-delta (rad, effector position, + trailing edge down). In ideal mode the law sets alpha directly
-and psi, q, delta are not integrated.
+delta (rad, effector position, + trailing edge down). When the controller flies the law exactly
+(``Ideal``) the law sets alpha directly and psi, q, delta are not integrated.
 
     m x'' = T cos(alpha + alpha_e + theta) - D cos(theta) - L sin(theta)      (2.2)
     m y'' = T sin(alpha + alpha_e + theta) + L cos(theta) - D sin(theta) - W  (2.3)
@@ -14,13 +14,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aircraft.constants import fps_to_kt
-from qdomain import ConstantPitch, airspeed_from_q, optimum_alpha, trim_q
+from aircraft.constants import DEG, fps_to_kt
+from qdomain import airspeed_from_q, along_path_accel_g, normal_accel_g, trim_q
 
+from .control import DELTA, PSI, QRATE
 from .setup import Flyout, Runs
 
-X, H, VX, VY, PSI, QRATE, DELTA = range(7)
+X, H, VX, VY = range(4)
 N_STATE = 7
+__all__ = ["DELTA", "H", "N_STATE", "PSI", "QRATE", "VX", "VY", "X", "Plant", "Point", "history_rows", "initial_state",
+           "rates"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,17 +38,20 @@ class Point:
     v_fps: np.ndarray
     load_factor_g: np.ndarray  # (L + T sin(alpha + alpha_e)) / W, normal to the flight path
     tau: np.ndarray  # T/W at this airspeed
-    delta_cmd: np.ndarray  # rad (NaN in ideal mode)
+    delta_cmd: np.ndarray  # rad (NaN when the law is flown exactly)
     saturated: np.ndarray  # the effector could not give what the controller asked
 
     def take(self, j) -> "Point":
         return Point(*(np.atleast_1d(getattr(self, f))[j] for f in self.__dataclass_fields__))
 
 
+TRIM_ITERATIONS = 50
+
+
 @dataclass(frozen=True, eq=False)
 class Plant:
-    """Per-run constants of a batch, computed once: the trim Q (with a thrust table, at the thrust of
-    the trim speed), mass, weight, thrust, and rho S / 2."""
+    """Per-run constants of a batch, computed once: the trim Q (at the thrust of the trim speed), mass,
+    weight, thrust, and rho S / 2."""
 
     runs: Runs
     q_trim: np.ndarray
@@ -59,15 +65,16 @@ class Plant:
         ac = flyout.aircraft
         alpha_trim = flyout.law.trim_alpha(flyout.ramp_rad)
         q_trim = np.asarray(trim_q(ac.aero, runs.tw, ac.thrust_angle_rad, alpha_trim), dtype=float)
-        if flyout.thrust_model == "table":  # the thrust at the trim speed sets the trim speed: iterate
-            w_s = runs.weight_lb / ac.wing_area_ft2
-            for _ in range(50):
-                tau = runs.tw * ac.thrust_table.ratio(fps_to_kt(airspeed_from_q(q_trim, runs.rho, w_s)))
-                new = np.asarray(trim_q(ac.aero, tau, ac.thrust_angle_rad, alpha_trim), dtype=float)
-                converged = np.all(np.abs(new - q_trim) <= 1e-14 * np.abs(new))
-                q_trim = new
-                if converged:
-                    break
+        # The thrust at the trim speed sets the trim speed: a fixed-point iteration (one step when the
+        # thrust does not depend on airspeed).
+        w_s = runs.weight_lb / ac.wing_area_ft2
+        for _ in range(TRIM_ITERATIONS):
+            tau = runs.tw * flyout.propulsion.ratio(fps_to_kt(airspeed_from_q(q_trim, runs.rho, w_s)))
+            new = np.asarray(trim_q(ac.aero, tau, ac.thrust_angle_rad, alpha_trim), dtype=float)
+            converged = np.all(np.abs(new - q_trim) <= 1e-14 * np.abs(new))
+            q_trim = new
+            if converged:
+                break
         return Plant(runs, q_trim, runs.mass_slug, runs.weight_lb, runs.thrust_lb,
                      0.5 * runs.rho * ac.wing_area_ft2)
 
@@ -92,22 +99,10 @@ def initial_state(flyout: Flyout, plant: Plant) -> np.ndarray:
     return s
 
 
-def _law_alpha(flyout, plant, tau, q_nd, theta):
-    """The law's alpha command. The Q-domain solution ends at the trim point; in time the fly-out
-    goes on, and from the trim speed on the optimum law holds alpha_trim (the trimmed condition,
-    from which the aircraft climbs away), as constant psi holds its psi. Where no alpha keeps
-    F > 0 the optimum law has no answer and the command stays at alpha_max."""
-    law, ac = flyout.law, flyout.aircraft
-    if isinstance(law, ConstantPitch):
-        return law.psi(flyout.ramp_rad) - theta
-    alpha = optimum_alpha(ac.aero, tau, ac.thrust_angle_rad, q_nd, theta, law.alpha_max_rad).alpha_rad
-    alpha = np.where(np.isfinite(alpha), alpha, law.alpha_max_rad)
-    return np.where(q_nd >= plant.q_trim, law.trim_alpha(), alpha)
-
-
 def rates(flyout: Flyout, plant: Plant, s: np.ndarray, with_point: bool = False):
     """d(state)/dt of every run (7, n); with ``with_point`` also the quantities at the state."""
     ac = flyout.aircraft
+    ctl = flyout.controller
     vx, vy = s[VX], s[VY]
     v2 = vx * vx + vy * vy
     v = np.sqrt(v2)
@@ -116,16 +111,9 @@ def rates(flyout: Flyout, plant: Plant, s: np.ndarray, with_point: bool = False)
     cos_t, sin_t = vx * inv_v, vy * inv_v
     qbar_s = plant.rho_s * v2  # dynamic pressure times wing area, lb
     q_nd = qbar_s / plant.weight
-    thrust = plant.thrust
-    if flyout.thrust_model == "table":
-        thrust = thrust * ac.thrust_table.ratio(fps_to_kt(v))
-    ideal = flyout.ideal
-    if ideal:
-        alpha = _law_alpha(flyout, plant, thrust / plant.weight, q_nd, theta)
-        thrust_dir = alpha + (ac.thrust_angle_rad + theta)
-    else:
-        alpha = s[PSI] - theta
-        thrust_dir = s[PSI] + ac.thrust_angle_rad  # alpha + alpha_e + theta
+    thrust = flyout.propulsion.thrust_lb(plant.thrust, v)
+    tau = thrust / plant.weight
+    alpha, thrust_dir = ctl.alpha(flyout, plant, s, tau, q_nd, theta)
     cl, cd = ac.aero.coefficients(alpha)
     lift, drag = cl * qbar_s, cd * qbar_s
     tx, ty = thrust * np.cos(thrust_dir), thrust * np.sin(thrust_dir)
@@ -135,39 +123,31 @@ def rates(flyout: Flyout, plant: Plant, s: np.ndarray, with_point: bool = False)
 
     d = np.empty_like(s)
     d[X], d[H], d[VX], d[VY] = vx, vy, ax, ay
-    delta_cmd = saturated = None
-    if ideal:
-        d[PSI:] = 0.0
-    else:
-        ctl, pitch = flyout.controller, ac.pitch
-        eff = pitch.effector
-        psi, q, delta = s[PSI], s[QRATE], s[DELTA]
-        if isinstance(flyout.law, ConstantPitch):
-            psi_err, psi_dot_cmd = flyout.law.psi(flyout.ramp_rad) - psi, 0.0
-        else:
-            theta_dot = (vx * ay - vy * ax) / v2
-            psi_err = _law_alpha(flyout, plant, thrust / plant.weight, q_nd, theta) + theta - psi
-            psi_dot_cmd = theta_dot
-        moment_scale = qbar_s * ac.mean_chord_ft  # ft lb per unit C_m
-        cm_now = pitch.moment.cm(alpha, delta, q * (0.5 * ac.mean_chord_ft) * inv_v)
-        w = ctl.omega_rad_s
-        psi_ddot_wanted = (w * w) * psi_err + (2.0 * ctl.zeta * w) * (psi_dot_cmd - q)
-        raw = delta + (ac.iyy_slug_ft2 * psi_ddot_wanted / moment_scale - cm_now) / pitch.moment.cm_delta(alpha, delta)
-        delta_cmd = np.clip(raw, eff.delta_min_rad, eff.delta_max_rad)
-        wanted_rate = (delta_cmd - delta) * (1.0 / ctl.actuator_tau_s)
-        delta_rate = np.clip(wanted_rate, -eff.rate_max_rad_s, eff.rate_max_rad_s)
-        d[PSI] = q
-        d[QRATE] = cm_now * moment_scale * (1.0 / ac.iyy_slug_ft2)
-        d[DELTA] = delta_rate
-        if with_point:
-            saturated = (raw != delta_cmd) | (delta_rate != wanted_rate)
+
+    def theta_dot():
+        return (vx * ay - vy * ax) / v2
+
+    delta_cmd, saturated = ctl.pitch_rates(flyout, plant, s, d, alpha, theta, theta_dot, q_nd, qbar_s, inv_v, tau,
+                                           with_point)
     if not with_point:
         return d, None
     n = v.size
-    theta_dot = (vx * ay - vy * ax) / v2
     load_factor = (lift + thrust * np.sin(alpha + ac.thrust_angle_rad)) / plant.weight
-    point = Point(theta, theta_dot, alpha, alpha + theta if ideal else s[PSI], q_nd, v, load_factor,
+    point = Point(theta, theta_dot(), alpha, ctl.attitude(s, alpha, theta), q_nd, v, load_factor,
                   np.broadcast_to(thrust / plant.weight, (n,)),
                   np.full(n, np.nan) if delta_cmd is None else delta_cmd,
                   np.zeros(n, dtype=bool) if saturated is None else saturated)
     return d, point
+
+
+def history_rows(flyout: Flyout, t, s: np.ndarray, point: Point) -> np.ndarray:
+    """Rows of sim.results.HISTORY_COLUMNS for the (7, n) states s at times t (radians in, degrees out)."""
+    ac = flyout.aircraft
+    cl, cd = ac.aero.coefficients(point.alpha)
+    along = along_path_accel_g(point.tau, point.q_nd, point.alpha, point.theta, ac.thrust_angle_rad, cd)
+    normal = normal_accel_g(point.tau, point.q_nd, point.alpha, point.theta, ac.thrust_angle_rad, cl)
+    return np.column_stack([
+        np.broadcast_to(t, point.theta.shape), s[X], s[H], fps_to_kt(point.v_fps), point.q_nd,
+        point.theta / DEG, point.alpha / DEG, point.psi / DEG, s[QRATE] / DEG, s[DELTA] / DEG,
+        point.delta_cmd / DEG, along, normal, point.load_factor_g, point.saturated.astype(float),
+    ])

@@ -1,17 +1,28 @@
 """What a fly-out produces: per-run metrics (arrays) and, for chosen runs, time histories."""
 
+import enum
 from dataclasses import dataclass, fields
 
 import numpy as np
 import pandas as pd
 
-from aircraft.constants import DEG, fps_to_kt
+from aircraft.constants import DEG
 
-FLYAWAY, SINK, STALL, TIMEOUT, DIVERGED = range(5)
-OUTCOMES = ("flyaway", "sink", "stall", "timeout", "diverged")
-"""flyaway: past trim speed, climbing, within the allowed sink. sink: sank more than allowed.
-stall: alpha above the aircraft's stall limit. timeout: neither by the end of time.
-diverged: the state stopped being finite."""
+
+class Outcome(enum.IntEnum):
+    """How a fly-out ended (the rules: sim.monitor). flyaway: past trim speed, climbing, within the
+    allowed sink. sink: sank more than allowed. stall: alpha above the aircraft's stall limit.
+    timeout: none of these by the end of time. diverged: the state stopped being finite."""
+
+    FLYAWAY = 0
+    SINK = 1
+    STALL = 2
+    TIMEOUT = 3
+    DIVERGED = 4
+
+
+OUTCOMES = tuple(o.name.lower() for o in Outcome)
+"""Outcome names by code: flyaway, sink, stall, timeout, diverged."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,6 +46,15 @@ class Metrics:
     def take(self, idx) -> "Metrics":
         return Metrics(*(getattr(self, f.name)[idx] for f in fields(self)))
 
+    def put(self, idx, part: "Metrics") -> None:
+        """Write ``part`` into runs ``idx``."""
+        for f in fields(self):
+            getattr(self, f.name)[idx] = getattr(part, f.name)
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per run, units in the column names (degrees at this edge)."""
+        return pd.DataFrame([self.summary(i) for i in range(len(self))])
+
     def summary(self, i: int = 0) -> dict:
         """Run i with units in the names, degrees at this edge."""
         return {
@@ -53,7 +73,7 @@ class Metrics:
     @staticmethod
     def empty(n: int) -> "Metrics":
         nan = np.full(n, np.nan)
-        return Metrics(np.full(n, TIMEOUT, dtype=np.int8), np.full(n, np.inf), np.zeros(n), np.zeros(n),
+        return Metrics(np.full(n, Outcome.TIMEOUT, dtype=np.int8), np.full(n, np.inf), np.zeros(n), np.zeros(n),
                        np.full(n, -np.inf), np.full(n, -np.inf), nan.copy(), nan.copy(), nan.copy(), np.zeros(n))
 
 
@@ -66,13 +86,3 @@ class History:
     """One run's time history (columns as HISTORY_COLUMNS, units in the names)."""
 
     frame: pd.DataFrame
-
-
-def history_row(t, s, point, along_g, normal_g):
-    """Columns of HISTORY_COLUMNS for the (7, n) states s (radians in, degrees out)."""
-    from .dynamics import DELTA, QRATE, H, X
-    return np.column_stack([
-        np.broadcast_to(t, point.theta.shape), s[X], s[H], fps_to_kt(point.v_fps), point.q_nd,
-        point.theta / DEG, point.alpha / DEG, point.psi / DEG, s[QRATE] / DEG, s[DELTA] / DEG,
-        point.delta_cmd / DEG, along_g, normal_g, point.load_factor_g, point.saturated.astype(float),
-    ])

@@ -1,8 +1,109 @@
-"""skijump: ski-jump fly-out performance for fighter aircraft.
+"""skijump: ski-jump fly-out performance for fighter aircraft, as a Python API.
 
-Packages: ``aircraft`` (data, aerodynamics, atmosphere) <- ``qdomain`` (exact Q-domain solver)
-<- ``sim`` (time-domain simulator) <- ``validation`` (cross-checks, reports, benchmarks);
-``skijump.cli`` is the command line over all of them.
+``import skijump`` gives what a researcher uses; the packages behind it stay importable on their own:
+``aircraft`` (data, aerodynamics, propulsion, atmosphere; errors, defaults, file writing) <- ``qdomain``
+(the exact Q-domain solver and the laws) <- ``sim`` (the time-domain simulator) <- ``montecarlo``
+(errors and margins) <- ``validation`` (JSBSim, the report, benchmarks); ``skijump.cli`` is the command
+line over all of them. Angles are radians in the API (``DEG`` converts), degrees on the command line.
+
+>>> import skijump as sj
+>>> f16 = sj.load_aircraft("F-16")
+>>> sol = sj.solve(sj.QCase(f16, 0.57, 15 * sj.DEG, sj.ConstantPitch()))
+>>> round(sol.v_launch_kt, 2)
+106.26
 """
 
 __version__ = "0.1.0"
+
+from aircraft import (
+    DEG,
+    SEA_LEVEL,
+    Aircraft,
+    Atmosphere,
+    ConstantThrust,
+    InfeasibleError,
+    InputError,
+    RuntimeFailure,
+    SkijumpError,
+    TabulatedThrust,
+    load_aircraft,
+    load_aircraft_file,
+    make_propulsion,
+    shipped_aircraft_files,
+    shipped_aircraft_names,
+)
+from montecarlo import (
+    ErrorModel,
+    MarginResult,
+    Study,
+    StudyResult,
+    failure_curve,
+    margin_study,
+    nominal_study,
+    run_study,
+)
+from qdomain import (
+    LAWS,
+    ConstantPitch,
+    Family,
+    Law,
+    OptimumAlpha,
+    QCase,
+    QSolution,
+    make_law,
+    solve,
+    solve_batch,
+    solve_family,
+)
+from sim import (
+    CONTROLLERS,
+    Flyout,
+    FlyoutResult,
+    Ideal,
+    LaunchSpeed,
+    Metrics,
+    Outcome,
+    PitchController,
+    Runs,
+    fly,
+    launch_speed,
+    launch_speeds,
+)
+
+
+def crosscheck_jsbsim(aircraft, tw: float, ramp_deg: float, law="constant-psi", **kwargs):
+    """The same fly-out in JSBSim against ``sim`` and the Q domain (``validation.jsbsim.compare.crosscheck``).
+
+    Parameters
+    ----------
+    aircraft : str, path or Aircraft
+        A shipped name, an aircraft file or an ``Aircraft``.
+    tw : float
+        Thrust/weight.
+    ramp_deg : float
+        Ramp exit angle, deg.
+    law : Law or str
+        The law (or its name, with default options).
+    **kwargs
+        ``stock``, ``dt_s``, ``rel_tol``, ``world_studies``, ``verbose`` (see ``crosscheck``).
+
+    Returns
+    -------
+    CrosscheckResult
+        A dict of launch speeds (kt) and largest differences over the same fly-out (deg, kt, ft); the time
+        histories as ``.histories``.
+    """
+    from validation.jsbsim.compare import crosscheck  # JSBSim is loaded only when asked for
+    return crosscheck(aircraft, tw, ramp_deg, law, **kwargs)
+
+
+__all__ = [
+    "CONTROLLERS", "DEG", "LAWS", "SEA_LEVEL", "Aircraft", "Atmosphere", "ConstantPitch", "ConstantThrust",
+    "ErrorModel", "Family", "Flyout", "FlyoutResult", "Ideal", "InfeasibleError", "InputError", "LaunchSpeed", "Law",
+    "MarginResult", "Metrics", "OptimumAlpha", "Outcome", "PitchController", "QCase", "QSolution", "Runs",
+    "RuntimeFailure", "SkijumpError", "Study", "StudyResult", "TabulatedThrust", "crosscheck_jsbsim",
+    "failure_curve", "fly", "launch_speed", "launch_speeds", "load_aircraft", "load_aircraft_file", "make_law",
+    "make_propulsion", "margin_study", "nominal_study", "run_study", "shipped_aircraft_files", "shipped_aircraft_names",
+    "solve",
+    "solve_batch", "solve_family",
+]

@@ -8,60 +8,43 @@ import argparse
 import json
 import math
 import os
+import re
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 from aircraft import (
     DEG,
-    AircraftFileError,
     Atmosphere,
-    AtmosphereError,
-    UnknownAircraftError,
+    InfeasibleError,
+    InputError,
+    RuntimeFailure,
     load_aircraft,
+    make_propulsion,
 )
-from montecarlo import ErrorModel, SchedulerError, Study, StudyError, margin_study, run_study
-from qdomain import (
-    LAWS,
-    CaseError,
-    ConstantPitch,
-    OptimumAlpha,
-    QCase,
-    family_frame,
-    headline_cases,
-    ramp_family,
-    solve,
-    solve_batch,
-    tw_family,
-)
-from sim import (
-    CONTROLLERS,
-    DT_S,
-    METHODS,
-    Flyout,
-    Ideal,
-    PitchController,
-    Runs,
-    SimInputError,
-    fly,
-    launch_speed,
-)
-from validation.jsbsim_model import JsbsimError
+from aircraft import defaults as D
+from aircraft.propulsion import THRUST_MODELS
+from montecarlo import ErrorModel, margin_study, nominal_study, run_study
+from qdomain import LAWS, QCase, headline_cases, make_law, solve, solve_batch, solve_family
+from sim import CONTROLLERS, METHODS, Flyout, Runs, fly, launch_speed
 
 from . import __version__, output
 
-DEFAULT_RAMP_DEG = 15.0  # the report's baseline ramp
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INFEASIBLE = 0, 1, 2, 3
-USAGE_ERRORS = (CaseError, AircraftFileError, UnknownAircraftError, AtmosphereError, SimInputError, StudyError,
-                SchedulerError)
+
+FLAGS = {
+    "law": "--law", "psi_deg": "--psi", "alpha_max_deg": "--alpha-max", "alpha_trim_deg": "--alpha-trim",
+    "runs": "--runs", "seed": "--seed", "workers": "--workers", "scheduler": "--scheduler", "out": "--out",
+    "chunk_runs": "--chunk-runs", "p_fail": "--p-fail", "v_exit_kt": "--v-exit-kt", "margin_kt": "--margin-kt",
+    "thrust_sigma": "--thrust-error-sigma", "weight_sigma": "--weight-error-sigma",
+    "speed_sigma_kt": "--speed-error-sigma-kt", "temp_sigma_c": "--temp-offset-sigma-c", "stock": "--stock",
+    "vary": "--vary",
+}
+"""Library parameter -> command-line flag: an input error names `parameter`; the command line shows its flag."""
 
 
-class UsageError(ValueError):
-    """Bad command-line input found after parsing."""
-
-
-class Infeasible(Exception):
-    """The case has no answer; the message says why."""
+def flag_message(message: str) -> str:
+    """A library message with each `parameter` replaced by its flag (or shown bare when it has none)."""
+    return re.sub(r"`([A-Za-z_][A-Za-z0-9_]*)`", lambda m: FLAGS.get(m.group(1), m.group(1)), message)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -85,10 +68,10 @@ def _values(text_list):
         if ":" in text:
             parts = text.split(":")
             if len(parts) != 3:
-                raise UsageError(f"range '{text}' must be START:STOP:STEP")
+                raise InputError(f"range '{text}' must be START:STOP:STEP")
             start, stop, step = (_number(p, "--values") for p in parts)
             if step <= 0 or stop < start:
-                raise UsageError(f"range '{text}' needs STEP > 0 and STOP >= START")
+                raise InputError(f"range '{text}' needs STEP > 0 and STOP >= START")
             count = int(math.floor((stop - start) / step + 1e-9)) + 1
             out += [round(start + i * step, 12) for i in range(count)]
         else:
@@ -100,9 +83,9 @@ def _number(text, option):
     try:
         value = float(text)
     except ValueError:
-        raise UsageError(f"{option}: '{text}' is not a number") from None
+        raise InputError(f"{option}: '{text}' is not a number") from None
     if not math.isfinite(value):
-        raise UsageError(f"{option}: '{text}' is not a finite number")
+        raise InputError(f"{option}: '{text}' is not a finite number")
     return value
 
 
@@ -113,23 +96,17 @@ def _add_condition(p):
 
 
 def _add_law(p, required=True):
-    p.add_argument("--law", choices=sorted(LAWS), required=required, help="angle-of-attack law")
+    p.add_argument("--law", choices=list(LAWS), required=required, help="angle-of-attack law")
     p.add_argument("--psi", type=float, metavar="DEG",
                    help="constant-psi: pitch attitude, deg (default: the ramp angle)")
-    p.add_argument("--alpha-max", type=float, metavar="DEG", help="optimum-alpha: alpha limit, deg (default 15)")
+    p.add_argument("--alpha-max", type=float, metavar="DEG",
+                   help=f"optimum-alpha: alpha limit, deg (default {D.ALPHA_MAX_DEG:g})")
     p.add_argument("--alpha-trim", type=float, metavar="DEG",
                    help="optimum-alpha: trim alpha, deg (default: alpha-max)")
 
 
 def _law(args):
-    if args.law == ConstantPitch.name:
-        if args.alpha_max is not None or args.alpha_trim is not None:
-            raise UsageError("--alpha-max and --alpha-trim belong to --law optimum-alpha")
-        return ConstantPitch(None if args.psi is None else args.psi * DEG)
-    if args.psi is not None:
-        raise UsageError("--psi belongs to --law constant-psi")
-    alpha_max = 15.0 if args.alpha_max is None else args.alpha_max
-    return OptimumAlpha(alpha_max * DEG, None if args.alpha_trim is None else args.alpha_trim * DEG)
+    return make_law(args.law, psi_deg=args.psi, alpha_max_deg=args.alpha_max, alpha_trim_deg=args.alpha_trim)
 
 
 def _case(args, tw=None, ramp_deg=None) -> QCase:
@@ -143,7 +120,7 @@ def cmd_qsolve(args):
     case = _case(args, args.tw, args.ramp)
     sol = solve(case)
     if not sol.feasible:
-        raise Infeasible(sol.reason)
+        raise InfeasibleError(sol.reason)
     if args.csv:
         output.write_csv_atomic(sol.path_frame(), args.csv)
     print(json.dumps(output.jsonable(sol.summary()), indent=2) if args.json else output.qsolve_text(sol))
@@ -153,34 +130,33 @@ def cmd_qfamily(args):
     values = _values(args.values)
     if args.vary == "tw":
         if args.tw is not None:
-            raise UsageError("--vary tw takes its T/W values from --values; give --ramp, not --tw")
-        ramp = DEFAULT_RAMP_DEG if args.ramp is None else args.ramp
-        sols = tw_family(_case(args, values[0], ramp), values)
+            raise InputError("--vary tw takes its T/W values from --values; give --ramp, not --tw")
+        base = _case(args, values[0], D.RAMP_DEG if args.ramp is None else args.ramp)
     else:
         if args.ramp is not None:
-            raise UsageError("--vary ramp takes its ramp angles from --values; give --tw, not --ramp")
-        sols = ramp_family(_case(args, args.tw, values[0]), [v * DEG for v in values])
-    frame = family_frame(sols)
+            raise InputError("--vary ramp takes its ramp angles from --values; give --tw, not --ramp")
+        base = _case(args, args.tw, values[0])
+    family = solve_family(base, args.vary, values)
+    frame = family.to_frame()
     if args.csv:
         output.write_csv_atomic(frame, args.csv)
     if args.json:
         print(json.dumps(output.jsonable(frame.to_dict(orient="records")), indent=2))
     else:
-        print(output.family_text(sols, args.vary))
+        print(output.family_text(family))
 
 
-def _flyout(args, max_sink_ft=float("inf")) -> Flyout:
-    if not 0 < args.dt <= 0.1:
-        raise UsageError(f"--dt {args.dt:g} is not allowed: the RK4 step must be > 0 and <= 0.1 s")
+def _flyout(args, max_sink_ft=math.inf) -> Flyout:
+    if not 0 < args.dt <= D.DT_MAX_S:
+        raise InputError(f"--dt {args.dt:g} is not allowed: the RK4 step must be > 0 and <= {D.DT_MAX_S:g} s")
     aircraft = load_aircraft(args.aircraft)
-    controller = Ideal() if args.controller == "ideal" else PitchController()
-    return Flyout(aircraft, args.ramp * DEG, _law(args), controller, args.alpha_exit * DEG, args.q_exit * DEG,
-                  args.thrust_model, args.t_max, max_sink_ft)
+    return Flyout(aircraft, args.ramp * DEG, _law(args), CONTROLLERS[args.controller](), args.alpha_exit * DEG,
+                  args.q_exit * DEG, make_propulsion(args.thrust_model, aircraft), args.t_max, max_sink_ft)
 
 
 def cmd_simulate(args):
     if not args.v_exit_kt > 0:
-        raise UsageError(f"--v-exit-kt {args.v_exit_kt:g} is not allowed: the exit speed must be > 0 kt")
+        raise InputError(f"--v-exit-kt {args.v_exit_kt:g} is not allowed: the exit speed must be > 0 kt")
     flyout = _flyout(args, args.max_sink_ft)
     atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
     runs = Runs.nominal(flyout, [args.v_exit_kt], args.tw, args.weight_lb, atmosphere)
@@ -198,12 +174,12 @@ def cmd_simulate(args):
 def cmd_launch_speed(args):
     if args.method == "q":
         if args.max_sink_ft != 0:
-            raise UsageError("--method q gives the no-sink launch speed; use --method time with --max-sink-ft")
+            raise InputError("--method q gives the no-sink launch speed; use --method time with --max-sink-ft")
         if args.controller != "ideal":
-            raise UsageError("--method q assumes the law is flown exactly; --controller belongs to --method time")
+            raise InputError("--method q assumes the law is flown exactly; --controller belongs to --method time")
         sol = solve(_case(args, args.tw, args.ramp))
         if not sol.feasible:
-            raise Infeasible(sol.reason)
+            raise InfeasibleError(sol.reason)
         summary = {"method": "q", **sol.summary()}
     else:
         flyout = _flyout(args)
@@ -211,34 +187,23 @@ def cmd_launch_speed(args):
         found = launch_speed(flyout, args.tw, weight_lb=args.weight_lb, atmosphere=atmosphere,
                              max_sink_ft=args.max_sink_ft, method=args.integrator, dt=args.dt)
         if not found.found:
-            raise Infeasible(found.reason)
+            raise InfeasibleError(found.reason)
         summary = {**found.summary(), "ramp_deg": args.ramp, "weight_lb": found.weight_lb,
                    "altitude_ft": args.altitude_ft, "temp_offset_c": args.temp_offset_c}
     print(json.dumps(output.jsonable(summary), indent=2) if args.json else output.launch_speed_text(summary))
 
 
-def _study(args, v_exit_kt=None):
+def _study(args, **nominal):
     """The Monte Carlo study of the command line, and the nominal Q-domain launch speed."""
-    flyout = _flyout(args, args.max_sink_ft)
-    atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
-    q = solve(QCase(flyout.aircraft, args.tw, flyout.ramp_rad, flyout.law, atmosphere, args.weight_lb))
-    if not q.feasible:
-        raise Infeasible(f"the nominal case is infeasible: {q.reason}")
     errors = ErrorModel(args.thrust_error_sigma, args.weight_error_sigma, args.speed_error_sigma_kt,
                         args.temp_offset_sigma_c)
-    v = q.v_launch_kt if v_exit_kt is None else v_exit_kt
-    study = Study(flyout, args.tw, q.case.weight, atmosphere, v, errors, args.runs, args.seed, args.dt)
-    return study, q.v_launch_kt
+    return nominal_study(_flyout(args, args.max_sink_ft), args.tw, errors, args.runs, args.seed,
+                         weight_lb=args.weight_lb, atmosphere=Atmosphere(args.altitude_ft, args.temp_offset_c),
+                         dt_s=args.dt, **nominal)
 
 
 def cmd_montecarlo(args):
-    if args.margin_kt is not None:
-        study, v_q = _study(args)
-        study = replace(study, v_exit_kt=v_q + args.margin_kt)
-    else:
-        if not args.v_exit_kt > 0:
-            raise UsageError(f"--v-exit-kt {args.v_exit_kt:g} is not allowed: the exit speed must be > 0 kt")
-        study, v_q = _study(args, args.v_exit_kt)
+    study, v_q = _study(args, margin_kt=args.margin_kt, v_exit_kt=args.v_exit_kt)
     result = run_study(study, chunk_runs=args.chunk_runs, workers=args.workers, scheduler=args.scheduler,
                        out=args.out, progress=not (args.quiet or args.json), q_launch_kt=v_q)
     if args.plot:
@@ -249,7 +214,7 @@ def cmd_montecarlo(args):
 
 
 def cmd_margin(args):
-    study, v_q = _study(args)
+    study, _ = _study(args)
     result = margin_study(study, args.p_fail, workers=args.workers, scheduler=args.scheduler)
     if args.csv:
         output.write_csv_atomic(result.curve, args.csv)
@@ -260,29 +225,27 @@ def cmd_margin(args):
 
 
 def cmd_figures(args):
-    from validation.figures import make_figures
+    from validation.report.figures import make_figures
     bad = sorted(set(args.numbers or ()) - set(range(1, 34)))
     if bad:
-        raise UsageError(f"--numbers {' '.join(map(str, bad))}: the report has figures 1 to 33")
+        raise InputError(f"--numbers {' '.join(map(str, bad))}: the report has figures 1 to 33")
     paths = make_figures(args.out, args.numbers)
     print(f"{len(paths)} figures written to {args.out}/ (fig01.png ... fig33.png: the report's figures, "
           "from the Q-domain solver)" if args.numbers is None else "\n".join(str(p) for p in paths))
 
 
 def cmd_crosscheck(args):
-    from validation.jsbsim_crosscheck import crosscheck
+    from validation.jsbsim.compare import crosscheck
     if args.stock and load_aircraft(args.aircraft).name != "F-16":
-        raise UsageError("--stock flies JSBSim's shipped f16: use --aircraft F-16")
+        raise InputError("--stock flies JSBSim's shipped f16: use --aircraft F-16")
     case = _case(args, args.tw, args.ramp)  # the inputs' own checks (exit 2), before JSBSim starts
     if not args.stock:
         sol = solve(case)
         if not sol.feasible:
-            raise Infeasible(sol.reason)
-    alpha_max = args.alpha_max if args.alpha_max is not None else 15.0
-    result = crosscheck(args.aircraft, args.tw, args.ramp, args.law, stock=args.stock, verbose=args.verbose,
-                        alpha_max_deg=alpha_max)
+            raise InfeasibleError(sol.reason)
+    result = crosscheck(args.aircraft, args.tw, args.ramp, case.law, stock=args.stock, verbose=args.verbose)
     if args.plot:
-        from validation.jsbsim_crosscheck import crosscheck_figure
+        from validation.jsbsim.compare import crosscheck_figure
 
         from .plots import save_figure
         save_figure(crosscheck_figure(result), args.plot)
@@ -290,15 +253,15 @@ def cmd_crosscheck(args):
 
 
 def cmd_report(args):
-    from validation.report import build_report
+    from validation.report.page import build_report
     result = build_report(args.out, quick=args.quick, workers=args.workers)
     print(output.report_text(result))
 
 
 def cmd_demo(args):
-    print(output.headline_text(solve_batch(headline_cases(DEFAULT_RAMP_DEG * DEG))))
+    print(output.headline_text(solve_batch(headline_cases(D.RAMP_DEG * DEG))))
     if not args.no_report:
-        from validation.report import build_report
+        from validation.report.page import build_report
         print("\nwriting the cross-validation report (time domain, JSBSim, Monte Carlo, figures) ...", flush=True)
         print(output.report_text(build_report(args.out, workers=args.workers)))
 
@@ -308,15 +271,16 @@ def _add_flight(p, controller_default="default"):
     p.add_argument("--tw", type=float, required=True, help="thrust/weight")
     p.add_argument("--ramp", type=float, required=True, metavar="DEG", help="ramp exit angle, deg")
     _add_law(p)
-    p.add_argument("--controller", choices=sorted(CONTROLLERS), default=controller_default,
+    p.add_argument("--controller", choices=list(CONTROLLERS), default=controller_default,
                    help=f"pitch control: ideal follows the law exactly (default {controller_default})")
     p.add_argument("--alpha-exit", type=float, default=0.0, metavar="DEG", help="alpha at the ramp exit, deg")
     p.add_argument("--q-exit", type=float, default=0.0, metavar="DEG/S", help="pitch rate at the ramp exit, deg/s")
-    p.add_argument("--thrust-model", choices=["constant", "table"], default="constant",
+    p.add_argument("--thrust-model", choices=list(THRUST_MODELS), default="constant",
                    help="constant thrust (the report) or the aircraft file's thrust table against airspeed")
-    p.add_argument("--t-max", type=float, default=30.0, metavar="S", help="end of time, s (default 30)")
+    p.add_argument("--t-max", type=float, default=D.T_MAX_S, metavar="S",
+                   help=f"end of time, s (default {D.T_MAX_S:g})")
     p.add_argument("--integrator", choices=METHODS, default="rk4", help="batch RK4 or the DOP853 reference")
-    p.add_argument("--dt", type=float, default=DT_S, metavar="S", help=f"RK4 step, s (default {DT_S})")
+    p.add_argument("--dt", type=float, default=D.DT_S, metavar="S", help=f"RK4 step, s (default {D.DT_S:g})")
     _add_condition(p)
 
 
@@ -383,7 +347,8 @@ def build_parser() -> argparse.ArgumentParser:
     nominal.add_argument("--v-exit-kt", type=float, help="nominal exit speed, kt")
     nominal.add_argument("--margin-kt", type=float, help="nominal exit speed = Q-domain launch speed + this, kt")
     _add_errors(p)
-    p.add_argument("--chunk-runs", type=int, default=8192, help="runs per chunk (does not change the results)")
+    p.add_argument("--chunk-runs", type=int, default=D.STUDY_CHUNK_RUNS,
+                   help=f"runs per chunk (does not change the results; default {D.STUDY_CHUNK_RUNS})")
     p.add_argument("--out", type=Path, metavar="runs.parquet|runs.csv", help="write every run to this file")
     p.add_argument("--plot", type=Path, metavar="PATH.png")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -393,7 +358,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("margin", help="the margin above the Q-domain launch speed for a failure probability")
     _add_flight(p)
     p.add_argument("--p-fail", type=float, required=True, help="allowed failure probability (95 %% upper bound)")
-    _add_errors(p, runs_default=10000)
+    _add_errors(p, runs_default=D.MARGIN_RUNS)
     p.add_argument("--csv", type=Path, metavar="PATH", help="write the curve p_fail(margin) to this CSV")
     p.add_argument("--plot", type=Path, metavar="PATH.png", help="write the curve as a figure")
     p.add_argument("--json", action="store_true")
@@ -410,8 +375,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     p.add_argument("--tw", type=float, required=True, help="thrust/weight")
     p.add_argument("--ramp", type=float, required=True, metavar="DEG", help="ramp exit angle, deg")
-    p.add_argument("--law", choices=sorted(LAWS), required=True)
-    p.add_argument("--alpha-max", type=float, metavar="DEG", help="optimum-alpha: alpha limit, deg (default 15)")
+    p.add_argument("--law", choices=list(LAWS), required=True)
+    p.add_argument("--alpha-max", type=float, metavar="DEG",
+                   help=f"optimum-alpha: alpha limit, deg (default {D.ALPHA_MAX_DEG:g})")
     p.add_argument("--stock", action="store_true", help="JSBSim's shipped f16 (at 35,000 lb) instead of a model "
                    "generated from the aircraft file")
     p.add_argument("--verbose", action="store_true", help="let JSBSim print its messages")
@@ -423,12 +389,14 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="the cross-validation report: one HTML page and its tables as CSV")
     p.add_argument("--out", type=Path, required=True, help="folder for index.html and the CSV files")
     p.add_argument("--quick", action="store_true", help="a reduced grid (about a minute)")
-    p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
+    p.add_argument("--workers", type=int, default=D.REPORT_WORKERS,
+                   help=f"local worker processes (default {D.REPORT_WORKERS})")
     p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("demo", help="the headline analysis: launch and trim speeds of the four aircraft")
     p.add_argument("--out", type=Path, default=Path("out"), help="output folder for the report (default out/)")
-    p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
+    p.add_argument("--workers", type=int, default=D.REPORT_WORKERS,
+                   help=f"local worker processes (default {D.REPORT_WORKERS})")
     p.add_argument("--no-report", action="store_true", help="the table only, without the report")
     p.set_defaults(func=cmd_demo)
     return parser
@@ -440,11 +408,11 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
         args.func(args)
-    except USAGE_ERRORS + (UsageError,) as exc:
-        _fail(str(exc), EXIT_USAGE, as_json)
-    except Infeasible as exc:
-        _fail(str(exc), EXIT_INFEASIBLE, as_json)
-    except JsbsimError as exc:  # JSBSim failed to load or to fly: the message names the model and the step
+    except InputError as exc:  # bad input: what is wrong and what is allowed, in the flags' names
+        _fail(flag_message(str(exc)), EXIT_USAGE, as_json)
+    except InfeasibleError as exc:
+        _fail(flag_message(str(exc)), EXIT_INFEASIBLE, as_json)
+    except RuntimeFailure as exc:  # e.g. JSBSim failed to load or to fly: the message names the model and the step
         _fail(str(exc), EXIT_FAILURE, as_json)
     except KeyboardInterrupt:
         _fail("interrupted", EXIT_FAILURE, as_json)

@@ -1,10 +1,8 @@
 """What the command line prints and writes: text tables with units, JSON, atomic CSV files."""
 
-
-
-from aircraft.constants import DEG, fps_to_kt
-from qdomain import QSolution
-from validation.fileio import jsonable, write_atomic, write_csv_atomic
+from aircraft import jsonable, write_atomic, write_csv_atomic
+from aircraft.constants import DEG, deg_out, fps_to_kt
+from qdomain import Family, QSolution
 
 from .tables import Column, format_table
 
@@ -67,12 +65,12 @@ def _rows(solutions):
     return rows
 
 
-def family_text(solutions, vary: str) -> str:
+def family_text(family: Family) -> str:
+    solutions = family.solutions
     first = solutions[0].case
-    fixed = (f"ramp {first.ramp_rad / DEG:g} deg" if vary == "tw" else f"T/W {first.tw:g}")
-    head = f"{first.aircraft.name}: {first.law.describe(first.ramp_rad)}; {fixed}"
-    if vary == "ramp" and first.law.name == "constant-psi" and first.law.psi_rad is None:
-        head = f"{first.aircraft.name}: constant pitch attitude psi = ramp angle; {fixed}"
+    fixed = (f"ramp {first.ramp_rad / DEG:g} deg" if family.vary == "tw" else f"T/W {first.tw:g}")
+    law = first.law.describe(first.ramp_rad if family.vary == "tw" else None)
+    head = f"{first.aircraft.name}: {law}; {fixed}"
     return "\n".join([head, _condition_line(solutions[0]), "", format_table(_rows(solutions), FAMILY_COLUMNS)])
 
 
@@ -108,7 +106,7 @@ def simulate_summary(result) -> dict:
     return {
         "aircraft": fo.aircraft.name, "law": fo.law.name, "controller": fo.controller.name,
         "integrator": result.method, "dt_s": result.dt_s, "tw": float(runs.tw[0]),
-        "ramp_deg": round(fo.ramp_rad / DEG, 10),
+        "ramp_deg": deg_out(fo.ramp_rad),
         "v_exit_kt": round(float(fps_to_kt(runs.v_exit_fps[0])), 9), "weight_lb": float(runs.weight_lb[0]),
         "density_slug_ft3": float(runs.rho[0]), **result.metrics.summary(0),
     }

@@ -99,7 +99,7 @@ BASE = ["qsolve", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi"]
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "fast"], 2,
      "argument --law: invalid choice: 'fast'"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi", "--alpha-max", "20"],
-     2, "--alpha-max and --alpha-trim belong to --law optimum-alpha"),
+     2, "--alpha-max belongs to --law optimum-alpha"),
     (["qfamily", "--aircraft", "F-15", "--law", "constant-psi", "--vary", "tw", "--values", "1:0:0.1"], 2,
      "needs STEP > 0 and STOP >= START"),
 ])
@@ -151,6 +151,7 @@ def test_simulate_json_csv_plot(tmp_path):
     assert r.returncode == 0 and "max sink (ft)" in r.stdout and "sink" in r.stdout
 
 
+@pytest.mark.slow
 def test_launch_speed_q_and_time():
     base = ["launch-speed", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi", "--json"]
     q = json.loads(run(*base, "--method", "q").stdout)
@@ -212,6 +213,7 @@ def test_figures_command(tmp_path):
     assert r.returncode == 2 and "the report has figures 1 to 33" in r.stderr
 
 
+@pytest.mark.slow
 def test_crosscheck_jsbsim_json_and_errors(tmp_path):
     png = tmp_path / "cc.png"
     r = run("crosscheck", "jsbsim", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi",

@@ -10,7 +10,7 @@ import pytest
 from aircraft import DEG, load_aircraft
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve
 from tests.reference_q import REPORT_AERO, solve_reference
-from validation.figures import figure, make_figures
+from validation.report.figures import figure, make_figures
 
 RHO = 0.0023769  # slug/ft^3, standard sea level (SPEC section 3)
 FT_S_PER_KT = 1.687810
@@ -30,6 +30,7 @@ def line(fig, label):
     return found[0]
 
 
+@pytest.mark.slow
 def test_make_figures_writes_33_pngs(tmp_path):
     paths = make_figures(tmp_path)
     expected = [tmp_path / f"fig{n:02d}.png" for n in range(1, 34)]

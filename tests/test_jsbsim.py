@@ -12,22 +12,15 @@ import re
 import numpy as np
 import pytest
 
-from aircraft import DEG, load_aircraft
+from aircraft import DEG, InputError, load_aircraft
 from aircraft.constants import G0_FT_S2, kt_to_fps
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve
 from sim import Flyout, PitchController
-from validation.jsbsim_crosscheck import crosscheck, crosscheck_figure, sim_history
-from validation.jsbsim_fly import JsbsimSetup, actuator_step, fly, launch_speed
-from validation.jsbsim_model import (
-    JsbsimError,
-    Planet,
-    Session,
-    constant_atmosphere,
-    model_xml,
-    write_aircraft,
-    write_model,
-)
-from validation.stock_f16 import (
+from validation.jsbsim.compare import crosscheck, crosscheck_figure
+from validation.jsbsim.fly import JsbsimSetup, actuator_step, fly, launch_speed, sim_history
+from validation.jsbsim.model import Planet, model_xml
+from validation.jsbsim.session import JsbsimError, Session, constant_atmosphere, write_aircraft, write_model
+from validation.jsbsim.stock_f16 import (
     LEF_DEPLOYED_RAD,
     LEF_SWITCH_ALPHA_RAD,
     StockRig,
@@ -36,16 +29,10 @@ from validation.stock_f16 import (
     fly_stock,
 )
 
+pytestmark = pytest.mark.jsbsim
+
 NAMES = ["F-4", "A-10", "F-15", "F-16"]
 RICHARDSON_SAFETY = 1.5  # the dt/2 estimate of JSBSim's error, with room for a not yet fully asymptotic order
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _cache(tmp_path_factory):
-    """Generated files go to a test folder, not the user's cache (module scope: before the module fixtures)."""
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("SKIJUMP_CACHE_DIR", str(tmp_path_factory.mktemp("jsbsim-cache")))
-        yield
 
 
 def self_error(coarse, fine, col):
@@ -111,6 +98,7 @@ def f16_crosscheck():
     return crosscheck("F-16", 0.57, 15.0, "constant-psi", world_studies=False)
 
 
+@pytest.mark.slow
 def test_f16_constant_psi_fly_outs_agree_within_jsbsims_own_error(f16_crosscheck):
     """At sim's launch speed: |JSBSim - sim| over time is within JSBSim's error estimate from dt/2 (sim's own
     error is 1e-8 deg), the difference halves with dt, and it is far below 0.1 deg / 0.5 %."""
@@ -191,7 +179,7 @@ def test_failures_name_the_model_and_the_step(tmp_path):
     flyout = Flyout(ac, 15 * DEG, ConstantPitch(), PitchController())
     with pytest.raises(JsbsimError, match=r"^JSBSim model 'skijump_nan' .*non-finite at step 1 \(t = 0\.0083 s"):
         fly(flyout, [110.0], 0.57, files=files)
-    with pytest.raises(JsbsimError, match="time step"):
+    with pytest.raises(InputError, match="time step"):
         Session(files, 0.0)
 
 
@@ -242,6 +230,7 @@ def test_stock_f16_extracted_lift_matches_jsbsim_in_flight(stock):
     assert np.max(np.abs(correction)) < 0.01  # the comparison is of C_L(alpha), not of the corrections
 
 
+@pytest.mark.slow
 def test_stock_crosscheck_gap_sources_agree_with_independent_estimates():
     """The stock F-16 gap study through the public entry point. Each source is measured in JSBSim and held
     against an estimate made another way: the thrust effect (throttle fixed against servoed) against sim
@@ -260,5 +249,5 @@ def test_stock_crosscheck_gap_sources_agree_with_independent_estimates():
     # prediction is a difference of two JSBSim searches at one dt.
     assert abs(g["flap_switching_on_gap_kt"]) < 3 * abs(r["v_launch_kt_jsbsim_half_dt"] - r["v_launch_kt_jsbsim"])
     assert r["flight"]["max_psi_error_deg"] < 0.05 and r["flight"]["elevator_saturation_s"] == 0.0
-    with pytest.raises(JsbsimError, match="constant-psi"):
+    with pytest.raises(InputError, match="constant-psi"):
         crosscheck("F-16", 0.57, 15.0, "optimum-alpha", stock=True)

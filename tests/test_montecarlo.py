@@ -10,18 +10,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from aircraft import DEG, SEA_LEVEL, Atmosphere, load_aircraft
+from aircraft import DEG, SEA_LEVEL, Atmosphere
 from montecarlo import ErrorModel, Study, failure_curve, margin_study, required_margin, run_study, wilson_interval
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve, solve_batch
 from sim import Flyout, Ideal, PitchController, Runs, fly_rk4
 from sim.results import OUTCOMES
 
 ERRORS = ErrorModel(thrust_sigma=0.04, weight_sigma=0.03, speed_sigma_kt=4.0, temp_sigma_c=8.0)
-
-
-@pytest.fixture(scope="module")
-def f16():
-    return load_aircraft("F-16")
 
 
 def study(ac, controller, runs, errors=ERRORS, margin_kt=2.0, law=None, seed=7):
@@ -62,6 +57,7 @@ def test_failures_are_exactly_the_runs_below_their_own_q_domain_speed(f16):
     assert abs(s["p_fail"] - p_pred) <= 1.0 / len(t)
 
 
+@pytest.mark.slow
 def test_same_seed_same_runs_whatever_workers_and_chunks(f16):
     st = study(f16, PitchController(), 2500, law=OptimumAlpha(15 * DEG), margin_kt=4.0)
     a = run_study(st, chunk_runs=2500, workers=1, keep_table=True).table
@@ -73,6 +69,7 @@ def test_same_seed_same_runs_whatever_workers_and_chunks(f16):
     assert not np.array_equal(a["thrust_error"], other["thrust_error"])
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_same_table(f16):
     from distributed import LocalCluster
     st = study(f16, PitchController(), 1500)
@@ -90,6 +87,7 @@ def test_wilson_interval_textbook_values():
     assert (lo, hi) == (pytest.approx(0.23659, abs=1e-5), pytest.approx(0.76341, abs=1e-5))
 
 
+@pytest.mark.slow
 def test_margin_curve_matches_runs_flown_at_that_margin(f16):
     """The margin for p_fail <= 5 % from per-run critical margins, checked by flying the same
     runs (same seed) at that margin: each fails exactly when its critical margin is above it."""
@@ -158,6 +156,7 @@ def test_infeasible_nominal_case():
     assert r.returncode == 3 and "the nominal case is infeasible" in json.loads(r.stdout)["error"]
 
 
+@pytest.mark.slow
 def test_margin_cli(tmp_path):
     csv, png = tmp_path / "curve.csv", tmp_path / "curve.png"
     r = run_cli("margin", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi",

@@ -5,16 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from aircraft import DEG, SEA_LEVEL, Atmosphere, load_aircraft
-from qdomain import CaseError, ConstantPitch, OptimumAlpha, QCase, solve, solve_batch
+from aircraft import DEG, SEA_LEVEL, Atmosphere, InputError
+from qdomain import ConstantPitch, OptimumAlpha, QCase, solve, solve_batch
 from tests.reference_q import REPORT_AERO, accels, solve_reference
-
-NAMES = ["F-4", "A-10", "F-15", "F-16"]
-
-
-@pytest.fixture(scope="module")
-def fleet():
-    return {n: load_aircraft(n) for n in NAMES}
 
 
 def grid_cases(fleet):
@@ -185,5 +178,5 @@ def test_time_and_distance_quadratures_are_consistent(fleet):
 ])
 def test_case_validation(fleet, kwargs, message):
     base = {"aircraft": fleet["F-15"], "tw": 0.71, "ramp_rad": 15 * DEG}
-    with pytest.raises(CaseError, match=message):
+    with pytest.raises(InputError, match=message):
         QCase(**{**base, **kwargs})

@@ -6,7 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from validation.report import DEFAULT_TOLERANCES, compute_report, write_report
+from validation.report.page import DEFAULT_TOLERANCES, compute_report, write_report
+
+pytestmark = [pytest.mark.slow, pytest.mark.jsbsim]
 
 
 @pytest.fixture(scope="module")

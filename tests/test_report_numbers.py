@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from tests.reference_q import REPORT_AERO, solve_reference
-from validation.report_numbers import AGREES, DIFFERS, REPORT_NUMBERS
+from validation.report.report_numbers import AGREES, DIFFERS, REPORT_NUMBERS
 
 NOTES = Path(__file__).resolve().parents[1] / "validation" / "notes" / "report-numbers.md"
 

@@ -6,20 +6,15 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from aircraft import DEG, G0_FT_S2, PitchEffector, load_aircraft
+from aircraft import DEG, G0_FT_S2, PitchEffector, TabulatedThrust
 from qdomain import ConstantPitch, OptimumAlpha, QCase, path_accels_g, solve, solve_batch
 from sim import Flyout, Ideal, PitchController, Runs, fly_dop853, fly_rk4, launch_speeds
 from sim.dynamics import PSI, VX, VY, Plant, rates
 from sim.reference import dense_solution
-from sim.results import FLYAWAY, OUTCOMES, SINK, STALL, TIMEOUT
+from sim.results import OUTCOMES, Outcome
 
 NAMES = ["F-4", "A-10", "F-15", "F-16"]
 RAMPS_DEG = (8.0, 12.0, 16.0)
-
-
-@pytest.fixture(scope="module")
-def fleet():
-    return {n: load_aircraft(n) for n in NAMES}
 
 
 def tw_values(ac):
@@ -34,6 +29,7 @@ def q_speeds(ac, ramp_deg, law, tws):
 
 @pytest.mark.parametrize("name", NAMES)
 @pytest.mark.parametrize("law", [ConstantPitch(), OptimumAlpha(15 * DEG)], ids=lambda law: law.name)
+@pytest.mark.slow
 def test_ideal_controller_launch_speed_equals_q_domain(fleet, name, law):
     """Three ramps x three T/W: the time-domain launch speed with the law flown exactly is the Q
     domain's to 1e-5 (RK4 at 0.05 s; seen at 1e-8 and better)."""
@@ -46,6 +42,7 @@ def test_ideal_controller_launch_speed_equals_q_domain(fleet, name, law):
 
 
 @pytest.mark.parametrize("name", NAMES)
+@pytest.mark.slow
 def test_default_controller_constant_psi_within_half_percent(fleet, name):
     ac = fleet[name]
     for ramp in RAMPS_DEG:
@@ -57,6 +54,7 @@ def test_default_controller_constant_psi_within_half_percent(fleet, name):
 
 
 @pytest.mark.parametrize("name", ["F-16", "F-4"])
+@pytest.mark.slow
 def test_optimum_alpha_gap_shrinks_as_bandwidth_rises(fleet, name):
     """The real aircraft must rotate from alpha_exit = 0 to the law's alpha; the Q domain assumes it
     is there at launch, so the time-domain launch speed is higher. The gap closes steadily as the
@@ -153,11 +151,11 @@ def test_events_end_runs_with_their_outcome(fleet):
     assert met.max_sink_ft[0] > 2.0 and met.max_sink_ft[1] == 0.0
     low_stall = replace(ac, alpha_stall_rad=12 * DEG)
     met = fly_rk4(replace(fo, aircraft=low_stall), Runs.nominal(fo, [1.05 * v_l])).metrics
-    assert met.outcome[0] == STALL and met.max_alpha_rad[0] > 12 * DEG
+    assert met.outcome[0] == Outcome.STALL and met.max_alpha_rad[0] > 12 * DEG
     short = fly_rk4(replace(fo, t_max_s=1.0), Runs.nominal(fo, [1.05 * v_l])).metrics
-    assert short.outcome[0] == TIMEOUT and short.t_end_s[0] == pytest.approx(1.0)
+    assert short.outcome[0] == Outcome.TIMEOUT and short.t_end_s[0] == pytest.approx(1.0)
     ref = fly_dop853(fo, Runs.nominal(fo, [0.85 * v_l, 1.05 * v_l])).metrics
-    assert list(ref.outcome) == [SINK, FLYAWAY]
+    assert list(ref.outcome) == [Outcome.SINK, Outcome.FLYAWAY]
 
 
 def test_optimum_alpha_reports_saturation_at_low_dynamic_pressure(fleet):
@@ -178,13 +176,13 @@ def test_thrust_table_against_constant_thrust(fleet):
     flat = replace(ac, thrust_table=ThrustTable(np.array([0.0, 400.0]), np.array([0.95, 0.95])))
     falling = replace(ac, thrust_table=ThrustTable(np.array([0.0, 400.0]), np.array([1.0, 0.8])))
     v = 1.05 * solve(QCase(ac, 0.57, 15 * DEG)).v_launch_kt
-    table = Flyout(flat, 15 * DEG, ConstantPitch(), PitchController(), thrust_model="table")
+    table = Flyout(flat, 15 * DEG, ConstantPitch(), PitchController(), propulsion=TabulatedThrust.of(flat))
     constant = Flyout(ac, 15 * DEG, ConstantPitch(), PitchController())
     a = fly_rk4(table, Runs.nominal(table, [v], 0.57)).metrics
     b = fly_rk4(constant, Runs.nominal(constant, [v], 0.57 * 0.95)).metrics
     np.testing.assert_allclose([a.min_theta_rad[0], a.t_trim_s[0], a.x_trim_ft[0]],
                                [b.min_theta_rad[0], b.t_trim_s[0], b.x_trim_ft[0]], rtol=1e-12)
-    slow = Flyout(falling, 15 * DEG, ConstantPitch(), PitchController(), thrust_model="table")
+    slow = Flyout(falling, 15 * DEG, ConstantPitch(), PitchController(), propulsion=TabulatedThrust.of(falling))
     c = fly_rk4(slow, Runs.nominal(slow, [v], 0.57)).metrics
     d = fly_rk4(constant, Runs.nominal(constant, [v], 0.57)).metrics
     assert c.t_trim_s[0] > d.t_trim_s[0] and c.min_theta_rad[0] < d.min_theta_rad[0]

@@ -18,11 +18,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from aircraft import DEG, SEA_LEVEL, load_aircraft, shipped_aircraft_names
+from aircraft import DEG, SEA_LEVEL, load_aircraft, shipped_aircraft_names, write_csv_atomic, write_text_atomic
+from aircraft.defaults import RAMP_DEG
 from qdomain import ConstantPitch, QCase, headline_cases, solve, solve_batch
 
 from . import time_domain
-from .fileio import write_atomic, write_csv_atomic
 from .report_numbers import AGREES, REPORT_NUMBERS
 
 DEFAULT_TOLERANCES = {
@@ -97,7 +97,7 @@ class ReportResult:
 # ---- sections ---------------------------------------------------------------------------------
 
 def headline_section() -> Section:
-    sols = solve_batch(headline_cases(15 * DEG))
+    sols = solve_batch(headline_cases(RAMP_DEG * DEG))
     frame = pd.DataFrame([{k: s.summary()[k] for k in ("aircraft", "law", "tw", "q_launch", "v_launch_kt", "q_trim",
                                                          "v_trim_kt", "alpha_launch_deg", "distance_to_trim_ft",
                                                          "time_to_trim_s")} for s in sols])
@@ -160,7 +160,7 @@ def report_numbers_section() -> tuple[Section, list]:
 
 
 def jsbsim_section(quick: bool) -> tuple[Section, list]:
-    from .jsbsim_crosscheck import report_rows
+    from ..jsbsim.compare import report_rows
     frame, stock, notes = report_rows(quick=quick)
     sec = Section("jsbsim", "Time domain against JSBSim",
                   "JSBSim 1.3.3 flies models generated from the same aircraft files (same mass, inertia, geometry, "
@@ -396,7 +396,7 @@ def write_report(data: ReportData, out_dir, tolerances: Mapping | None = None) -
     write_csv_atomic(pd.DataFrame(list(rows)), out / "checks.csv")
     csv_paths.append(out / "checks.csv")
     page = render(data, tol)
-    write_atomic(out / "index.html", lambda tmp: tmp.write_text(page, encoding="utf-8"))
+    write_text_atomic(out / "index.html", page)
     return ReportResult(out / "index.html", tuple(csv_paths), rows)
 
 

@@ -6,13 +6,15 @@ inversion, the same law, the same code as ``sim/``), and the effector lag with i
 advanced over the step in closed form with that command held (the exact solution of sim's
 delta' = clip((delta_cmd - delta) / tau, -rate, rate) for a constant command). The new position is written
 to the model before the step, so JSBSim computes the forces of each state with the effector position of that
-time. What differs from ``sim/`` is JSBSim's integration at its dt and the command held over a step (a
-delay of dt/2 in the loop): both vanish as dt -> 0, and the cross-check measures how fast.
+time; the thrust is written likewise (the aircraft's propulsion model at the step's airspeed). What differs
+from ``sim/`` is JSBSim's integration at its dt and the command held over a step (a delay of dt/2 in the
+loop): both vanish as dt -> 0, and the cross-check measures how fast.
 
-The ideal controller (``sim.Ideal``) is flown for the constant-psi law only, by the model's exact attitude
-hold (``pitch="hold"``). Several fly-outs advance together, one JSBSim instance each, so the controller's
-numpy work is shared. The launch speed is searched as ``sim.launch_speeds`` searches it: the smallest exit
-speed whose flight-path angle never goes below zero.
+The ideal controller (``sim.Ideal``) is flown for laws that hold an attitude (constant psi), by the model's
+exact attitude hold (``pitch="hold"``). Several fly-outs advance together, one JSBSim instance each, so the
+controller's numpy work is shared. Every step's samples go to ``sim``'s fly-out monitor (the same outcome
+rules as every engine), and the launch speed is found by the project's one search
+(``qdomain.search.lowest_passing``) on the same pass margin (``sim.monitor.pass_margin``).
 """
 
 import math
@@ -21,24 +23,14 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from aircraft import SEA_LEVEL, Atmosphere
+from aircraft import SEA_LEVEL, Atmosphere, InputError
 from aircraft.constants import DEG, fps_to_kt
-from qdomain import ConstantPitch
-from sim import Flyout, Runs
+from qdomain import Bracketing, ConstantPitch, lowest_passing
+from sim import Flyout, FlyoutMonitor, Ideal, Metrics, Outcome, Runs, Sample, fly_dop853, pass_margin
 from sim.dynamics import DELTA, PSI, QRATE, VX, VY, H, Plant, X, initial_state, rates
-from sim.results import FLYAWAY, OUTCOMES, SINK, STALL, TIMEOUT
 
-from .jsbsim_model import (
-    DELTA_PROPERTY,
-    PSI_CMD_PROPERTY,
-    THRUST_PROPERTY,
-    JsbsimError,
-    ModelFiles,
-    Planet,
-    Session,
-    constant_atmosphere,
-    write_aircraft,
-)
+from .model import DELTA_PROPERTY, PSI_CMD_PROPERTY, THRUST_PROPERTY, Planet
+from .session import JsbsimError, ModelFiles, Session, constant_atmosphere, write_aircraft
 
 DT_S = 1.0 / 120.0
 """JSBSim's default step, s."""
@@ -73,23 +65,41 @@ class JsbsimSetup:
 
 @dataclass(frozen=True, eq=False)
 class JsbsimFlight:
-    """One JSBSim fly-out. Angles in radians, as ``sim.Metrics``; ``history`` has HISTORY_COLUMNS."""
+    """One JSBSim fly-out: its metrics (``sim.Metrics`` of one run, from sim's fly-out monitor), the JSBSim
+    steps flown and, when recorded, its history (HISTORY_COLUMNS, units in the names)."""
 
     v_exit_kt: float
-    outcome: str
-    min_theta_rad: float
-    max_sink_ft: float
-    max_alpha_rad: float
-    t_trim_s: float
-    t_end_s: float
-    saturation_s: float
+    metrics: Metrics
     steps: int
     history: pd.DataFrame | None = None
 
-    def margin(self) -> float:
-        """>= 0 where the fly-out meets the no-sink criterion (min theta, rad); a stall fails outright."""
-        return self.min_theta_rad if self.outcome in (OUTCOMES[FLYAWAY], OUTCOMES[SINK], OUTCOMES[TIMEOUT]) \
-            else -math.inf
+    @property
+    def outcome(self) -> Outcome:
+        return Outcome(int(self.metrics.outcome[0]))
+
+    @property
+    def min_theta_rad(self) -> float:
+        return float(self.metrics.min_theta_rad[0])
+
+    @property
+    def max_sink_ft(self) -> float:
+        return float(self.metrics.max_sink_ft[0])
+
+    @property
+    def max_alpha_rad(self) -> float:
+        return float(self.metrics.max_alpha_rad[0])
+
+    @property
+    def t_trim_s(self) -> float:
+        return float(self.metrics.t_trim_s[0])
+
+    @property
+    def t_end_s(self) -> float:
+        return float(self.metrics.t_end_s[0])
+
+    @property
+    def saturation_s(self) -> float:
+        return float(self.metrics.saturation_s[0])
 
 
 def actuator_step(delta, cmd, dt, tau, rate):
@@ -129,10 +139,10 @@ def open_sessions(flyout: Flyout, runs: Runs, setup: JsbsimSetup, files: ModelFi
         if setup.constant_density:
             constant_atmosphere(ses, float(runs.rho[j]))
         ses.set_many(_initial_conditions(flyout, float(runs.v_exit_fps[j]), atmosphere.altitude_ft))
-        ses.set(THRUST_PROPERTY, float(runs.thrust_lb[j]))
+        ses.set(THRUST_PROPERTY, float(flyout.propulsion.thrust_lb(runs.thrust_lb[j], runs.v_exit_fps[j])))
         ses.set(DELTA_PROPERTY, 0.0 if flyout.ideal else float(s0[DELTA, j]))
         if flyout.ideal:
-            ses.set(PSI_CMD_PROPERTY, flyout.law.psi(flyout.ramp_rad))
+            ses.set(PSI_CMD_PROPERTY, flyout.law.held_attitude(flyout.ramp_rad))
         ses.run_ic()
         _check_start(ses, flyout, float(runs.v_exit_fps[j]))
         sessions.append(ses)
@@ -154,11 +164,9 @@ def fly(flyout: Flyout, v_exit_kt, tw: float, setup: JsbsimSetup = JsbsimSetup()
         files: ModelFiles | None = None) -> list[JsbsimFlight]:
     """Fly ``flyout`` in JSBSim at each exit speed (kt), at T/W ``tw``; all together, one instance each.
     ``files``: a model already written (default: ``write_aircraft`` of the fly-out's aircraft)."""
-    if flyout.ideal and not isinstance(flyout.law, ConstantPitch):
-        raise JsbsimError("the ideal controller is flown in JSBSim for the constant-psi law only (an exact "
-                          "attitude hold); use the default controller for optimum alpha")
-    if flyout.thrust_model != "constant":
-        raise JsbsimError("the JSBSim cross-check flies the constant thrust model only")
+    if flyout.ideal and flyout.law.held_attitude(flyout.ramp_rad) is None:
+        raise InputError(f"the ideal controller is flown in JSBSim for laws that hold an attitude (an exact "
+                         f"attitude hold), not for {flyout.law.name}; use the default controller")
     runs = Runs.nominal(flyout, v_exit_kt, tw, weight_lb, atmosphere)
     files = files or write_aircraft(flyout.aircraft, setup.planet, "hold" if flyout.ideal else "model")
     sessions = open_sessions(flyout, runs, setup, files, atmosphere)
@@ -174,82 +182,61 @@ def _advance(flyout, runs, setup, sessions, h0_ft, record):
     delta = np.array([s.get(DELTA_PROPERTY) for s in sessions])
     lat0 = np.array([s.get("position/lat-gc-rad") for s in sessions])
     steps = int(math.ceil(flyout.t_max_s / dt - 1e-9))
-    active = np.ones(n, dtype=bool)
-    out = [None] * n
-    theta_hist = np.full((3, n), np.nan)  # the last three samples, for the minimum between samples
-    min_theta, max_alpha = np.full(n, np.inf), np.full(n, -np.inf)
-    h_max, sink = np.zeros(n), np.zeros(n)
-    t_trim, sat = np.full(n, np.nan), np.zeros(n)
-    q_prev = np.full(n, np.nan)
+    monitor = FlyoutMonitor(plant.q_trim, ac.alpha_stall_rad, flyout.max_sink_ft)
+    met, flown = Metrics.empty(n), np.zeros(n, dtype=int)
+    act, sub = np.arange(n), plant  # the runs still flying and their per-run constants
     rows = [[] for _ in range(n)] if record else None
-    idx, sub = None, None
     for k in range(steps + 1):
-        if idx is None or idx.size != np.count_nonzero(active):
-            idx = np.nonzero(active)[0]
-            sub = plant.take(idx)  # per-run constants of the runs still flying (rebuilt only when one ends)
-        raw = np.array([[sessions[j].get(p) for p in STATE_PROPERTIES] for j in idx]).T
-        for c, j in enumerate(idx):
+        raw = np.array([[sessions[j].get(p) for p in STATE_PROPERTIES] for j in act]).T
+        for c, j in enumerate(act):
             if not np.all(np.isfinite(raw[:, c])):
                 sessions[j].diverged(dict(zip(STATE_PROPERTIES, raw[:, c], strict=True)))
-        s = np.empty((7, idx.size))
-        s[X] = (raw[0] - lat0[idx]) * radius
+        s = np.empty((7, act.size))
+        s[X] = (raw[0] - lat0[act]) * radius
         s[H] = raw[1] - h0_ft
         s[VX], s[VY] = raw[2], -raw[3]
-        s[PSI], s[QRATE], s[DELTA] = raw[4], raw[5], delta[idx]
+        s[PSI], s[QRATE], s[DELTA] = raw[4], raw[5], delta[act]
         theta = np.arctan2(s[VY], s[VX])
         v2 = s[VX] ** 2 + s[VY] ** 2
         alpha = s[PSI] - theta
         q_nd = sub.rho_s * v2 / sub.weight
-        cmd = np.full(idx.size, np.nan)
+        cmd, nz, saturated = np.full(act.size, np.nan), np.full(act.size, np.nan), np.zeros(act.size, dtype=bool)
         if not flyout.ideal:
             _, p = rates(flyout, sub, s, with_point=True)
-            cmd = p.delta_cmd
-            if k < steps:
-                sat[idx] += dt * p.saturated
+            cmd, nz, saturated = p.delta_cmd, p.load_factor_g, p.saturated
         t = k * dt
-        theta_hist[:, idx] = np.vstack([theta_hist[1:, idx], theta])
-        th0, th1, th2 = theta_hist[:, idx]
-        curv = th0 - 2.0 * th1 + th2
-        vertex = (th1 <= th0) & (th1 < th2) & (curv > 0)  # a sampled minimum at the previous sample
-        with np.errstate(divide="ignore", invalid="ignore"):
-            between = np.where(vertex, th1 - (th2 - th0) ** 2 / (8.0 * curv), np.inf)
-        min_theta[idx] = np.fmin(min_theta[idx], np.fmin(theta, between))
-        max_alpha[idx] = np.fmax(max_alpha[idx], alpha)
-        h_max[idx] = np.fmax(h_max[idx], s[H])
-        sink[idx] = np.fmax(sink[idx], h_max[idx] - s[H])
-        crossed = np.isnan(t_trim[idx]) & (q_nd >= sub.q_trim)
-        if crossed.any():
-            qp = q_prev[idx]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                frac = np.where(np.isfinite(qp), np.clip((sub.q_trim - qp) / (q_nd - qp), 0.0, 1.0), 1.0)
-            t_trim[idx[crossed]] = (t - dt + frac * dt)[crossed] if k > 0 else 0.0
-        q_prev[idx] = q_nd
+        monitor.observe(t, dt, Sample(theta, s[H], s[X], q_nd, alpha, nz, saturated, np.ones(act.size, dtype=bool)),
+                        dt if k < steps else 0.0)
         if record:
-            hist = np.column_stack([np.full(idx.size, t), s[X], s[H], fps_to_kt(np.sqrt(v2)), q_nd, theta / DEG,
+            hist = np.column_stack([np.full(act.size, t), s[X], s[H], fps_to_kt(np.sqrt(v2)), q_nd, theta / DEG,
                                     alpha / DEG, s[PSI] / DEG, s[QRATE] / DEG, s[DELTA] / DEG, cmd / DEG])
-            for c, j in enumerate(idx):
+            for c, j in enumerate(act):
                 rows[j].append(hist[c])
-        stalled = alpha > ac.alpha_stall_rad
-        done = (k > 0) & (q_nd >= sub.q_trim) & (theta >= th1) & (theta >= 0)
-        stop = stalled | done | (k == steps)
-        for c in np.nonzero(stop)[0]:
-            j = idx[c]
-            outcome = STALL if stalled[c] else FLYAWAY if done[c] else TIMEOUT
-            frame = pd.DataFrame(np.vstack(rows[j]), columns=HISTORY_COLUMNS) if record else None
-            out[j] = JsbsimFlight(float(fps_to_kt(runs.v_exit_fps[j])), OUTCOMES[outcome], float(min_theta[j]),
-                                  float(sink[j]), float(max_alpha[j]), float(t_trim[j]), t, float(sat[j]), k, frame)
-            active[j] = False
-        if not active.any():
+        flown[act] = k
+        keep = monitor.keep
+        if k == steps or not keep.any():
             break
-        go = ~stop
+        if not keep.all():
+            met.put(act[~keep], monitor.release(~keep))
+            act, sub, cmd, v2 = act[keep], sub.take(keep), cmd[keep], v2[keep]
         if not flyout.ideal:
-            delta[idx[go]] = actuator_step(delta[idx[go]], cmd[go], dt, tau, eff.rate_max_rad_s)
-        for c in np.nonzero(go)[0]:
-            j = idx[c]
+            delta[act] = actuator_step(delta[act], cmd, dt, tau, eff.rate_max_rad_s)
+        thrust = flyout.propulsion.thrust_lb(sub.thrust, np.sqrt(v2))
+        for c, j in enumerate(act):
             sessions[j].set(DELTA_PROPERTY, delta[j])
+            sessions[j].set(THRUST_PROPERTY, float(np.broadcast_to(thrust, act.shape)[c]))
             sessions[j].step()
+    met.put(act, monitor.finish(steps * dt))
+    out = []
+    for j in range(n):
+        frame = pd.DataFrame(np.vstack(rows[j]), columns=HISTORY_COLUMNS) if record else None
+        out.append(JsbsimFlight(float(fps_to_kt(runs.v_exit_fps[j])), met.take([j]), int(flown[j]), frame))
     return out
 
+
+JSBSIM_BRACKETING = Bracketing(below=1 - 0.02, above=1 + 0.02, widen_below=1 - 2 * 0.02, widen_above=1 + 2 * 0.02,
+                               slide=True, max_rounds=30)
+"""JSBSim fly-outs are dear: a bracket of +-2 % around a good guess (sim's launch speed), slid by 4 %."""
 
 
 @dataclass(frozen=True)
@@ -263,51 +250,56 @@ class JsbsimLaunchSpeed:
     reason: str = ""
 
 
+def search_launch_speed(fly_fn, v_guess_kt: float, rel_tol: float = 1e-5, speeds_per_round: int = 4) -> \
+        JsbsimLaunchSpeed:
+    """Smallest exit speed whose flight-path angle never goes below zero, with ``fly_fn(list of exit speeds,
+    kt) -> list of JsbsimFlight`` (one case; each round's speeds flown together): the project's one search
+    (``qdomain.lowest_passing``) from ``v_guess_kt`` with JSBSIM_BRACKETING, on ``sim.pass_margin``."""
+    if not (v_guess_kt > 0 and math.isfinite(v_guess_kt)):
+        raise InputError(f"launch-speed search needs a positive first guess, got {v_guess_kt!r} kt")
+
+    def evaluate(case_index, v):
+        flights = fly_fn([float(x) for x in v])
+        return np.array([float(pass_margin(f.metrics, 0.0)[0]) for f in flights])
+
+    r = lowest_passing(evaluate, [v_guess_kt], JSBSIM_BRACKETING, rel_tol, speeds_per_round)
+    return JsbsimLaunchSpeed(bool(r.found[0]), float(r.value[0]), (float(r.low[0]), float(r.high[0])),
+                             r.evaluations, r.reason[0])
+
+
 def launch_speed(flyout: Flyout, tw: float, v_guess_kt: float, setup: JsbsimSetup = JsbsimSetup(),
                  rel_tol: float = 1e-5, speeds_per_round: int = 4, weight_lb: float | None = None,
                  atmosphere: Atmosphere = SEA_LEVEL) -> JsbsimLaunchSpeed:
-    """The JSBSim launch speed of ``flyout`` at T/W ``tw`` (see ``search_launch_speed``); each round's exit
-    speeds are flown together."""
+    """The JSBSim launch speed of ``flyout`` at T/W ``tw`` (see ``search_launch_speed``)."""
     return search_launch_speed(lambda v: fly(flyout, v, tw, setup, weight_lb=weight_lb, atmosphere=atmosphere),
                                v_guess_kt, rel_tol, speeds_per_round)
 
 
-def search_launch_speed(fly_fn, v_guess_kt: float, rel_tol: float = 1e-5, speeds_per_round: int = 4,
-                        first_step: float = 0.02) -> JsbsimLaunchSpeed:
-    """Smallest exit speed whose flight-path angle never goes below zero, with ``fly_fn(list of exit speeds,
-    kt) -> list of JsbsimFlight``: bracket it around ``v_guess_kt`` (+-``first_step``, widened as needed),
-    narrow the bracket ``speeds_per_round + 1``-fold per round until it is below ``rel_tol`` of the speed,
-    then interpolate linearly in min theta (a smooth function of exit speed) inside it."""
-    def evaluate(v):
-        return np.array([f.margin() for f in fly_fn([float(x) for x in v])])
+def generated_launch_speed(ac, tw: float, ramp_rad: float, dt_s: float, v_guess_kt: float,
+                           rel_tol: float, verbose: bool = False) -> JsbsimLaunchSpeed:
+    """JSBSim launch speed of ``ac`` at constant psi held exactly (the model's attitude hold)."""
+    flyout = Flyout(ac, ramp_rad, ConstantPitch(), Ideal())
+    return launch_speed(flyout, tw, v_guess_kt, JsbsimSetup(dt_s=dt_s, verbose=verbose), rel_tol=rel_tol)
 
-    if not (v_guess_kt > 0 and math.isfinite(v_guess_kt)):
-        raise JsbsimError(f"launch-speed search needs a positive first guess, got {v_guess_kt!r} kt")
-    lo, hi = v_guess_kt * (1 - first_step), v_guess_kt * (1 + first_step)
-    m_lo, m_hi = evaluate([lo, hi])
-    flown = 2
-    for _ in range(30):
-        if m_lo >= 0 and lo > 20.0:
-            lo, hi, m_hi = lo * (1 - 2 * first_step), lo, m_lo
-            m_lo = evaluate([lo])[0]
-        elif m_hi < 0 and hi < 600.0:
-            lo, hi, m_lo = hi, hi * (1 + 2 * first_step), m_hi
-            m_hi = evaluate([hi])[0]
-        else:
-            break
-        flown += 1
-    if m_lo >= 0 or m_hi < 0:
-        return JsbsimLaunchSpeed(False, math.nan, (lo, hi), flown,
-                                 f"no bracket of the launch speed between {lo:.4g} and {hi:.4g} kt")
-    while hi - lo > rel_tol * hi:
-        v = lo + (hi - lo) * np.arange(1, speeds_per_round + 1) / (speeds_per_round + 1)
-        m = evaluate(v)
-        flown += v.size
-        ok = np.nonzero(m >= 0)[0]
-        j = int(ok[0]) if ok.size else speeds_per_round
-        if j > 0:
-            lo, m_lo = v[j - 1], m[j - 1]
-        if j < speeds_per_round:
-            hi, m_hi = v[j], m[j]
-    frac = -m_lo / (m_hi - m_lo) if math.isfinite(m_lo) else 1.0
-    return JsbsimLaunchSpeed(True, float(lo + frac * (hi - lo)), (float(lo), float(hi)), flown)
+
+COMPARED = (("theta_deg", "max_dtheta_deg"), ("v_kt", "max_dv_kt"), ("h_ft", "max_dh_ft"),
+            ("alpha_deg", "max_dalpha_deg"), ("psi_deg", "max_dpsi_deg"))
+SIM_HISTORY_DT_S = 1e-3  # sim's dense output sampled this finely: linear interpolation adds < 1e-5 deg, 1e-5 ft
+
+
+def compare_histories(sim_frame: pd.DataFrame, jsbsim_frame: pd.DataFrame) -> dict:
+    """Largest |JSBSim - sim| of each compared quantity over the time both fly-outs share, with sim
+    interpolated (linearly, from its fine samples) to JSBSim's step times."""
+    t_end = min(sim_frame["t_s"].iloc[-1], jsbsim_frame["t_s"].iloc[-1])
+    js = jsbsim_frame[jsbsim_frame["t_s"] <= t_end + 1e-12]
+    out = {"compared_until_s": float(t_end)}
+    for col, key in COMPARED:
+        ref = np.interp(js["t_s"], sim_frame["t_s"], sim_frame[col])
+        out[key] = float(np.max(np.abs(js[col].to_numpy() - ref)))
+    return out
+
+
+def sim_history(flyout: Flyout, v_exit_kt: float, tw: float) -> pd.DataFrame:
+    """``sim``'s reference fly-out (DOP853, rtol 1e-10) sampled every SIM_HISTORY_DT_S."""
+    runs = Runs.nominal(flyout, [v_exit_kt], tw)
+    return fly_dop853(flyout, runs, record=[0], history_dt=SIM_HISTORY_DT_S).histories[0].frame

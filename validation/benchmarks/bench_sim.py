@@ -1,7 +1,7 @@
 """Benchmark: fly-outs per second of the batch RK4 engine, and the step it can afford.
 
-`python -m validation.bench_sim` (or `make bench`) prints, and keeps in
-validation/results/bench_sim.json:
+`python -m validation.benchmarks.bench_sim` (or `make bench`) prints, and keeps in
+validation/benchmarks/results/bench_sim.json:
 1. the launch speed (F-16, T/W 0.57, 15 deg ramp, default controller) against the step dt,
    relative to its dt -> 0 limit (dt = 0.0025 s), for both laws: the accuracy a step buys;
 2. fly-outs per second for batches of 1, 1,000 and 100,000 runs, each flown for 15 s of
@@ -19,7 +19,7 @@ from aircraft import DEG, load_aircraft
 from qdomain import ConstantPitch, OptimumAlpha
 from sim import DT_S, Flyout, PitchController, launch_speeds
 
-from .benchio import save
+from .common import save
 
 BENCH_DT_S = 0.05
 LIMIT_DT_S = 0.0025

@@ -3,7 +3,6 @@ controller's bandwidth. `python -m validation.time_domain` prints the tables of
 validation/notes/time-vs-q.md and keeps them in validation/results/time_vs_q.json.
 """
 
-import json
 from dataclasses import replace
 
 import numpy as np
@@ -13,9 +12,9 @@ from aircraft import DEG, PitchEffector, load_aircraft, shipped_aircraft_names
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve_batch
 from sim import Flyout, Ideal, PitchController, launch_speeds
 
-from .benchio import RESULTS, machine
+from .. import keep
 
-LAWS = (ConstantPitch(), OptimumAlpha(15 * DEG))
+LAWS_COMPARED = (ConstantPitch(), OptimumAlpha(15 * DEG))
 BANDWIDTHS_RAD_S = (1.0, 2.0, 3.0, 4.0, 8.0, 16.0)
 
 
@@ -36,7 +35,7 @@ class _GridRows:
         return _grid_rows(name, *self.args)
 
 
-def launch_speed_grid(names=None, ramps_deg=(8.0, 12.0, 15.0), tws=NOMINAL_AND_ONE, laws=LAWS, rel_tol=1e-7,
+def launch_speed_grid(names=None, ramps_deg=(8.0, 12.0, 15.0), tws=NOMINAL_AND_ONE, laws=LAWS_COMPARED, rel_tol=1e-7,
                       workers=1) -> pd.DataFrame:
     """Q-domain, ideal-controller and default-controller launch speeds, one row per case; the
     aircraft are flown in ``workers`` processes. ``tws``: "nominal-and-1" or "nominal"."""
@@ -91,10 +90,8 @@ def main():
     print()
     print(sweep.pivot_table(index=["aircraft", "effector_limits"], columns="omega_rad_s", values="gap")
           .to_string(float_format=lambda x: f"{100 * x:.2f}%"))
-    RESULTS.mkdir(exist_ok=True)
-    path = RESULTS / "time_vs_q.json"
-    path.write_text(json.dumps({"machine": machine(), "grid": grid.to_dict(orient="records"),
-                                "bandwidth_sweep": sweep.to_dict(orient="records")}, indent=1) + "\n")
+    path = keep("time_vs_q", {"grid": grid.to_dict(orient="records"),
+                              "bandwidth_sweep": sweep.to_dict(orient="records")})
     print(f"kept in {path}")
 
 

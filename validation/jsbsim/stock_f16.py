@@ -35,16 +35,27 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from aircraft import SEA_LEVEL, Aircraft, TabulatedAero, ThrustTable
+from aircraft import SEA_LEVEL, Aircraft, InfeasibleError, InputError, TabulatedAero, TabulatedThrust, ThrustTable
 from aircraft.constants import DEG, fps_to_kt, kt_to_fps
+from aircraft.defaults import RAMP_MAX_DEG, T_MAX_S
 from qdomain import ConstantPitch, QCase, solve, trim_q
-from sim import Flyout, Ideal, launch_speeds
+from sim import Flyout, FlyoutMonitor, Ideal, Sample, launch_speeds
 
-from .jsbsim_fly import DT_S, GROUND_BELOW_FT, HISTORY_COLUMNS, JsbsimFlight, JsbsimLaunchSpeed, search_launch_speed
-from .jsbsim_model import (
+from .fly import (
+    DT_S,
+    GROUND_BELOW_FT,
+    HISTORY_COLUMNS,
+    JsbsimFlight,
+    JsbsimLaunchSpeed,
+    compare_histories,
+    generated_launch_speed,
+    search_launch_speed,
+    sim_history,
+)
+from .model import Planet
+from .session import (
     JsbsimError,
     ModelFiles,
-    Planet,
     Session,
     cache_root,
     constant_atmosphere,
@@ -98,10 +109,10 @@ class StockSetup:
 
     def __post_init__(self):
         if self.lef not in ("schedule", "locked") or self.thrust not in ("throttle", "constant"):
-            raise JsbsimError(f"stock F-16 setup: lef {self.lef!r} (schedule|locked), thrust {self.thrust!r} "
+            raise InputError(f"stock F-16 setup: lef {self.lef!r} (schedule|locked), thrust {self.thrust!r} "
                               "(throttle|constant)")
-        if not (0 < self.tw <= 2.0 and 0 < self.ramp_rad < 60 * DEG):
-            raise JsbsimError(f"stock F-16: T/W {self.tw:g} must be in (0, 2] and the ramp in (0, 60) deg")
+        if not (0 < self.tw <= 2.0 and 0 < self.ramp_rad < RAMP_MAX_DEG * DEG):
+            raise InputError(f"stock F-16: T/W {self.tw:g} must be in (0, 2] and the ramp in (0, {RAMP_MAX_DEG:g}) deg")
 
     @property
     def thrust_lb(self) -> float:
@@ -148,7 +159,7 @@ class StockRig:
         x_p, z_p = ses.get("inertia/pointmass-location-X-inches[0]"), ses.get("inertia/pointmass-location-Z-inches[0]")
         add = setup.weight_lb - self.shipped_weight_lb
         if add < -w_p:
-            raise JsbsimError(f"stock F-16: weight {setup.weight_lb:g} lb is below its shipped weight less the pilot")
+            raise InputError(f"stock F-16: weight {setup.weight_lb:g} lb is below its shipped weight less the pilot")
         w_new = w_p + add
         # The enlarged point mass sits where pilot + added mass (at the CG) have their centre: the CG stays put.
         ses.set("inertia/pointmass-weight-lbs[0]", w_new)
@@ -363,11 +374,11 @@ def fly_stock(rig: StockRig, polar: StockPolar, v_exit_kt: float, record: bool =
     ses.fdm.resume_integration()
     lat0, integral = g("position/lat-gc-rad"), 0.0
     radius = s.planet.radius_ft
-    steps = int(math.ceil(30.0 / dt))
+    steps = int(math.ceil(T_MAX_S / dt))
     rows = []
-    theta_prev = [math.nan, math.nan]
-    min_theta, max_alpha, h_max, sink, t_trim = math.inf, -math.inf, 0.0, 0.0, math.nan
-    outcome, saturated, last = "timeout", 0.0, first
+    monitor = FlyoutMonitor(np.array([q_trim]), STALL_RAD, math.inf)
+    last = first
+    one = np.ones(1, dtype=bool)
     for k in range(steps + 1):
         psi, q, gamma, alpha = g("attitude/theta-rad"), g("velocities/q-rad_sec"), g("flight-path/gamma-rad"), \
             g("aero/alpha-rad")
@@ -378,33 +389,19 @@ def fly_stock(rig: StockRig, polar: StockPolar, v_exit_kt: float, record: bool =
             ses.diverged(state)
         t = k * dt
         q_nd = qbar * rig.area_ft2 / rig.weight_lb
-        th0, th1 = theta_prev
-        if th1 <= th0 and th1 < gamma:  # a sampled minimum at the previous step: the parabola's vertex
-            curv = th0 - 2 * th1 + gamma
-            min_theta = min(min_theta, th1 - (gamma - th0) ** 2 / (8 * curv))
-        min_theta, max_alpha = min(min_theta, gamma), max(max_alpha, alpha)
-        h_max = max(h_max, h)
-        sink = max(sink, h_max - h)
-        if math.isnan(t_trim) and q_nd >= q_trim:
-            t_trim = t
-        if k > 0 and abs(g("fcs/elevator-pos-rad") - last) > 1e-4:  # the elevator is not where it was sent
-            saturated += dt
+        x = (g("position/lat-gc-rad") - lat0) * radius
+        # The elevator is not where it was sent: the step just flown was saturated.
+        saturated = k > 0 and abs(g("fcs/elevator-pos-rad") - last) > 1e-4
+        monitor.observe(t, dt, Sample(*(np.array([v]) for v in (gamma, h, x, q_nd, alpha, math.nan)),
+                                      np.array([saturated]), one), dt if k < steps else 0.0)
         e = psi_cmd - psi
         cmd = elevator(alpha, e, integral, q, qbar, g("aero/ci2vel") * q, g("moments/m-prop-lbsft") / (qbar * q_s_c))
         if record:
-            rows.append((t, (g("position/lat-gc-rad") - lat0) * radius, h, fps_to_kt(vt), q_nd, gamma / DEG,
-                         alpha / DEG, psi / DEG, q / DEG, g("fcs/elevator-pos-rad") / DEG, cmd / DEG,
-                         g("propulsion/engine[0]/thrust-lbs"), g("forces/fwz-aero-lbs") / (qbar * rig.area_ft2),
-                         g("aero/ci2vel") * q, g("fcs/lef-pos-rad")))
-        if alpha > STALL_RAD:
-            outcome = "stall"
+            rows.append((t, x, h, fps_to_kt(vt), q_nd, gamma / DEG, alpha / DEG, psi / DEG, q / DEG,
+                         g("fcs/elevator-pos-rad") / DEG, cmd / DEG, g("propulsion/engine[0]/thrust-lbs"),
+                         g("forces/fwz-aero-lbs") / (qbar * rig.area_ft2), g("aero/ci2vel") * q, g("fcs/lef-pos-rad")))
+        if k == steps or not monitor.keep[0]:
             break
-        if k > 0 and q_nd >= q_trim and gamma >= th1 and gamma >= 0.0:
-            outcome = "flyaway"
-            break
-        if k == steps:
-            break
-        theta_prev = [th1, gamma]
         integral += e * dt
         sent = min(max(cmd / ELEVATOR_RAD_PER_CMD, ELEVATOR_CMD_RANGE[0]), ELEVATOR_CMD_RANGE[1])
         last = sent * ELEVATOR_RAD_PER_CMD  # where the FCS clip lets the elevator go
@@ -416,7 +413,7 @@ def fly_stock(rig: StockRig, polar: StockPolar, v_exit_kt: float, record: bool =
     frame = None
     if record:
         frame = pd.DataFrame(rows, columns=[*HISTORY_COLUMNS, "thrust_lb", "cl", "qhat", "lef_rad"])
-    return JsbsimFlight(float(v_exit_kt), outcome, min_theta, sink, max_alpha, t_trim, k * dt, saturated, k, frame)
+    return JsbsimFlight(float(v_exit_kt), monitor.finish(steps * dt), k, frame)
 
 
 def stock_launch_speed(rig: StockRig, polar: StockPolar, v_guess_kt: float, rel_tol: float = 1e-5) -> \
@@ -432,7 +429,7 @@ def stock_launch_speed(rig: StockRig, polar: StockPolar, v_guess_kt: float, rel_
 def _q_launch_kt(ac: Aircraft, tw: float, ramp_rad: float) -> float:
     sol = solve(QCase(ac, tw, ramp_rad, ConstantPitch()))
     if not sol.feasible:
-        raise JsbsimError(f"stock F-16, extracted polar: the Q-domain case is infeasible ({sol.reason})")
+        raise InfeasibleError(f"stock F-16, extracted polar: the Q-domain case is infeasible ({sol.reason})")
     return float(sol.v_launch_kt)
 
 
@@ -449,7 +446,6 @@ def gap_study(tw: float, ramp_rad: float, dt_s: float = DT_S, rel_tol: float = 1
 
     Returns a dict (JSON-ready, units in the names) and, under "histories", the stock fly-out at its launch
     speed and the sim fly-out of the extracted aircraft at the same exit speed (pandas frames)."""
-    from .jsbsim_crosscheck import compare_histories, generated_launch_speed, sim_history  # no cycle at import
     setup = StockSetup(tw, ramp_rad, dt_s=dt_s, verbose=verbose)
     rig = StockRig(setup)
     # The polar at the launch dynamic pressure: first guess from a polar at 110 kt, then once more at the
@@ -468,8 +464,9 @@ def gap_study(tw: float, ramp_rad: float, dt_s: float = DT_S, rel_tol: float = 1
     v_q_trim_end = _q_launch_kt(extracted_aircraft(polar_end, rig), tw, ramp_rad)
     # sim with the extracted aircraft, the law flown exactly: constant thrust (= Q domain) and JSBSim's thrust
     # against speed at the fixed throttle.
+    with_table = TabulatedThrust.of(ac_trim)
     sim_const = launch_speeds(Flyout(ac_trim, ramp_rad, ConstantPitch(), Ideal()), [tw], rel_tol=1e-9)[0]
-    sim_table = launch_speeds(Flyout(ac_trim, ramp_rad, ConstantPitch(), Ideal(), thrust_model="table"), [tw],
+    sim_table = launch_speeds(Flyout(ac_trim, ramp_rad, ConstantPitch(), Ideal(), propulsion=with_table), [tw],
                               rel_tol=1e-9)[0]
     # JSBSim integrating the extracted aircraft with an exact attitude hold: the Q-domain world in JSBSim.
     hold = _found(generated_launch_speed(ac_trim, tw, ramp_rad, dt_s, v_q_trim, rel_tol, verbose),
@@ -481,7 +478,7 @@ def gap_study(tw: float, ramp_rad: float, dt_s: float = DT_S, rel_tol: float = 1
     half = _found(stock_launch_speed(StockRig(replace(setup, dt_s=dt_s / 2)), polar, stock.v_launch_kt, rel_tol),
                   "the stock f16 at dt/2")
     flight = fly_stock(rig, polar, stock.v_launch_kt, record=True)
-    sim_flight = sim_history(Flyout(ac_trim, ramp_rad, ConstantPitch(), Ideal(), thrust_model="table"),
+    sim_flight = sim_history(Flyout(ac_trim, ramp_rad, ConstantPitch(), Ideal(), propulsion=with_table),
                              stock.v_launch_kt, tw)
     diffs = compare_histories(sim_flight, flight.history)
     hist = flight.history
@@ -507,7 +504,8 @@ def gap_study(tw: float, ramp_rad: float, dt_s: float = DT_S, rel_tol: float = 1
         "flight": {"max_psi_error_deg": float(np.max(np.abs(hist["psi_deg"] - ramp_rad / DEG))),
                    "max_elevator_from_launch_trim_deg": float(np.max(np.abs(hist["delta_deg"] - de_trim_at / DEG))),
                    "thrust_end_over_start": float(hist["thrust_lb"].iloc[-1] / hist["thrust_lb"].iloc[0]),
-                   "t_end_s": flight.t_end_s, "outcome": flight.outcome, "elevator_saturation_s": flight.saturation_s,
+                   "t_end_s": flight.t_end_s, "outcome": flight.outcome.name.lower(),
+                   "elevator_saturation_s": flight.saturation_s,
                    "flap_switch_t_s": _first_time(hist, hist["lef_rad"] > 0)},
     }
     gap = {

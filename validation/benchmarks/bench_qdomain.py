@@ -4,7 +4,7 @@ Two sets, both laws, the four aircraft at sea level:
 - report: what the report's programs run (T/W 0.4..2.0 at a 15 deg ramp, and ramps 6..20 deg at
   the nominal T/W), 136 cases;
 - product: every T/W x every ramp, 576 cases.
-Prints wall times (best of 5) and keeps them in validation/results/bench_qdomain.json.
+Prints wall times (best of 5) and keeps them in validation/benchmarks/results/bench_qdomain.json.
 """
 
 import numpy as np
@@ -12,7 +12,7 @@ import numpy as np
 from aircraft import DEG, load_aircraft, shipped_aircraft_names
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve_batch
 
-from .benchio import best_of, save
+from .common import best_of, save
 
 TW_VALUES = np.round(np.arange(0.4, 2.001, 0.2), 6)
 RAMPS_DEG = np.arange(6, 21, 2)

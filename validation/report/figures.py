@@ -15,8 +15,6 @@ marked on each; an infeasible case is not drawn, and the legend says why.
 """
 
 import math
-import os
-import tempfile
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import partial
@@ -28,9 +26,10 @@ from matplotlib.cm import viridis
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from aircraft import DEG, load_aircraft
+from aircraft import DEG, InputError, load_aircraft, write_atomic
 from qdomain import (
     ConstantPitch,
+    Law,
     OptimumAlpha,
     QCase,
     QPath,
@@ -76,7 +75,7 @@ class Run:
     aircraft: str
     tw: float
     ramp_rad: float
-    law: ConstantPitch | OptimumAlpha
+    law: Law
     theta_stop_rad: float | None = None
     q_stop: float | None = None
 
@@ -626,21 +625,14 @@ def render(spec: FigureSpec, sols: Solutions) -> Figure:
 def figure(n: int) -> Figure:
     """Build figure ``n`` (1 to 33) of the report from the solver."""
     if n not in FIGURES:
-        raise ValueError(f"no figure {n}: the report has figures 1 to 33")
+        raise InputError(f"no figure {n}: the report has figures 1 to 33")
     spec = FIGURES[n]
     return render(spec, solve_runs(spec.runs))
 
 
 def _write_png(fig: Figure, path: Path) -> None:
     """Write through a temporary file in the same folder, renamed into place when complete."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, format="png", dpi=DPI)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_atomic(path, lambda tmp: fig.savefig(tmp, format="png", dpi=DPI))
 
 
 def make_figures(out_dir, numbers: Iterable[int] | None = None) -> list[Path]:
@@ -649,7 +641,7 @@ def make_figures(out_dir, numbers: Iterable[int] | None = None) -> list[Path]:
     wanted = sorted(FIGURES) if numbers is None else sorted(set(numbers))
     unknown = [n for n in wanted if n not in FIGURES]
     if unknown:
-        raise ValueError(f"no figure {unknown}: the report has figures 1 to 33")
+        raise InputError(f"no figure {unknown}: the report has figures 1 to 33")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     sols = solve_runs(r for n in wanted for r in FIGURES[n].runs)

@@ -1,7 +1,7 @@
 """JSBSim as an independent reference integrator for ``sim/`` and the Q domain (issue 4).
 
-``crosscheck(aircraft, tw, ramp_deg, law)`` writes the aircraft as a JSBSim model (``jsbsim_model``), flies
-the same launch in ``sim/`` (DOP853 reference) and in JSBSim (``jsbsim_fly``) and returns, with units in the
+``crosscheck(aircraft, tw, ramp_deg, law)`` writes the aircraft as a JSBSim model (``jsbsim.model``), flies
+the same launch in ``sim/`` (DOP853 reference) and in JSBSim (``jsbsim.fly``) and returns, with units in the
 key names:
 
 * the launch speeds of the Q domain, of ``sim/`` (default controller) and of JSBSim (same controller, closed
@@ -26,21 +26,26 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from aircraft import DEG, Aircraft, load_aircraft
+from aircraft import DEG, Aircraft, InfeasibleError, InputError, load_aircraft
 from aircraft.constants import G0_FT_S2
-from qdomain import LAWS, ConstantPitch, OptimumAlpha, QCase, solve
-from sim import Flyout, Ideal, PitchController, Runs, fly_dop853, launch_speeds
+from qdomain import ConstantPitch, Law, OptimumAlpha, QCase, make_law, solve
+from sim import Flyout, PitchController, launch_speeds
 
-from .fileio import jsonable
-from .jsbsim_fly import DT_S, JsbsimLaunchSpeed, JsbsimSetup, fly, launch_speed
-from .jsbsim_model import JsbsimError, Planet, model_name, write_aircraft
+from .fly import (
+    COMPARED,
+    DT_S,
+    JsbsimLaunchSpeed,
+    JsbsimSetup,
+    compare_histories,
+    fly,
+    launch_speed,
+    sim_history,
+)
+from .model import Planet, model_name
+from .session import JsbsimError, write_aircraft
+from .stock_f16 import gap_study
 
-__all__ = ["CrosscheckResult", "JsbsimError", "compare_histories", "crosscheck", "crosscheck_figure",
-           "generated_launch_speed"]
-
-COMPARED = (("theta_deg", "max_dtheta_deg"), ("v_kt", "max_dv_kt"), ("h_ft", "max_dh_ft"),
-            ("alpha_deg", "max_dalpha_deg"), ("psi_deg", "max_dpsi_deg"))
-SIM_HISTORY_DT_S = 1e-3  # sim's dense output sampled this finely: linear interpolation adds < 1e-5 deg, 1e-5 ft
+__all__ = ["CrosscheckResult", "JsbsimError", "compare_histories", "crosscheck", "crosscheck_figure"]
 
 
 class CrosscheckResult(dict):
@@ -51,37 +56,6 @@ class CrosscheckResult(dict):
     def __init__(self, values: dict, histories: dict):
         super().__init__(values)
         self.histories = histories
-
-
-def compare_histories(sim_frame: pd.DataFrame, jsbsim_frame: pd.DataFrame) -> dict:
-    """Largest |JSBSim - sim| of each compared quantity over the time both fly-outs share, with sim
-    interpolated (linearly, from its fine samples) to JSBSim's step times."""
-    t_end = min(sim_frame["t_s"].iloc[-1], jsbsim_frame["t_s"].iloc[-1])
-    js = jsbsim_frame[jsbsim_frame["t_s"] <= t_end + 1e-12]
-    out = {"compared_until_s": float(t_end)}
-    for col, key in COMPARED:
-        ref = np.interp(js["t_s"], sim_frame["t_s"], sim_frame[col])
-        out[key] = float(np.max(np.abs(js[col].to_numpy() - ref)))
-    return out
-
-
-def sim_history(flyout: Flyout, v_exit_kt: float, tw: float) -> pd.DataFrame:
-    """``sim``'s reference fly-out (DOP853, rtol 1e-10) sampled every SIM_HISTORY_DT_S."""
-    runs = Runs.nominal(flyout, [v_exit_kt], tw)
-    return fly_dop853(flyout, runs, record=[0], history_dt=SIM_HISTORY_DT_S).histories[0].frame
-
-
-def _law(law_name: str, alpha_max_deg: float):
-    if law_name not in LAWS:
-        raise JsbsimError(f"law {law_name!r}: allowed {', '.join(sorted(LAWS))}")
-    return ConstantPitch() if law_name == ConstantPitch.name else OptimumAlpha(alpha_max_deg * DEG)
-
-
-def generated_launch_speed(ac: Aircraft, tw: float, ramp_rad: float, dt_s: float, v_guess_kt: float,
-                           rel_tol: float, verbose: bool = False) -> JsbsimLaunchSpeed:
-    """JSBSim launch speed of ``ac`` at constant psi held exactly (the model's attitude hold)."""
-    flyout = Flyout(ac, ramp_rad, ConstantPitch(), Ideal())
-    return launch_speed(flyout, tw, v_guess_kt, JsbsimSetup(dt_s=dt_s, verbose=verbose), rel_tol=rel_tol)
 
 
 def _need(found: JsbsimLaunchSpeed, what: str) -> float:
@@ -99,37 +73,55 @@ def gravity_prediction(ac: Aircraft, tw: float, ramp_rad: float, law, g_ft_s2: f
     return float(other / base - 1.0)
 
 
-def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law_name: str, stock: bool = False,
-               verbose: bool = False, alpha_max_deg: float = 15.0, dt_s: float = DT_S, rel_tol: float = 1e-5,
+def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law: Law | str = "constant-psi",
+               stock: bool = False, verbose: bool = False, dt_s: float = DT_S, rel_tol: float = 1e-5,
                world_studies: bool = True) -> CrosscheckResult:
-    """The whole cross-check of one case (see the module docstring). ``aircraft``: a shipped name, an aircraft
-    file or an ``Aircraft``; ignored with ``stock`` (the shipped JSBSim f16 at the report's 35,000 lb).
-    ``rel_tol``: the bisections' bracket width relative to the speed (the answer is then interpolated inside).
-    ``world_studies``: also measure the Earth-sphere gravity and the standard atmosphere (two more searches).
-    Raises JsbsimError (one line) for any failure of JSBSim or an infeasible case."""
+    """The whole cross-check of one case (see the module docstring).
+
+    Parameters
+    ----------
+    aircraft : str, path or Aircraft
+        A shipped name, an aircraft file or an ``Aircraft``; ignored with ``stock`` (the shipped JSBSim f16 at
+        the report's 35,000 lb).
+    tw : float
+        Thrust/weight.
+    ramp_deg : float
+        Ramp exit angle, deg.
+    law : Law or str
+        The law, or a law's name with its default options.
+    dt_s : float
+        JSBSim's step, s (also flown at half of it).
+    rel_tol : float
+        The launch-speed searches' bracket width relative to the speed (the answer is interpolated inside).
+    world_studies : bool
+        Also measure the Earth-sphere gravity and the standard atmosphere (two more searches).
+
+    Returns
+    -------
+    CrosscheckResult
+        Speeds in kt, angles in deg, heights in ft (units in the keys); histories beside.
+
+    Raises InputError for bad input, InfeasibleError for a case without a Q-domain launch speed, JsbsimError
+    (one line) for a failure of JSBSim."""
     if not (dt_s > 0 and dt_s <= 0.05):
-        raise JsbsimError(f"JSBSim step {dt_s:g} s is not allowed: it must be in (0, 0.05] s")
+        raise InputError(f"JSBSim step {dt_s:g} s is not allowed: it must be in (0, 0.05] s")
     ramp = ramp_deg * DEG
-    law = _law(law_name, alpha_max_deg)
+    law = make_law(law) if isinstance(law, str) else law
     if stock:
-        if not isinstance(law, ConstantPitch):
-            raise JsbsimError("--stock flies the shipped f16 with a pitch-attitude hold: use --law constant-psi")
-        from .stock_f16 import gap_study
+        if law.held_attitude(ramp) is None:
+            raise InputError("`stock` flies the shipped f16 with a pitch-attitude hold: use `law` constant-psi")
         values = gap_study(tw, ramp, dt_s, rel_tol, verbose)
         values["ramp_deg"] = ramp_deg
         histories = values.pop("histories")
         return CrosscheckResult(values, histories)
     ac = aircraft if isinstance(aircraft, Aircraft) else load_aircraft(aircraft)
-    try:
-        flyout = Flyout(ac, ramp, law, PitchController())
-        q = solve(QCase(ac, tw, ramp, law))
-    except ValueError as exc:
-        raise JsbsimError(str(exc)) from None
+    flyout = Flyout(ac, ramp, law, PitchController())
+    q = solve(QCase(ac, tw, ramp, law))
     if not q.feasible:
-        raise JsbsimError(f"{ac.name}: the Q-domain case is {q.reason}")
+        raise InfeasibleError(f"{ac.name}: the Q-domain case is {q.reason}")
     v_sim_found = launch_speeds(flyout, [tw], rel_tol=1e-9)[0]
     if not v_sim_found.found:
-        raise JsbsimError(f"{ac.name}: sim finds no launch speed ({v_sim_found.reason})")
+        raise InfeasibleError(f"{ac.name}: sim finds no launch speed ({v_sim_found.reason})")
     v_sim = v_sim_found.v_launch_kt
     ref = sim_history(flyout, v_sim, tw)
     study, histories = [], {}
@@ -151,7 +143,7 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law_
     histories["sim"] = ref
     result = {
         "aircraft": ac.name, "law": law.name, "tw": tw, "ramp_deg": ramp_deg, "stock": False,
-        "alpha_max_deg": alpha_max_deg if isinstance(law, OptimumAlpha) else None,
+        "alpha_max_deg": law.summary(ramp).get("alpha_max_deg"),
         "controller": "default (dynamic inversion, 3 rad/s, zeta 0.9, 0.05 s effector lag), closed from Python "
                       "every JSBSim step",
         "v_launch_kt_q": float(q.v_launch_kt), "v_launch_kt_sim": v_sim, "v_launch_kt_jsbsim": coarse[
@@ -198,7 +190,7 @@ def _world_studies(ac, flyout, tw, ramp, law, dt_s, v_flat, rel_tol, verbose) ->
 
 
 def _jsbsim_version() -> str:
-    from .jsbsim_model import import_jsbsim
+    from .session import import_jsbsim
     return str(import_jsbsim().__version__)
 
 
@@ -249,7 +241,7 @@ def report_rows(quick: bool = False) -> tuple[pd.DataFrame, pd.DataFrame, list[s
     rows = []
     for name in ("F-4", "A-10", "F-15", "F-16"):
         ac = load_aircraft(name)
-        r = crosscheck(ac, ac.nominal_tw, 15.0, ConstantPitch.name, rel_tol=rel_tol, world_studies=not quick)
+        r = crosscheck(ac, ac.nominal_tw, 15.0, ConstantPitch(), rel_tol=rel_tol, world_studies=not quick)
         fine = r["dt_study"][1]
         world = r.get("world", {})
         rows.append({"aircraft": name, "law": r["law"], "tw": r["tw"], "ramp_deg": r["ramp_deg"],
@@ -262,7 +254,7 @@ def report_rows(quick: bool = False) -> tuple[pd.DataFrame, pd.DataFrame, list[s
                      "earth_sphere_shift_rel_predicted_from_g": world.get("earth_sphere_shift_rel_predicted_from_g",
                                                                           math.nan),
                      "standard_atmosphere_shift_rel": world.get("standard_atmosphere_shift_rel", math.nan)})
-    s = crosscheck("F-16", 0.57, 15.0, ConstantPitch.name, stock=True, rel_tol=rel_tol)
+    s = crosscheck("F-16", 0.57, 15.0, ConstantPitch(), stock=True, rel_tol=rel_tol)
     g = s["gap"]
     stock = pd.DataFrame([
         {"item": "Q domain, elevator-0 polar extracted from JSBSim", "kt": s["v_launch_kt_q_clean"]},
@@ -296,27 +288,27 @@ def main():
     their nominal T/W, ramp 15 deg, both laws; the stock f16), kept in validation/results/jsbsim_crosscheck.json."""
     import time
 
-    from .benchio import save
-    runs = [(name, "constant-psi") for name in ("F-4", "A-10", "F-15", "F-16")] + [("F-16", "optimum-alpha")]
+    from .. import keep
+    runs = [(name, ConstantPitch()) for name in ("F-4", "A-10", "F-15", "F-16")] + [("F-16", OptimumAlpha())]
     rows, full = [], {}
     for name, law in runs:
         t0 = time.perf_counter()
         ac = load_aircraft(name)
         r = crosscheck(ac, ac.nominal_tw, 15.0, law)
         w = r["world"]
-        rows.append((f"{name} {law}", r["v_launch_kt_q"], r["v_launch_kt_sim"], r["v_launch_kt_jsbsim"],
+        rows.append((f"{name} {law.name}", r["v_launch_kt_q"], r["v_launch_kt_sim"], r["v_launch_kt_jsbsim"],
                      r["dt_study"][1]["v_launch_kt_jsbsim"], r["max_dtheta_deg"], r["dt_study"][1]["max_dtheta_deg"],
                      r["max_dv_kt"], r["max_dh_ft"], r["max_dalpha_deg"], 100 * w["earth_sphere_shift_rel"],
                      100 * w["earth_sphere_shift_rel_predicted_from_g"], 100 * w["standard_atmosphere_shift_rel"],
                      time.perf_counter() - t0))
-        full[f"{name} {law}"] = dict(r)
+        full[f"{name} {law.name}"] = dict(r)
     head = ("case", "V_q kt", "V_sim kt", "V_jsb kt", "V_jsb dt/2", "dth deg", "dth dt/2", "dV kt", "dh ft",
             "dalpha deg", "sphere %", "pred %", "std atm %", "s")
     print(" | ".join(head))
     for row in rows:
         print(" | ".join([row[0]] + [f"{x:.5g}" for x in row[1:]]))
     t0 = time.perf_counter()
-    stock = crosscheck("F-16", 0.57, 15.0, "constant-psi", stock=True)
+    stock = crosscheck("F-16", 0.57, 15.0, ConstantPitch(), stock=True)
     print(f"\nstock f16 (T/W 0.57, ramp 15 deg, {time.perf_counter() - t0:.1f} s):")
     for key in ("v_launch_kt_q", "v_launch_kt_q_clean", "v_launch_kt_sim", "v_launch_kt_sim_constant_thrust",
                 "v_launch_kt_jsbsim", "v_launch_kt_jsbsim_half_dt", "v_launch_kt_jsbsim_constant_thrust",
@@ -325,7 +317,7 @@ def main():
     for key, value in {**stock["gap"], **stock["flight"]}.items():
         print(f"  {key}: {value}")
     full["stock f16"] = dict(stock)
-    print(f"kept in {save('jsbsim_crosscheck', jsonable(full))}")
+    print(f"kept in {keep('jsbsim_crosscheck', full)}")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 """Benchmark: Monte Carlo runs per second and peak memory, against JSBSim flying the same flight.
 
-`python -m validation.bench_montecarlo` (part of `make bench`) prints, and keeps in
-validation/results/bench_montecarlo.json:
+`python -m validation.benchmarks.bench_montecarlo` (part of `make bench`) prints, and keeps in
+validation/benchmarks/results/bench_montecarlo.json:
 - runs per second and peak memory of `montecarlo.run_study` for N = 10^4, 10^5, 10^6 (F-16, T/W 0.57,
   15 deg ramp, constant psi, default controller, nominal exit 5 kt above the Q-domain launch speed,
   errors 3 % thrust, 2 % weight, 3 kt, 5 C; two local worker processes; every run written to Parquet;
@@ -21,7 +21,7 @@ import time
 from sim import DT_S
 
 from .bench_sim import BENCH_DT_S
-from .benchio import save
+from .common import save
 
 SIZES = (10_000, 100_000, 1_000_000)
 WORKERS = 2
@@ -67,7 +67,7 @@ def setup():
 
 def fly_with_controller(args):
     count, offset = args
-    from validation.jsbsim_fly import fly as jsbsim_fly
+    from validation.jsbsim.fly import fly as jsbsim_fly
     ac, v_q, fo, _, _ = setup()
     jsbsim_fly(fo, [v_q + 5.0], 0.57)  # model written and loaded once before the clock starts
     t0 = time.perf_counter()
@@ -81,8 +81,8 @@ def fly_alone(args):
     count, offset = args
     from aircraft import SEA_LEVEL
     from sim import Runs
-    from validation.jsbsim_fly import JsbsimSetup, open_sessions
-    from validation.jsbsim_model import write_aircraft
+    from validation.jsbsim.fly import JsbsimSetup, open_sessions
+    from validation.jsbsim.session import write_aircraft
     ac, v_q, _, hold, t_end = setup()
     js = JsbsimSetup()
     files = write_aircraft(ac, js.planet, "hold")

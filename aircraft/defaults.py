@@ -1,0 +1,57 @@
+"""Defaults and allowed ranges shared by the whole project: each lives here and nowhere else.
+
+The command line's defaults and help text read them from here; the library's dataclasses check
+against them. Angles are degrees here (they are what a person reads and types); code converts.
+"""
+
+RAMP_DEG = 15.0
+"""The report's baseline ramp exit angle, deg (command-line default where a ramp is optional)."""
+
+RAMP_MAX_DEG = 60.0
+"""Ramp exit angles are allowed in (0, RAMP_MAX_DEG) deg."""
+
+TW_MAX = 10.0
+"""Largest thrust/weight accepted."""
+
+ALPHA_MAX_DEG = 15.0
+"""The optimum-alpha law's default alpha limit (and trim alpha), deg: the report's baseline."""
+
+ALPHA_EXIT_LIMIT_DEG = 30.0
+"""|alpha at the ramp exit| must be below this, deg."""
+
+T_MAX_S = 30.0
+"""Default end of time of a time-domain fly-out, s (a fly-out to trim takes 3-10 s)."""
+
+DT_S = 0.02
+"""Default RK4 step, s. The launch speed is then within 1e-5 of its dt -> 0 limit for both laws
+with the default controller (validation/benchmarks/bench_sim.py measures it)."""
+
+DT_MAX_S = 0.1
+"""Largest RK4 step accepted on the command line, s."""
+
+ENGINE_CHUNK_RUNS = 16384
+"""Runs the batch engine integrates together; larger batches are flown chunk after chunk."""
+
+STUDY_CHUNK_RUNS = 8192
+"""Runs per chunk of a Monte Carlo study (a unit of work for a worker; results do not depend on it)."""
+
+MARGIN_CHUNK_RUNS = 2048
+"""Runs per chunk of a margin study (each run is a launch-speed search)."""
+
+MARGIN_SEARCH_REL_TOL = 1e-5
+"""Relative bracket width of each run's launch-speed search in a margin study (about 0.001 kt on 100 kt)."""
+
+MARGIN_RUNS = 10000
+"""Default number of sampled runs of a margin study."""
+
+V_SEARCH_KT = (20.0, 600.0)
+"""Exit speeds a launch-speed search may try, kt."""
+
+SEARCH_REL_TOL = 1e-9
+"""Default relative width of the final bracket of a time-domain launch-speed search."""
+
+SPEEDS_PER_ROUND = 8
+"""Exit speeds flown per bracket and round of a time-domain launch-speed search."""
+
+REPORT_WORKERS = 2
+"""Local worker processes of the report (and the demo that writes it)."""
