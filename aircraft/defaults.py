@@ -29,6 +29,20 @@ with the default controller (validation/benchmarks/bench_sim.py measures it)."""
 DT_MAX_S = 0.1
 """Largest RK4 step accepted on the command line, s."""
 
+EXIT_HEIGHT_FT = 60.0
+"""Default height of the ramp exit above the surface, ft: about a carrier's flight deck above the sea
+(Nimitz class: some 60 ft); a fly-out that comes down this far ends as *impact*. An example, not a
+measured value: give the ramp's own with ``--exit-height-ft``."""
+
+COMPLETION_HOLD_S = 1.0
+"""A fly-out is complete (flyaway) when its conditions of completion (sim.monitor) have held this long, s:
+never on a single sample."""
+
+STEADY_G = 0.02
+"""Above the trim speed, with theta >= 0 and thrust at least the drag, accelerations along and normal to the
+path below this (g) are a climb settling to its steady state (sim.monitor): a fly-out exiting well above its
+trim speed slows into its steady climb without ever accelerating, and is complete once it is there."""
+
 ENGINE_CHUNK_RUNS = 16384
 """Runs the batch engine integrates together; larger batches are flown chunk after chunk."""
 

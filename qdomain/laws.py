@@ -47,6 +47,9 @@ class Law(Protocol):
     def held_attitude(self, ramp_rad: float) -> float | None:
         """The pitch attitude the law holds constant, if it holds one."""
 
+    def max_alpha(self, ramp_rad: float) -> float:
+        """The largest alpha the law commands on a Q-domain path (theta >= 0 there), rad."""
+
     @classmethod
     def stack(cls, laws: Sequence["Law"], ramps_rad: Sequence[float]) -> "Law": ...
 
@@ -103,6 +106,9 @@ class ConstantPitch:
 
     def held_attitude(self, ramp_rad: float) -> float:
         return self.psi(ramp_rad)
+
+    def max_alpha(self, ramp_rad: float) -> float:
+        return self.psi(ramp_rad)  # alpha = psi - theta, theta >= 0
 
     @classmethod
     def stack(cls, laws, ramps_rad) -> "ConstantPitch":
@@ -163,6 +169,9 @@ class OptimumAlpha:
     def held_attitude(self, ramp_rad: float) -> None:
         return None
 
+    def max_alpha(self, ramp_rad: float) -> float:
+        return self.alpha_max_rad
+
     @classmethod
     def stack(cls, laws, ramps_rad) -> "OptimumAlpha":
         return cls(np.array([law.alpha_max_rad for law in laws], dtype=float),
@@ -173,15 +182,22 @@ class OptimumAlpha:
                             None if self.alpha_trim_rad is None else _scalar_or_take(self.alpha_trim_rad, idx))
 
     def choose(self, aero, tau, alpha_e, q, theta) -> AlphaChoice:
-        return optimum_alpha(aero, tau, alpha_e, q, theta, self.alpha_max_rad)
+        """``optimum_alpha``; where no alpha <= alpha_max keeps F > 0 (the aircraft decelerates whatever it
+        does, as just after a low-thrust exit) the best dtheta/dQ has no meaning, and the law holds
+        alpha_max (the most lift it allows)."""
+        ch = optimum_alpha(aero, tau, alpha_e, q, theta, self.alpha_max_rad)
+        lost = np.isnan(ch.alpha_rad)
+        if not lost.any():
+            return ch
+        alpha = np.where(lost, self.alpha_max_rad, ch.alpha_rad)
+        normal, along = path_accels_g(aero, tau, alpha_e, q, alpha, theta)
+        return AlphaChoice(alpha, normal, along, ch.level)
 
     def flown_alpha(self, aero, tau, alpha_e, q, theta, ramp_rad, q_trim):
-        """The Q-domain solution ends at the trim point; in time the fly-out goes on, and from the trim
-        speed on the law holds alpha_trim (the trimmed condition, from which the aircraft climbs away),
-        as constant psi holds its psi. Where no alpha keeps F > 0 the law has no answer and the command
-        stays at alpha_max."""
-        alpha = optimum_alpha(aero, tau, alpha_e, q, theta, self.alpha_max_rad).alpha_rad
-        alpha = np.where(np.isfinite(alpha), alpha, self.alpha_max_rad)
+        """The law's alpha (``choose``). The Q-domain solution ends at the trim point; in time the fly-out
+        goes on, and from the trim speed on the law holds alpha_trim (the trimmed condition, from which the
+        aircraft climbs away), as constant psi holds its psi."""
+        alpha = self.choose(aero, tau, alpha_e, q, theta).alpha_rad
         return np.where(q >= q_trim, self.trim_alpha(), alpha)
 
     def attitude_command(self, aero, tau, alpha_e, q, theta, theta_dot, ramp_rad, q_trim):

@@ -176,7 +176,39 @@ def _best_ratio_alpha(aero, tau, alpha_e, q, theta, amin, amax):
         start = _parabola_vertex(*(grid[j, c + d] for d in (-1, 0, 1)), *(ratio[j, c + d] for d in (-1, 0, 1)))
         result[j] = _refine_max(aero.take(j), tau[j], alpha_e[j], q[j], theta[j], lo, mid[j], hi, amin[j], amax[j],
                                 start)
+    lost = np.nonzero(~feasible)[0]
+    if lost.size:  # no sample has F > 0: F > 0 may still hold on an interval narrower than the samples' spacing
+        found = _narrow_interval_best(aero.take(lost), tau[lost], alpha_e[lost], q[lost], theta[lost], amin[lost],
+                                      amax[lost])
+        result[lost], feasible[lost] = found, np.isfinite(found)
     return np.where(feasible, result, np.nan)
+
+
+def _narrow_interval_best(aero, tau, alpha_e, q, theta, amin, amax):
+    """Where F <= 0 at every sample: the largest F over [amin, amax] (F is concave in alpha: one maximum),
+    and where it is > 0, the maximum of N/F inside the interval of alpha where F > 0 (N/F falls to -inf
+    at its ends): golden section. NaN where F <= 0 at every alpha. This is where a path nears its
+    turning point (F -> 0): the interval shrinks to a point, and the law must still find it."""
+    def along(a):
+        return path_accels_g(aero, tau, alpha_e, q, a, theta)[1]
+
+    a_f = _golden_max(along, amin.copy(), amax.copy())
+    out = np.full(q.shape, np.nan)
+    k = np.nonzero(along(a_f) > 0.0)[0]
+    if k.size == 0:
+        return out
+    sub = aero.take(k)
+    args = (tau[k], alpha_e[k], q[k], theta[k])
+    lo = _inside_positive_f(sub, *args, a_f[k], amin[k].copy())
+    hi = _inside_positive_f(sub, *args, a_f[k], amax[k].copy())
+
+    def ratio(a):
+        n, f = path_accels_g(sub, *args[:3], a, args[3])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(f > 0.0, n / f, -np.inf)
+
+    out[k] = _golden_max(ratio, lo, hi)
+    return out
 
 
 def _parabola_vertex(x0, x1, x2, y0, y1, y2):

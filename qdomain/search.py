@@ -7,8 +7,9 @@ a batch in one go (the RK4 engine, JSBSim instances side by side) is vectorised 
 cases. The margin must be a smooth function of x near its root (the smallest flight-path angle is;
 the search ends with linear interpolation in the last bracket).
 
-The search: a first bracket around a guess, moved or widened until it holds a sign change or hits
-the limits (``Bracketing``); then rounds of ``per_round`` points evenly inside the bracket, the new
+The search: a first bracket around a guess, flown at its ends and at ``per_round`` points inside (the
+lowest passing point and the one below it become the bracket), moved or widened until it holds a sign
+change or hits the limits (``Bracketing``); then rounds of ``per_round`` points evenly inside the bracket, the new
 bracket being the first passing point and the one below it, until it is narrower than ``rel_tol``
 of its upper end; then linear interpolation of the margin inside it.
 """
@@ -74,9 +75,19 @@ def lowest_passing(evaluate: Callable, guess, bracketing: Bracketing = Bracketin
     lo = np.maximum(x_min, b.below * guess)
     hi = np.minimum(x_max, b.above * guess)
     cases = np.arange(n)
-    m = evaluate(np.concatenate([cases, cases]), np.concatenate([lo, hi]))
+    frac = np.arange(1, per_round + 1) / (per_round + 1)
+    # The first round flies the bracket's ends and per_round points inside it: a margin that passes inside
+    # a bracket whose both ends fail (it need not be monotonic far from its root) is not missed.
+    x = np.column_stack([lo, lo[:, None] + (hi - lo)[:, None] * frac[None, :], hi])
+    m = evaluate(np.repeat(cases, per_round + 2), x.ravel()).reshape(n, per_round + 2)
     evaluations = m.size
-    m_lo, m_hi = m[:n].copy(), m[n:].copy()
+    ok = m >= 0
+    first = np.where(ok.any(axis=1), np.argmax(ok, axis=1), per_round + 1)
+    inside = ok.any(axis=1) & (first > 0)
+    lo = np.where(inside, x[cases, np.maximum(first - 1, 0)], lo)
+    hi = np.where(inside, x[cases, first], hi)
+    m_lo = np.where(inside, m[cases, np.maximum(first - 1, 0)], m[:, 0])
+    m_hi = np.where(inside, m[cases, first], m[:, -1])
     for _ in range(b.max_rounds):  # until each bracket holds its root, or hits the limits
         down = (m_lo >= 0) & (lo > x_min)
         up = ~down & (m_hi < 0) & (hi < x_max)
@@ -92,7 +103,6 @@ def lowest_passing(evaluate: Callable, guess, bracketing: Bracketing = Bracketin
         evaluations += m.size
         m_lo[d], m_hi[u] = m[:d.size], m[d.size:]
     active = (m_lo < 0) & (m_hi >= 0)
-    frac = np.arange(1, per_round + 1) / (per_round + 1)
     while True:
         active &= hi - lo > rel_tol * hi
         i = np.nonzero(active)[0]

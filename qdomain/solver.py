@@ -6,6 +6,15 @@ follow by quadrature along the same integration (ds = W/(rho S g) dQ/F, dt = ds/
 State vector, in Q: [theta, s~, t~, x~, h~] with ds~/dQ = 1/F, dt~/dQ = 1/(F sqrt Q),
 dx~/dQ = cos(theta)/F, dh~/dQ = sin(theta)/F, all zero at trim (so negative at launch).
 
+Through a turning point. Where the along-path acceleration F falls to zero before theta reaches the
+ramp angle, Q stops decreasing along the path (going back in time the aircraft was slower: it
+decelerated after the exit, then accelerated), and dtheta/dQ = N / (2 Q F) is infinite there. The
+exact solution goes on with the nondimensional arc length s~ as the independent variable (eqs 2.18,
+2.19: dQ/ds~ = F, dtheta/ds~ = N / (2 Q), dt~/ds~ = 1/sqrt(Q), dx~/ds~ = cos theta, dh~/ds~ = sin theta),
+which is regular through it, from the last point the Q integration reached, until theta reaches the
+ramp angle. A case is infeasible only where the trim point does not exist or cannot be accelerated
+to, or where the path from the trim point never reaches the ramp angle (the reason says which).
+
 Cases are solved in batches (``solve_batch``): one vectorized integration per aerodynamic model.
 """
 
@@ -28,6 +37,7 @@ RTOL, ATOL = 1e-10, 1e-12
 """Default integration tolerances (relative, absolute) in the Q domain."""
 
 Q_FLOOR_FRACTION = 1e-6  # integrate down to this fraction of Q_trim at most
+ARC_SPAN_ND = 100.0  # the arc-length continuation goes at most this far (s~; 100 x W/(rho S g), some 150,000 ft)
 PATH_SAMPLES = 200  # evenly spaced points added to the step nodes of a returned path
 
 
@@ -101,8 +111,10 @@ class QCase:
 
 @dataclass(frozen=True, eq=False)
 class QPath:
-    """The solved path, ascending in Q (from the lowest Q reached to trim). Radians; accelerations
-    in g; dtheta_dq in radians per unit Q; nondimensional quadratures measured from trim."""
+    """The solved path in flight order, from its first point (the launch point, or as far as the path
+    was continued) to trim. Q ascends along it except before a turning point, where the aircraft
+    decelerated (F < 0) after the exit. Radians; accelerations in g; dtheta_dq in radians per unit Q;
+    nondimensional quadratures measured from trim (s_nd is also the arc length of the continuation)."""
 
     q: np.ndarray
     theta_rad: np.ndarray
@@ -116,17 +128,29 @@ class QPath:
     x_nd: np.ndarray
     h_nd: np.ndarray
     dense: DenseSegments = field(repr=False)
+    dense_arc: DenseSegments | None = field(default=None, repr=False)  # [Q, theta, t~, x~, h~] against s~
+
+    @property
+    def turning(self) -> bool:
+        """Whether Q has a minimum inside the path (the aircraft decelerated after the exit)."""
+        return self.dense_arc is not None
+
+    @property
+    def q_min(self) -> float:
+        return float(np.min(self.q))
 
     @property
     def psi_rad(self) -> np.ndarray:
         return self.alpha_rad + self.theta_rad
 
     def theta_at(self, q) -> np.ndarray:
-        """Climb angle (rad) at any Q inside the solved range, from the integrator's interpolant."""
+        """Climb angle (rad) at any Q of the part of the path solved in Q (where Q rises along it: from
+        the turning point, if any, to trim), from the integrator's interpolant."""
         q = np.asarray(q, dtype=float)
-        lo, hi = self.q[0], self.q[-1]
+        lo = float(self.dense.x_start[-1] + self.dense.h[-1]) if self.dense.h.size else self.q[-1]
+        hi = self.q[-1]
         if np.any((q < lo - 1e-12) | (q > hi + 1e-12)):
-            raise ValueError(f"Q outside the solved range [{lo:.6g}, {hi:.6g}]")
+            raise InputError(f"Q outside the part of the path solved in Q, [{lo:.6g}, {hi:.6g}]")
         return self.dense(np.atleast_1d(q))[:, 0].reshape(q.shape)
 
 
@@ -229,6 +253,9 @@ class _Members:
         self.tau = np.array([c.tw for c in cases])
         self.alpha_e = np.array([c.aircraft.thrust_angle_rad for c in cases])
         self.ramp = np.array([c.ramp_rad for c in cases])
+        self.stall = np.array([c.aircraft.alpha_stall_rad for c in cases])
+        # Members whose law may command alpha above the stall limit (their trim alpha is below it: _trim_check).
+        self.may_stall = np.array([c.law.max_alpha(c.ramp_rad) > c.aircraft.alpha_stall_rad for c in cases])
         kinds = [type(c.law) for c in cases]
         self.laws = []  # (stacked law, member mask, position of each member within its law's stack)
         for kind in dict.fromkeys(kinds):
@@ -251,6 +278,14 @@ class _Members:
                 alpha[sel], normal[sel], along[sel], level[sel] = ch.alpha_rad, ch.normal_g, ch.along_g, ch.level
         return AlphaChoice(alpha, normal, along, level)
 
+    def above_stall(self, q, theta, idx):
+        """alpha - alpha_stall (rad) where the law may exceed the stall, else -1 (the event never fires)."""
+        out = np.full(q.shape, -1.0)
+        sel = self.may_stall[idx]
+        if sel.any():
+            out[sel] = self.choose(q[sel], theta[sel], idx[sel]).alpha_rad - self.stall[idx[sel]]
+        return out
+
     def rhs(self, q, y, idx):
         theta = y[:, 0]
         ch = self.choose(q, theta, idx)
@@ -268,8 +303,12 @@ def _infeasible(case, reason, q_trim=math.nan) -> QSolution:
 
 
 def _trim_check(case: QCase):
-    """(q_trim, reason) where reason is '' when the trim point exists and can be accelerated to."""
+    """(q_trim, reason) where reason is '' when the trim point exists, is below the stall and can be
+    accelerated to."""
     ac, a_trim = case.aircraft, case.alpha_trim_rad
+    if a_trim > ac.alpha_stall_rad:
+        return math.nan, (f"no trim below the stall: the law trims at alpha {a_trim / DEG:g} deg, above "
+                          f"{ac.name}'s stall limit {ac.alpha_stall_rad / DEG:g} deg")
     cl, _ = ac.aero.coefficients(a_trim)
     if not cl > 0:
         return math.nan, (f"no trim: C_L at alpha_trim {a_trim / DEG:g} deg is {float(cl):.4g} (must be > 0)")
@@ -355,33 +394,104 @@ def _solve_group(cases, q_trim, stop_theta, stop_q, rtol, atol, record_path):
     events = [
         Event(lambda q, y, idx: y[:, 0] - members.ramp[idx], terminal=False, direction=1.0),
         Event(lambda q, y, idx: y[:, 0] - theta_end[idx], terminal=True, direction=1.0),
+        Event(lambda q, y, idx: members.above_stall(q, y[:, 0], idx), terminal=False, direction=1.0),
     ]
     sol = solve_batch_ivp(members.rhs, q_trim, np.zeros((n, 5)), q_end, events, rtol=rtol, atol=atol,
                           dense_output=record_path)
+    arc = _continue_in_arc_length(members, sol, q_trim, q_end, theta_end, rtol, atol, record_path)
     out = []
     for i, case in enumerate(cases):
         launch_q = sol.x_events[0][i]
-        path = _path(members, sol, i, q_trim[i]) if record_path else None
-        if launch_q.size == 0:
-            out.append(_no_launch(case, q_trim[i], sol, i, path))
+        j = arc.index.get(i)
+        path = _path(members, sol, i, q_trim[i], arc, j) if record_path else None
+        stalls = [(float(q), float(y[0])) for q, y in zip(sol.x_events[2][i], sol.y_events[2][i], strict=True)
+                  if not launch_q.size or q > launch_q[0]]  # before the launch point (Q falls along the integration)
+        if launch_q.size:
+            q_l, y_l = float(launch_q[0]), sol.y_events[0][i][0]
+            s_l = float(y_l[1])
+        elif j is not None and arc.sol.x_events[0][j].size:
+            z_l = arc.sol.y_events[0][j][0]  # [Q, theta, t~, x~, h~] at s~ = the event's abscissa
+            q_l, s_l = float(z_l[0]), float(arc.sol.x_events[0][j][0])
+            y_l = np.array([z_l[1], s_l, z_l[2], z_l[3], z_l[4]])
+            stalls += [(float(z[0]), float(z[1])) for s, z in zip(arc.sol.x_events[4][j], arc.sol.y_events[4][j],
+                                                                   strict=True) if s > s_l]
+        else:
+            out.append(_no_launch(case, q_trim[i], sol, i, arc, j, path))
             continue
-        q_l, y_l = float(launch_q[0]), sol.y_events[0][i][0]
+        if stalls:
+            q_s, theta_s = stalls[0]
+            reason = (f"infeasible: the law commands alpha above {case.aircraft.name}'s stall limit "
+                      f"{case.aircraft.alpha_stall_rad / DEG:g} deg at Q = {q_s:.4g} (theta = "
+                      f"{theta_s / DEG:.3f} deg), on the way from the {case.ramp_rad / DEG:g} deg ramp to trim")
+            out.append(replace(_infeasible(case, reason, q_trim[i]), path=path))
+            continue
         ch = members.choose(np.array([q_l]), np.array([members.ramp[i]]), np.array([i]))
         slope = 0.0 if ch.level[0] else float(dtheta_dq(q_l, ch.normal_g[0], ch.along_g[0]))
         out.append(QSolution(case, True, "", float(q_trim[i]), q_l, float(ch.alpha_rad[0]), float(ch.along_g[0]),
-                             float(ch.normal_g[0]), slope, bool(ch.level[0]), *map(float, y_l[1:]), path))
+                             float(ch.normal_g[0]), slope, bool(ch.level[0]), s_l, *map(float, y_l[2:]), path))
     return out
 
 
-def _no_launch(case, q_trim, sol, i, path) -> QSolution:
-    theta_deg = sol.y[i, 0] / DEG
+@dataclass(frozen=True)
+class _Arc:
+    """The arc-length continuation of the members whose Q integration met F = 0 (``index``: member ->
+    row of ``sol``); ``sol`` has state [Q, theta, t~, x~, h~] against s~, or is None."""
+
+    index: dict
+    sol: object
+
+
+def _continue_in_arc_length(members, sol, q_trim, q_end, theta_end, rtol, atol, record_path) -> _Arc:
+    """Go on past F = 0 with s~ as the independent variable, for the members whose Q integration stopped
+    there (SINGULAR: dtheta/dQ infinite) before their end: to the ramp angle (or the stop angle), or until
+    the path turns away from it (N = 0), or Q falls to the floor."""
+    rows = np.nonzero((sol.status == SINGULAR) & (sol.y[:, 0] < theta_end))[0]
+    if rows.size == 0:
+        return _Arc({}, None)
+    y = sol.y[rows]
+    z0 = np.column_stack([sol.x[rows], y[:, 0], y[:, 2], y[:, 3], y[:, 4]])
+    s0 = y[:, 1]
+    q_floor = q_end[rows]
+
+    def rhs(s, z, k):
+        i = rows[k]
+        q, theta = z[:, 0], z[:, 1]
+        ch = members.choose(q, theta, i)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            slope = np.where(ch.level, 0.0, ch.normal_g / (2.0 * q))
+            return np.stack([ch.along_g, slope, 1.0 / np.sqrt(q), np.cos(theta), np.sin(theta)], axis=1)
+
+    def normal(s, z, k):
+        return members.choose(z[:, 0], z[:, 1], rows[k]).normal_g
+
+    events = [
+        Event(lambda s, z, k: z[:, 1] - members.ramp[rows[k]], terminal=False, direction=1.0),
+        Event(lambda s, z, k: z[:, 1] - theta_end[rows[k]], terminal=True, direction=1.0),
+        Event(lambda s, z, k: q_floor[k] - z[:, 0], terminal=True, direction=1.0),  # Q down to the floor
+        Event(normal, terminal=True, direction=1.0),  # N = 0 rising backwards: theta has its maximum here
+        Event(lambda s, z, k: members.above_stall(z[:, 0], z[:, 1], rows[k]), terminal=False, direction=1.0),
+    ]
+    arc = solve_batch_ivp(rhs, s0, z0, s0 - ARC_SPAN_ND, events, rtol=rtol, atol=atol, dense_output=record_path)
+    return _Arc({int(i): j for j, i in enumerate(rows)}, arc)
+
+
+def _no_launch(case, q_trim, sol, i, arc, j, path) -> QSolution:
     ramp_deg = case.ramp_rad / DEG
-    if sol.status[i] == SINGULAR:
-        reason = (f"infeasible: the along-path acceleration falls to zero at theta = {theta_deg:.3f} deg "
-                  f"(Q = {sol.x[i]:.4g}), before the ramp angle {ramp_deg:g} deg is reached: "
-                  "too little thrust for this ramp")
+    if j is not None:
+        a = arc.sol
+        q, theta_deg = float(a.y[j, 0]), a.y[j, 1] / DEG
+        if a.status[j] == TERMINAL_EVENT and a.event[j] == 3:
+            reason = (f"infeasible: going back from the trim point the path reaches at most theta = "
+                      f"{theta_deg:.3f} deg (Q = {q:.4g}), below the ramp angle {ramp_deg:g} deg: no exit "
+                      "from this ramp leads to the trim point under this law")
+        elif a.status[j] == TERMINAL_EVENT and a.event[j] == 2:
+            reason = (f"infeasible: theta only reaches {theta_deg:.3f} deg where Q falls to {q:.3g}; "
+                      f"the ramp angle {ramp_deg:g} deg is never reached")
+        else:
+            reason = (f"infeasible: the path through the turning point did not reach the ramp angle "
+                      f"{ramp_deg:g} deg (stopped at theta = {theta_deg:.3f} deg, Q = {q:.4g})")
     elif sol.status[i] == REACHED_END:
-        reason = (f"infeasible: theta only reaches {theta_deg:.3f} deg down to Q = {sol.x[i]:.3g}; "
+        reason = (f"infeasible: theta only reaches {sol.y[i, 0] / DEG:.3f} deg down to Q = {sol.x[i]:.3g}; "
                   f"the ramp angle {ramp_deg:g} deg is never reached")
     elif sol.status[i] == TERMINAL_EVENT:
         reason = "internal: stopped before the ramp angle"  # cannot happen: stop angle >= ramp
@@ -390,7 +500,9 @@ def _no_launch(case, q_trim, sol, i, path) -> QSolution:
     return replace(_infeasible(case, reason, q_trim), path=path)
 
 
-def _path(members, sol, i, q_trim) -> QPath:
+def _path(members, sol, i, q_trim, arc, j) -> QPath:
+    """The path in flight order: the arc-length part (if any, from where it stopped to where the Q
+    integration had stopped), then the Q part up to trim."""
     dense = sol.dense[i]
     nodes = np.append(dense.x_nodes, sol.x[i]) if dense.h.size else np.array([q_trim])
     q_lo = float(sol.x[i])
@@ -399,9 +511,20 @@ def _path(members, sol, i, q_trim) -> QPath:
     y = dense(q) if dense.h.size else np.zeros((q.size, 5))
     if q[-1] == q_trim:
         y[-1] = 0.0  # the trim point itself: theta and every quadrature start at zero there, exactly
+    dense_arc = None
+    if j is not None:
+        dense_arc = arc.sol.dense[j]
+        s_hi = float(dense_arc.x_start[0]) if dense_arc.h.size else float(arc.sol.x[j])
+        s_lo = float(arc.sol.x[j])
+        s = np.unique(np.concatenate([dense_arc.x_nodes, np.linspace(s_lo, s_hi, PATH_SAMPLES)]))
+        s = s[(s >= s_lo) & (s < s_hi)]
+        if s.size and dense_arc.h.size:
+            z = dense_arc(s)
+            q = np.concatenate([z[:, 0], q])
+            y = np.concatenate([np.column_stack([z[:, 1], s, z[:, 2], z[:, 3], z[:, 4]]), y])
     idx = np.full(q.size, i)
     ch = members.choose(q, y[:, 0], idx)
     with np.errstate(divide="ignore", invalid="ignore"):
         slope = np.where(ch.level, 0.0, dtheta_dq(q, ch.normal_g, ch.along_g))
     return QPath(q, y[:, 0], ch.alpha_rad, ch.along_g, ch.normal_g, slope, ch.level,
-                 y[:, 1], y[:, 2], y[:, 3], y[:, 4], dense)
+                 y[:, 1], y[:, 2], y[:, 3], y[:, 4], dense, dense_arc)

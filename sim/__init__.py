@@ -15,7 +15,7 @@ from aircraft.defaults import DT_S
 from .control import CONTROLLERS, Controller, Ideal, PitchController
 from .engine import FlyoutResult, fly_rk4
 from .launch import METHODS, LaunchSpeed, launch_speed, launch_speeds
-from .monitor import FlyoutMonitor, Sample, pass_margin
+from .monitor import Criteria, FlyoutMonitor, Sample, pass_margin
 from .reference import fly_dop853
 from .results import OUTCOMES, History, Metrics, Outcome
 from .setup import Flyout, Runs
@@ -47,6 +47,6 @@ def fly(flyout: Flyout, runs: Runs, method: str = "rk4", dt: float = DT_S, recor
     raise InputError(f"integrator {method!r}: allowed {', '.join(METHODS)}")
 
 
-__all__ = ["CONTROLLERS", "DT_S", "METHODS", "OUTCOMES", "Controller", "Flyout", "FlyoutMonitor", "FlyoutResult",
-           "History", "Ideal", "LaunchSpeed", "Metrics", "Outcome", "PitchController", "Runs", "Sample", "fly",
-           "fly_dop853", "fly_rk4", "launch_speed", "launch_speeds", "pass_margin"]
+__all__ = ["CONTROLLERS", "DT_S", "METHODS", "OUTCOMES", "Controller", "Criteria", "Flyout", "FlyoutMonitor",
+           "FlyoutResult", "History", "Ideal", "LaunchSpeed", "Metrics", "Outcome", "PitchController", "Runs", "Sample",
+           "fly", "fly_dop853", "fly_rk4", "launch_speed", "launch_speeds", "pass_margin"]

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aircraft.constants import DEG, fps_to_kt
+from aircraft.constants import DEG, G0_FT_S2, fps_to_kt
 from qdomain import airspeed_from_q, along_path_accel_g, normal_accel_g, trim_q
 
 from .control import DELTA, PSI, QRATE
@@ -40,6 +40,7 @@ class Point:
     tau: np.ndarray  # T/W at this airspeed
     delta_cmd: np.ndarray  # rad (NaN when the law is flown exactly)
     saturated: np.ndarray  # the effector could not give what the controller asked
+    along_g: np.ndarray  # acceleration along the flight path, g (F of eq 2.23)
 
     def take(self, j) -> "Point":
         return Point(*(np.atleast_1d(getattr(self, f))[j] for f in self.__dataclass_fields__))
@@ -136,7 +137,8 @@ def rates(flyout: Flyout, plant: Plant, s: np.ndarray, with_point: bool = False)
     point = Point(theta, theta_dot(), alpha, ctl.attitude(s, alpha, theta), q_nd, v, load_factor,
                   np.broadcast_to(thrust / plant.weight, (n,)),
                   np.full(n, np.nan) if delta_cmd is None else delta_cmd,
-                  np.zeros(n, dtype=bool) if saturated is None else saturated)
+                  np.zeros(n, dtype=bool) if saturated is None else saturated,
+                  (ax * cos_t + ay * sin_t) * (1.0 / G0_FT_S2))
     return d, point
 
 

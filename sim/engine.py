@@ -17,7 +17,7 @@ from aircraft.constants import fps_to_kt
 from aircraft.defaults import DT_S, ENGINE_CHUNK_RUNS
 
 from .dynamics import DELTA, VY, H, Plant, X, history_rows, initial_state, rates
-from .monitor import FlyoutMonitor, Sample
+from .monitor import Criteria, FlyoutMonitor, Sample
 from .results import HISTORY_COLUMNS, History, Metrics
 from .setup import Flyout, Runs
 
@@ -44,7 +44,7 @@ def sample_of(state: np.ndarray, point) -> Sample:
     """The monitor's sample of states with their rates (the simulator's own engines)."""
     finite = np.isfinite(point.theta) & np.isfinite(state[DELTA]) & np.isfinite(state[H])
     return Sample(point.theta, state[H], state[X], point.q_nd, point.alpha, point.load_factor_g, point.saturated,
-                  finite, point.theta_dot, state[VY])
+                  finite, point.theta_dot, state[VY], point.along_g)
 
 
 def fly_rk4(flyout: Flyout, runs: Runs, dt: float = DT_S, record=(), stop_when_done: bool = True,
@@ -76,7 +76,7 @@ def _fly_chunk(flyout, runs, dt, record, stop_when_done):
     act = np.arange(n)
     plant = Plant.of(flyout, runs)
     state = initial_state(flyout, plant)
-    monitor = FlyoutMonitor(plant.q_trim, flyout.aircraft.alpha_stall_rad, flyout.max_sink_ft, stop_when_done)
+    monitor = FlyoutMonitor(plant.q_trim, Criteria.of(flyout), stop_when_done)
     steps = int(math.ceil(flyout.t_max_s / dt - 1e-9))
     for k in range(steps + 1):
         t = k * dt

@@ -83,7 +83,7 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
     n = tw.size
     weight = np.broadcast_to(np.asarray(ac.weight_lb if weight_lb is None else weight_lb, dtype=float), (n,))
     rho = np.broadcast_to(np.asarray(atmosphere.density_slug_ft3 if rho is None else rho, dtype=float), (n,))
-    search = replace(flyout, max_sink_ft=math.inf)  # the search needs each run's whole sink
+    search = replace(flyout, max_sink_ft=max_sink_ft)  # the search's criterion decides
 
     def evaluate(case_index, v_kt):
         runs = Runs(kt_to_fps(v_kt), tw[case_index], weight[case_index], rho[case_index])

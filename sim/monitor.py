@@ -2,17 +2,25 @@
 reference, the JSBSim fly-outs) feeds a ``FlyoutMonitor`` its samples, and the monitor keeps the
 metrics and decides when and how each run ends.
 
-Rules (Outcome):
-* stall: alpha above the aircraft's stall limit.
-* sink: the height lost below the highest point reached so far exceeds the allowed sink.
-* flyaway (complete): past the trim speed, climbing, and theta >= 0 (``completion_margin`` >= 0),
-  not at the first sample.
-* timeout: none of these by the end of time; diverged: the state stopped being finite.
+Rules (``Criteria``; outcome names say which criterion decided):
+* impact: the aircraft comes down to the surface, ``exit_height_ft`` below the ramp exit (ends the run).
+* stall: alpha above the aircraft's stall limit (ends the run).
+* complete: past the trim speed with theta >= 0, and either climbing and accelerating along the path
+  (theta' >= 0 and F >= 0) or settling into a steady climb (|F| and |N| below STEADY_G, thrust at least
+  the drag so that its energy does not fall), all held for ``hold_s``
+  (``completion_margin`` >= 0 throughout). Accelerating matters: above the trim speed, an aircraft that
+  climbs while it slows down (a zoom, or thrust below drag) is not flying away, it is on its way back
+  down. The run ends: flyaway, or sink if it lost more height than allowed on the way.
+* sink: the height lost below the highest point so far exceeded ``max_sink_ft`` (0: theta went below
+  zero, the report's criterion). It does not end the run: the run goes on to impact, stall or completion,
+  so that an aircraft that hits the sea is reported as an impact, not as a sink.
+* timeout: not complete by the end of time (sink if it sank); diverged: the state stopped being finite.
 
 Extremes between samples: with rates (theta', vy) the minimum of theta and the troughs and peaks of
 height are located on the cubic Hermite interpolant of the step, so to O(dt^4); without rates (JSBSim)
-the minimum of theta is the vertex of the parabola through the last three samples and heights are
-taken at the samples. The trim-speed crossing is interpolated linearly in Q between samples.
+the minimum of theta is the vertex of the parabola through the last three samples, heights are taken at
+the samples, and climbing and accelerating are read from successive samples. The trim-speed crossing is
+interpolated linearly in Q between samples.
 
 ``pass_margin`` is the one pass/fail test of a fly-out that every launch-speed search uses.
 """
@@ -21,10 +29,27 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aircraft.defaults import COMPLETION_HOLD_S, EXIT_HEIGHT_FT, STEADY_G
+
 from .results import OUTCOMES, Metrics, Outcome
 
-__all__ = ["OUTCOMES", "FlyoutMonitor", "Outcome", "Sample", "completion_margin", "hermite_min", "pass_margin",
-           "stall_margin"]
+__all__ = ["OUTCOMES", "Criteria", "FlyoutMonitor", "Outcome", "Sample", "completion_margin", "hermite_min",
+           "pass_margin", "stall_margin"]
+
+
+@dataclass(frozen=True)
+class Criteria:
+    """What decides a fly-out: the stall limit (rad), the allowed sink (ft), the height of the ramp exit
+    above the surface (ft) and how long completion must hold (s)."""
+
+    stall_rad: float
+    max_sink_ft: float = 0.0
+    exit_height_ft: float = EXIT_HEIGHT_FT
+    hold_s: float = COMPLETION_HOLD_S
+
+    @classmethod
+    def of(cls, flyout) -> "Criteria":
+        return cls(flyout.aircraft.alpha_stall_rad, flyout.max_sink_ft, flyout.exit_height_ft)
 
 
 @dataclass(frozen=True, eq=False)
@@ -42,14 +67,16 @@ class Sample:
     finite: np.ndarray
     theta_dot: np.ndarray | None = None
     vy: np.ndarray | None = None
+    along_g: np.ndarray | None = None
 
     def take(self, idx) -> "Sample":
         return Sample(*(None if v is None else v[idx] for v in (
             self.theta, self.h, self.x, self.q_nd, self.alpha, self.nz, self.saturated, self.finite, self.theta_dot,
-            self.vy)))
+            self.vy, self.along_g)))
 
 
-_FLYAWAY, _SINK, _STALL, _DIVERGED = int(Outcome.FLYAWAY), int(Outcome.SINK), int(Outcome.STALL), int(Outcome.DIVERGED)
+_FLYAWAY, _SINK, _STALL, _TIMEOUT, _DIVERGED, _IMPACT = (int(o) for o in (
+    Outcome.FLYAWAY, Outcome.SINK, Outcome.STALL, Outcome.TIMEOUT, Outcome.DIVERGED, Outcome.IMPACT))
 
 
 def stall_margin(alpha, stall_rad):
@@ -57,15 +84,20 @@ def stall_margin(alpha, stall_rad):
     return alpha - stall_rad
 
 
-def completion_margin(theta, theta_dot, q_nd, q_trim):
-    """>= 0 where the fly-out is complete: past the trim speed, climbing, theta >= 0 (1 s scales theta')."""
-    return np.minimum(np.minimum(theta_dot, theta), (q_nd - q_trim) / q_trim)
+def completion_margin(theta, theta_dot, q_nd, q_trim, along_g, nz_g):
+    """>= 0 where the conditions of completion hold (see the module docstring; 1 s scales theta', and the
+    normal acceleration is N = nz - cos theta); completion needs them held for ``hold_s``."""
+    climbing_out = np.minimum(theta_dot, along_g)
+    not_losing_energy = along_g + np.sin(theta)  # (T - D) / W
+    steady = np.minimum(STEADY_G - np.maximum(np.abs(along_g), np.abs(nz_g - np.cos(theta))), not_losing_energy)
+    return np.minimum(np.minimum(theta, (q_nd - q_trim) / q_trim), np.maximum(climbing_out, steady))
 
 
 def pass_margin(metrics: Metrics, max_sink_ft: float) -> np.ndarray:
     """>= 0 where a fly-out meets the criterion: its smallest theta (rad) when no sink is allowed, else
-    the allowance less its sink (ft). A stall or a divergence fails whatever the climb angle."""
-    ok = np.isin(metrics.outcome, (Outcome.FLYAWAY, Outcome.SINK, Outcome.TIMEOUT))
+    the allowance less its sink (ft). Only a completed fly-out passes: an impact, a stall, a divergence or a
+    timeout (not complete by the end of time) fails whatever the climb angle; a sink's margin is < 0."""
+    ok = np.isin(metrics.outcome, (Outcome.FLYAWAY, Outcome.SINK))
     value = metrics.min_theta_rad if max_sink_ft == 0 else max_sink_ft - metrics.max_sink_ft
     return np.where(ok, value, -np.inf)
 
@@ -102,13 +134,15 @@ class FlyoutMonitor:
     their outcome is still that of their first end.
     """
 
-    def __init__(self, q_trim, stall_rad: float, max_sink_ft: float, stop_when_done: bool = True):
+    def __init__(self, q_trim, criteria: Criteria, stop_when_done: bool = True):
         n = np.size(q_trim)
         self.q_trim = np.asarray(q_trim, dtype=float)
-        self.stall_rad, self.max_sink_ft, self.stop_when_done = stall_rad, max_sink_ft, stop_when_done
+        self.criteria, self.stop_when_done = criteria, stop_when_done
         self.met = Metrics.empty(n)
         self.h_max = np.zeros(n)
         self.ended = np.zeros(n, dtype=bool)
+        self.sank = np.zeros(n, dtype=bool)  # the sink allowance was exceeded at some time
+        self.ok_since = np.full(n, np.nan)  # when the conditions of completion began to hold (NaN: they do not)
         self.keep = np.ones(n, dtype=bool)
         self.prev: Sample | None = None
         self.prev_theta2 = np.full(n, np.nan)  # theta two samples back (the parabola without rates)
@@ -116,8 +150,9 @@ class FlyoutMonitor:
     def observe(self, t: float, dt_before: float, s: Sample, dt_after: float, end: Outcome | None = None):
         """Sample ``s`` of every active run at time t, ``dt_before`` after the previous one; ``dt_after``
         until the next (0 at the last). ``end``: the engine stopped every run here on a condition it
-        located itself (its own event functions, built from the rules above)."""
-        met, qt, p = self.met, self.q_trim, self.prev
+        located itself (with ``stall_margin`` and ``completion_margin`` as its event functions, the
+        surface, or the end of time)."""
+        met, qt, p, c = self.met, self.q_trim, self.prev, self.criteria
         theta_low, h_low, h_high = s.theta, s.h, s.h
         if p is not None:
             if s.theta_dot is not None:
@@ -157,27 +192,30 @@ class FlyoutMonitor:
             met.saturation_s[s.saturated] += dt_after
 
         finite = s.finite
-        stalled = finite & (s.alpha > self.stall_rad)
-        sank = finite & ~stalled & (met.max_sink_ft > self.max_sink_ft)
-        if end is not None:  # the engine's own located end: complete (unless a rule says otherwise), stall, ...
-            done = finite & ~stalled & ~sank & (end == _FLYAWAY)
+        impact = finite & (h_low <= -c.exit_height_ft)
+        stalled = finite & ~impact & (s.alpha > c.stall_rad)
+        self.sank |= finite & (met.max_sink_ft > c.max_sink_ft)
+        if s.theta_dot is not None:
+            holding = finite & (completion_margin(s.theta, s.theta_dot, s.q_nd, qt, s.along_g, s.nz) >= 0)
+        elif p is not None:  # no rates: climbing and accelerating between the last two samples
+            holding = finite & (s.q_nd >= qt) & (s.theta >= 0) & (s.theta >= p.theta) & (s.q_nd >= p.q_nd)
+        else:
+            holding = np.zeros(finite.shape, dtype=bool)
+        self.ok_since = np.where(holding, np.where(np.isnan(self.ok_since), t, self.ok_since), np.nan)
+        if end is not None:  # the engine's own located end (its rules are these; it located them)
             stop = np.ones(finite.shape, dtype=bool)
-            reached = done & np.isnan(met.t_trim_s)  # complete means past the trim speed: by now at the latest
-            met.t_trim_s[reached], met.x_trim_ft[reached] = t, s.x[reached]
+            done = np.full(finite.shape, end == _FLYAWAY)
             otherwise = int(end)
         else:
-            if p is not None:
-                climbing = s.theta_dot >= 0 if s.theta_dot is not None else s.theta >= p.theta
-                done = finite & (s.q_nd >= qt) & climbing & (s.theta >= 0)
-            else:
-                done = np.zeros(finite.shape, dtype=bool)
-            stop = ~finite | stalled | sank | done
-            otherwise = _FLYAWAY
+            done = holding & (t - self.ok_since >= c.hold_s - 1e-9)
+            stop = ~finite | impact | stalled | done
+            otherwise = _TIMEOUT
         if not self.stop_when_done:
             stop &= ~self.ended
         if stop.any():
             cause = np.where(done, _FLYAWAY, otherwise)
-            cause = np.where(~finite, _DIVERGED, np.where(stalled, _STALL, np.where(sank, _SINK, cause)))
+            cause = np.where((cause == _FLYAWAY) | (cause == _TIMEOUT), np.where(self.sank, _SINK, cause), cause)
+            cause = np.where(~finite, _DIVERGED, np.where(impact, _IMPACT, np.where(stalled, _STALL, cause)))
             met.outcome[stop] = cause[stop]
             met.t_end_s[stop] = t
             self.ended |= stop
@@ -190,12 +228,16 @@ class FlyoutMonitor:
         out = self.met.take(gone)
         stay = ~gone
         self.met, self.h_max, self.ended = self.met.take(stay), self.h_max[stay], self.ended[stay]
+        self.sank, self.ok_since = self.sank[stay], self.ok_since[stay]
         self.q_trim, self.keep, self.prev_theta2 = self.q_trim[stay], self.keep[stay], self.prev_theta2[stay]
         if self.prev is not None:
             self.prev = self.prev.take(stay)
         return out
 
     def finish(self, t_end: float) -> Metrics:
-        """The metrics of every run still in the batch; those that never ended time out at ``t_end``."""
-        self.met.t_end_s[~self.ended] = t_end  # outcome stays TIMEOUT
+        """The metrics of every run still in the batch; those that never ended time out at ``t_end`` (or, if
+        they sank more than allowed, end as sink)."""
+        open_ = ~self.ended
+        self.met.t_end_s[open_] = t_end
+        self.met.outcome[open_ & self.sank] = _SINK  # the others stay TIMEOUT
         return self.met

@@ -10,15 +10,20 @@ from aircraft.constants import DEG
 
 
 class Outcome(enum.IntEnum):
-    """How a fly-out ended (the rules: sim.monitor). flyaway: past trim speed, climbing, within the
-    allowed sink. sink: sank more than allowed. stall: alpha above the aircraft's stall limit.
-    timeout: none of these by the end of time. diverged: the state stopped being finite."""
+    """How a fly-out ended, named by the criterion that decided (the rules: sim.monitor).
+
+    flyaway: complete (past trim speed, climbing, theta >= 0, accelerating, held) within the allowed sink.
+    sink: lost more height than allowed (theta went below zero, by default) and did not hit the surface.
+    impact: came down to the surface below the ramp exit. stall: alpha above the stall limit.
+    timeout: not complete by the end of time, within the allowed sink. diverged: the state stopped being finite.
+    """
 
     FLYAWAY = 0
     SINK = 1
     STALL = 2
     TIMEOUT = 3
     DIVERGED = 4
+    IMPACT = 5
 
 
 OUTCOMES = tuple(o.name.lower() for o in Outcome)

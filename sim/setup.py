@@ -4,7 +4,9 @@ and the per-run inputs.
 Angles in radians, speeds in ft/s inside; the ``_kt``/``_deg`` helpers are for the edges.
 Sink is the height lost below the highest point reached so far (so it is zero exactly when the
 flight-path angle never goes below zero, the report's criterion); the lowest height relative to
-the ramp exit is reported beside it as ``drop_below_exit_ft``.
+the ramp exit is reported beside it as ``drop_below_exit_ft``. The criterion of a fly-out is the
+report's by default (``max_sink_ft = 0``: theta never below zero after the exit); the ramp exit is
+``exit_height_ft`` above the surface, and a fly-out that comes down to it is an impact.
 """
 
 import math
@@ -14,7 +16,7 @@ import numpy as np
 
 from aircraft import SEA_LEVEL, Aircraft, Atmosphere, ConstantThrust, InputError, Propulsion
 from aircraft.constants import DEG, G0_FT_S2, kt_to_fps
-from aircraft.defaults import ALPHA_EXIT_LIMIT_DEG, RAMP_MAX_DEG, T_MAX_S
+from aircraft.defaults import ALPHA_EXIT_LIMIT_DEG, EXIT_HEIGHT_FT, RAMP_MAX_DEG, T_MAX_S
 from qdomain import ConstantPitch, Law
 
 from .control import Controller, PitchController
@@ -32,7 +34,8 @@ class Flyout:
     q_exit_rad_s: float = 0.0
     propulsion: Propulsion = field(default_factory=ConstantThrust)
     t_max_s: float = T_MAX_S
-    max_sink_ft: float = math.inf  # a run stops as failed beyond this sink (inf: never stops for sink)
+    max_sink_ft: float = 0.0  # the allowed sink, ft: a run that sinks more fails (outcome sink)
+    exit_height_ft: float = EXIT_HEIGHT_FT  # the ramp exit above the surface, ft (impact below it)
 
     def __post_init__(self):
         ac = self.aircraft
@@ -44,6 +47,9 @@ class Flyout:
             raise InputError("t_max must be a positive number of seconds")
         if not self.max_sink_ft >= 0:
             raise InputError(f"max sink {self.max_sink_ft:g} ft is not allowed: it must be >= 0")
+        if not (self.exit_height_ft > 0 and math.isfinite(self.exit_height_ft)):
+            raise InputError(f"exit height {self.exit_height_ft:g} ft is not allowed: it must be > 0 (the ramp exit "
+                             "above the surface)")
         if not abs(self.alpha_exit_rad) < ALPHA_EXIT_LIMIT_DEG * DEG:
             raise InputError(f"alpha at exit must be within +-{ALPHA_EXIT_LIMIT_DEG:g} deg")
         self.law.check(ac, self.ramp_rad)

@@ -30,6 +30,8 @@ from sim import CONTROLLERS, METHODS, Flyout, Runs, fly, launch_speed
 from . import __version__, output
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INFEASIBLE = 0, 1, 2, 3
+DEFAULT_CONTROLLER = "default"
+"""The controller of every command that flies, unless --controller says otherwise."""
 
 FLAGS = {
     "law": "--law", "psi_deg": "--psi", "alpha_max_deg": "--alpha-max", "alpha_trim_deg": "--alpha-trim",
@@ -146,18 +148,19 @@ def cmd_qfamily(args):
         print(output.family_text(family))
 
 
-def _flyout(args, max_sink_ft=math.inf) -> Flyout:
+def _flyout(args) -> Flyout:
     if not 0 < args.dt <= D.DT_MAX_S:
         raise InputError(f"--dt {args.dt:g} is not allowed: the RK4 step must be > 0 and <= {D.DT_MAX_S:g} s")
     aircraft = load_aircraft(args.aircraft)
-    return Flyout(aircraft, args.ramp * DEG, _law(args), CONTROLLERS[args.controller](), args.alpha_exit * DEG,
-                  args.q_exit * DEG, make_propulsion(args.thrust_model, aircraft), args.t_max, max_sink_ft)
+    controller = CONTROLLERS[args.controller or DEFAULT_CONTROLLER]()
+    return Flyout(aircraft, args.ramp * DEG, _law(args), controller, args.alpha_exit * DEG, args.q_exit * DEG,
+                  make_propulsion(args.thrust_model, aircraft), args.t_max, args.max_sink_ft, args.exit_height_ft)
 
 
 def cmd_simulate(args):
     if not args.v_exit_kt > 0:
         raise InputError(f"--v-exit-kt {args.v_exit_kt:g} is not allowed: the exit speed must be > 0 kt")
-    flyout = _flyout(args, args.max_sink_ft)
+    flyout = _flyout(args)
     atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
     runs = Runs.nominal(flyout, [args.v_exit_kt], args.tw, args.weight_lb, atmosphere)
     result = fly(flyout, runs, method=args.integrator, dt=args.dt, record=[0])
@@ -175,8 +178,9 @@ def cmd_launch_speed(args):
     if args.method == "q":
         if args.max_sink_ft != 0:
             raise InputError("--method q gives the no-sink launch speed; use --method time with --max-sink-ft")
-        if args.controller != "ideal":
-            raise InputError("--method q assumes the law is flown exactly; --controller belongs to --method time")
+        if args.controller is not None:
+            raise InputError("--method q is the law flown exactly (the ideal controller's answer); --controller "
+                             "belongs to --method time")
         sol = solve(_case(args, args.tw, args.ramp))
         if not sol.feasible:
             raise InfeasibleError(sol.reason)
@@ -197,7 +201,7 @@ def _study(args, **nominal):
     """The Monte Carlo study of the command line, and the nominal Q-domain launch speed."""
     errors = ErrorModel(args.thrust_error_sigma, args.weight_error_sigma, args.speed_error_sigma_kt,
                         args.temp_offset_sigma_c)
-    return nominal_study(_flyout(args, args.max_sink_ft), args.tw, errors, args.runs, args.seed,
+    return nominal_study(_flyout(args), args.tw, errors, args.runs, args.seed,
                          weight_lb=args.weight_lb, atmosphere=Atmosphere(args.altitude_ft, args.temp_offset_c),
                          dt_s=args.dt, **nominal)
 
@@ -266,13 +270,18 @@ def cmd_demo(args):
         print(output.report_text(build_report(args.out, workers=args.workers)))
 
 
-def _add_flight(p, controller_default="default"):
+def _add_flight(p):
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     p.add_argument("--tw", type=float, required=True, help="thrust/weight")
     p.add_argument("--ramp", type=float, required=True, metavar="DEG", help="ramp exit angle, deg")
     _add_law(p)
-    p.add_argument("--controller", choices=list(CONTROLLERS), default=controller_default,
-                   help=f"pitch control: ideal follows the law exactly (default {controller_default})")
+    p.add_argument("--controller", choices=list(CONTROLLERS), default=None,
+                   help=f"pitch control: {DEFAULT_CONTROLLER} (the dynamic-inversion pitch controller with the "
+                        f"aircraft's effector limits; the default of every command that flies) or ideal (the law "
+                        "followed exactly, the Q domain's assumption)")
+    p.add_argument("--exit-height-ft", type=float, default=D.EXIT_HEIGHT_FT, metavar="FT",
+                   help=f"height of the ramp exit above the surface, ft: coming down to it is an impact (default "
+                        f"{D.EXIT_HEIGHT_FT:g}, about a carrier deck above the sea)")
     p.add_argument("--alpha-exit", type=float, default=0.0, metavar="DEG", help="alpha at the ramp exit, deg")
     p.add_argument("--q-exit", type=float, default=0.0, metavar="DEG/S", help="pitch rate at the ramp exit, deg/s")
     p.add_argument("--thrust-model", choices=list(THRUST_MODELS), default="constant",
@@ -291,7 +300,8 @@ def _add_errors(p, runs_default=None):
     p.add_argument("--weight-error-sigma", type=float, default=0.0, help="1-sigma weight error, fraction")
     p.add_argument("--speed-error-sigma-kt", type=float, default=0.0, help="1-sigma exit-speed error, kt")
     p.add_argument("--temp-offset-sigma-c", type=float, default=0.0, help="1-sigma temperature error, deg C")
-    p.add_argument("--max-sink-ft", type=float, default=0.0, help="a run fails beyond this sink, ft (default 0)")
+    p.add_argument("--max-sink-ft", type=float, default=0.0,
+                   help="a run fails if it loses more height than this, ft (default 0: theta never below zero)")
     p.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (tcp://host:8786) instead of local")
 
@@ -327,15 +337,16 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("simulate", help="a time-domain fly-out from the ramp exit")
     _add_flight(p)
     p.add_argument("--v-exit-kt", type=float, required=True, help="airspeed at the ramp exit, kt")
-    p.add_argument("--max-sink-ft", type=float, default=float("inf"),
-                   help="stop the run as failed beyond this sink, ft (default: never)")
+    p.add_argument("--max-sink-ft", type=float, default=0.0,
+                   help="allowed height loss, ft: more is the outcome sink (default 0: theta never below zero, "
+                        "the report's criterion)")
     p.add_argument("--json", action="store_true")
     p.add_argument("--csv", type=Path, metavar="PATH", help="write the time history to this CSV file")
     p.add_argument("--plot", type=Path, metavar="PATH.png", help="write the time history as a figure")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("launch-speed", help="the smallest exit speed that flies away (Q domain or time domain)")
-    _add_flight(p, controller_default="ideal")
+    _add_flight(p)
     p.add_argument("--method", choices=["q", "time"], required=True)
     p.add_argument("--max-sink-ft", type=float, default=0.0, help="allowed sink, ft (default 0: theta never < 0)")
     p.add_argument("--json", action="store_true")

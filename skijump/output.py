@@ -108,22 +108,58 @@ def simulate_summary(result) -> dict:
         "integrator": result.method, "dt_s": result.dt_s, "tw": float(runs.tw[0]),
         "ramp_deg": deg_out(fo.ramp_rad),
         "v_exit_kt": round(float(fps_to_kt(runs.v_exit_fps[0])), 9), "weight_lb": float(runs.weight_lb[0]),
-        "density_slug_ft3": float(runs.rho[0]), **result.metrics.summary(0),
+        "density_slug_ft3": float(runs.rho[0]), "sink_allowed_ft": fo.max_sink_ft,
+        "exit_height_ft": fo.exit_height_ft, "stall_alpha_deg": deg_out(fo.aircraft.alpha_stall_rad),
+        "t_max_s": fo.t_max_s, **result.metrics.summary(0),
     }
+
+
+def sink_text(sink_ft: float) -> str:
+    """A height loss for a table: 0 only when nothing was lost, never 0.00 beside a sink."""
+    if sink_ft == 0:
+        return "0"
+    return f"{sink_ft:.2f}" if sink_ft >= 0.01 else f"{sink_ft:.2g}"
+
+
+def verdict_text(s: dict) -> str:
+    """Which criterion decided the outcome, in words, with its numbers."""
+    o, sink = s["outcome"], s["max_sink_ft"]
+    theta = f"theta never below 0 (min {s['min_theta_deg']:+.3f} deg)"
+    if s["min_theta_deg"] < 0:
+        theta = f"theta went below 0 (min {s['min_theta_deg']:.3f} deg)"
+    allowed = ("no height loss is allowed" if s["sink_allowed_ft"] == 0
+               else f"the allowance is {s['sink_allowed_ft']:g} ft")
+    lost = f"it lost {sink_text(sink)} ft below its highest point ({allowed})"
+    if o == "flyaway":
+        return (f"flyaway: past the trim speed at {s['t_trim_s']:.2f} s and climbing out, complete at "
+                f"{s['t_end_s']:.2f} s; {theta}" + (f"; {lost}" if sink > 0 else ""))
+    if o == "sink":
+        drop = s["drop_below_exit_ft"]
+        low = (f"its lowest point is {sink_text(drop)} ft below the ramp exit, {s['exit_height_ft'] - drop:.1f} ft "
+               "above the surface" if drop > 0 else "it never came below the ramp exit")
+        return f"sink: {theta} and {lost}; {low}"
+    if o == "impact":
+        return (f"impact: came down to the surface {s['exit_height_ft']:g} ft below the ramp exit at "
+                f"{s['t_end_s']:.2f} s; {theta}")
+    if o == "stall":
+        return (f"stall: alpha reached {s['max_alpha_deg']:.2f} deg, above the stall limit "
+                f"{s['stall_alpha_deg']:g} deg, at {s['t_end_s']:.2f} s")
+    if o == "timeout":
+        return f"timeout: not complete by the end of time, {s['t_max_s']:g} s; {theta}"
+    return f"diverged: the state stopped being finite at {s['t_end_s']:.2f} s"
 
 
 SIM_COLUMNS = [
     Column("outcome", "outcome"), Column("min_theta_deg", "min theta (deg)", "{:.3f}"),
-    Column("max_sink_ft", "max sink (ft)", "{:.2f}"), Column("max_alpha_deg", "max alpha (deg)", "{:.2f}"),
+    Column("max_sink_text", "max sink (ft)"), Column("max_alpha_deg", "max alpha (deg)", "{:.2f}"),
     Column("max_nz_g", "max load factor (g)", "{:.3f}"), Column("t_trim_s", "to trim (s)", "{:.2f}"),
     Column("x_trim_ft", "to trim (ft)", "{:,.0f}"), Column("saturation_s", "effector saturated (s)", "{:.2f}"),
 ]
 
 
 def simulate_text(result, summary: dict) -> str:
-    return "\n".join([simulate_title(result), "", format_table([summary], SIM_COLUMNS),
-                      "", "sink: height lost below the highest point reached before it; "
-                      f"lowest point below the ramp exit: {summary['drop_below_exit_ft']:.2f} ft"])
+    row = {**summary, "max_sink_text": sink_text(summary["max_sink_ft"])}
+    return "\n".join([simulate_title(result), "", format_table([row], SIM_COLUMNS), "", verdict_text(summary)])
 
 
 def launch_speed_text(summary: dict) -> str:
@@ -151,7 +187,7 @@ def montecarlo_text(s: dict) -> str:
         f"nominal exit {s['v_nominal_kt']:.2f} kt{margin}",
         f"errors (1 sigma): thrust {100 * e['thrust_error']:g} %, weight {100 * e['weight_error']:g} %, "
         f"exit speed {e['speed_error_kt']:g} kt, temperature {e['temp_error_c']:g} C; a run fails on {sink}, "
-        "stall, or not finishing",
+        "impact, stall, or not completing",
         "",
         f"runs {s['runs']:,}  failures {s['failures']:,}  p_fail {s['p_fail']:.4g}  "
         f"95 % interval [{s['ci_low']:.4g}, {s['ci_high']:.4g}] ({s['ci_method']})",
@@ -191,9 +227,8 @@ def margin_text(s: dict) -> str:
 
 
 def report_text(result) -> str:
-    passed = sum(r["result"] == "pass" for r in result.rows)
-    failed = [r["check"] for r in result.rows if r["result"] != "pass"]
-    lines = [f"report: {result.html_path} ({passed} of {len(result.rows)} checks pass; tables as CSV beside it)"]
+    failed = [r["check"] for r in result.rows if r["result"] == "FAIL"]
+    lines = [f"report: {result.html_path} ({result.headline}; tables as CSV beside it)"]
     lines += [f"  FAIL: {name}" for name in failed]
     return "\n".join(lines)
 

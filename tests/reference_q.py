@@ -3,6 +3,10 @@
 It shares no code with ``qdomain``: its own N and F, scipy's solve_ivp (DOP853, one case at a
 time), the optimum-alpha law by scipy's bounded scalar minimizer and brentq. Slow and simple,
 it is the second integrator the Q-domain tests compare against.
+
+Through a turning point (F falls to zero before the ramp angle) it goes on with theta as the
+independent variable, dQ/dtheta = 2 Q F / N (regular while N < 0): a different formulation from the
+solver's arc length, so that the two check each other.
 """
 
 import math
@@ -54,6 +58,8 @@ def best_alpha(m, tau, q, th, amax):
 
     grid = np.linspace(m.amin, amax, 201)
     vals = [neg_ratio(a) for a in grid]
+    if min(vals) >= 1e30:  # F <= 0 at every alpha: the law holds alpha_max (SPEC 2: no best dtheta/dQ there)
+        return amax, False
     j = int(np.argmin(vals))
     lo, hi = grid[max(j - 1, 0)], grid[min(j + 1, grid.size - 1)]
     res = minimize_scalar(neg_ratio, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
@@ -84,12 +90,37 @@ def solve_reference(m, tau, ramp_deg, law, psi_deg=None, alpha_max_deg=15.0, alp
             return [np.nan] * 3
         return [0.0 if level else n / (2 * q * f), 1 / f, 1 / (f * math.sqrt(q))]
 
+    def alpha_at(q, th):
+        return (psi - th, False) if law == "constant-psi" else best_alpha(m, tau, q, th, amax)
+
     def hit_ramp(q, y):
         return y[0] - ramp
     hit_ramp.terminal = True
-    sol = solve_ivp(rhs, [q_trim, 1e-6 * q_trim], [0.0, 0.0, 0.0], method="DOP853", events=hit_ramp,
+
+    def slow(q, y):  # F down to F_SWITCH: go on in theta before dtheta/dQ blows up
+        a, _ = alpha_at(q, y[0])
+        return accels(m, tau, q, a, y[0])[1] - F_SWITCH
+    slow.terminal, slow.direction = True, -1.0
+    sol = solve_ivp(rhs, [q_trim, 1e-6 * q_trim], [0.0, 0.0, 0.0], method="DOP853", events=[hit_ramp, slow],
                     rtol=rtol, atol=rtol * 1e-2)
-    if not sol.t_events[0].size:
+    if sol.t_events[0].size:
+        y = sol.y_events[0][0]
+        return {"q_launch": float(sol.t_events[0][0]), "q_trim": q_trim, "s_nd": -y[1], "t_nd": -y[2]}
+    if not sol.t_events[1].size:
         return None
-    y = sol.y_events[0][0]
-    return {"q_launch": float(sol.t_events[0][0]), "q_trim": q_trim, "s_nd": -y[1], "t_nd": -y[2]}
+    q0, (th0, s0, t0) = float(sol.t_events[1][0]), sol.y_events[1][0]
+
+    def rhs_theta(th, z):  # z = [Q, s~, t~] against theta
+        q = z[0]
+        a, _ = alpha_at(q, th)
+        n, f = accels(m, tau, q, a, th)
+        return [2 * q * f / n, 2 * q / n, 2 * math.sqrt(q) / n] if n < 0 else [np.nan] * 3
+
+    arc = solve_ivp(rhs_theta, [th0, ramp], [q0, s0, t0], method="DOP853", rtol=rtol, atol=rtol * 1e-2)
+    if arc.status != 0:
+        return None
+    q_l, s_l, t_l = arc.y[:, -1]
+    return {"q_launch": float(q_l), "q_trim": q_trim, "s_nd": -s_l, "t_nd": -t_l, "turning": True}
+
+
+F_SWITCH = 0.05  # g: below it the reference integrates in theta

@@ -51,8 +51,14 @@ def test_qfamily_tw_and_ramp(tmp_path):
     assert r.returncode == 0, r.stderr
     fam = pd.read_csv(out)
     assert list(fam["ramp_deg"]) == [6, 8, 10, 12, 14, 16, 18, 20]
-    assert list(fam["feasible"]) == [True] * 6 + [False, False]  # the A-10 at T/W 0.34 cannot climb 18-20 deg
-    assert "along-path acceleration falls to zero" in r.stdout
+    # The A-10 at T/W 0.34 decelerates after an 18 or 20 deg ramp before it accelerates to trim: the exact
+    # solution goes through that turning point (F < 0 at launch) instead of calling the case infeasible.
+    assert fam["feasible"].all()
+    assert (fam["accel_along_g"][fam["ramp_deg"] >= 18] < 0).all() and (fam["accel_along_g"][:6] > 0).all()
+    r = run("qfamily", "--aircraft", "A-10", "--law", "constant-psi", "--vary", "ramp", "--values", "20", "22")
+    assert "above A-10's stall limit 20 deg" in r.stdout  # a case that truly cannot fly out: a row with its reason
+    r = run("qfamily", "--aircraft", "F-15", "--law", "constant-psi", "--vary", "tw", "--values", "0.2", "0.3")
+    assert "thrust below drag" in r.stdout
     r = run("qfamily", "--aircraft", "F-15", "--law", "optimum-alpha", "--vary", "tw", "--values", "0.6", "1.0",
             "2.0", "--json")
     rows = json.loads(r.stdout)
@@ -92,8 +98,8 @@ BASE = ["qsolve", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi"]
      "ramp angle 0 deg is not allowed"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "optimum-alpha", "--alpha-trim",
       "18"], 2, "alpha_trim 18 deg is above alpha_max 15 deg"),
-    (["qsolve", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "20", "--law", "constant-psi"], 3,
-     "along-path acceleration falls to zero"),
+    (["qsolve", "--aircraft", "F-15", "--tw", "0.2", "--ramp", "15", "--law", "constant-psi"], 3,
+     "(thrust below drag): the aircraft cannot accelerate to trim"),
     (["qsolve", "--aircraft", "F-15", "--tw", "abc", "--ramp", "15", "--law", "constant-psi"], 2,
      "argument --tw: invalid float value: 'abc'"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "fast"], 2,
@@ -127,7 +133,7 @@ def test_broken_aircraft_file_names_the_field(broken_file, tmp_path):
 
 def test_infeasible_case_writes_no_csv(tmp_path):
     out = tmp_path / "never.csv"
-    r = run("qsolve", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "20", "--law", "constant-psi", "--csv", str(out))
+    r = run("qsolve", "--aircraft", "F-15", "--tw", "0.2", "--ramp", "15", "--law", "constant-psi", "--csv", str(out))
     assert r.returncode == 3 and not out.exists() and not list(tmp_path.iterdir())
 
 
@@ -155,11 +161,11 @@ def test_simulate_json_csv_plot(tmp_path):
 def test_launch_speed_q_and_time():
     base = ["launch-speed", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi", "--json"]
     q = json.loads(run(*base, "--method", "q").stdout)
-    t = json.loads(run(*base, "--method", "time").stdout)
-    d = json.loads(run(*base, "--method", "time", "--controller", "default").stdout)
+    t = json.loads(run(*base, "--method", "time", "--controller", "ideal").stdout)
+    d = json.loads(run(*base, "--method", "time").stdout)  # the default controller, as every command that flies
     for data in (q, t, d):
         assert {"method", "q_launch", "v_launch_kt"} <= set(data)
-    assert q["method"] == "q" and t["method"] == "time"
+    assert q["method"] == "q" and t["method"] == "time" and d["controller"] == "default"
     assert t["v_launch_kt"] == pytest.approx(q["v_launch_kt"], rel=1e-6)
     assert 0 < d["v_launch_kt"] / q["v_launch_kt"] - 1 < 5e-3
     sink = json.loads(run(*base, "--method", "time", "--max-sink-ft", "5").stdout)
@@ -227,5 +233,5 @@ def test_crosscheck_jsbsim_json_and_errors(tmp_path):
     r = run("crosscheck", "jsbsim", "--aircraft", "F-15", "--tw", "0.71", "--ramp", "15", "--law", "constant-psi",
             "--stock")
     assert r.returncode == 2 and "use --aircraft F-16" in r.stderr
-    r = run("crosscheck", "jsbsim", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "20", "--law", "constant-psi")
-    assert r.returncode == 3 and "along-path acceleration falls to zero" in r.stderr
+    r = run("crosscheck", "jsbsim", "--aircraft", "F-15", "--tw", "0.2", "--ramp", "15", "--law", "constant-psi")
+    assert r.returncode == 3 and "thrust below drag" in r.stderr

@@ -103,15 +103,19 @@ def test_fig23_optimum_launch_q_is_the_solver_launch_q():
         solve_reference(REPORT_AERO["F-15"], 1.0, 15, "optimum-alpha", alpha_max_deg=15)["q_launch"], rel=1e-6)
 
 
-def test_fig07_infeasible_ramps_are_absent_with_a_note():
-    """A-10 at T/W 0.34 cannot reach 18 or 20 deg: no curve, a legend entry saying so."""
+def test_fig07_draws_the_turning_point():
+    """A-10 at T/W 0.34 from 18 and 20 deg ramps decelerates after the exit: its curves (used to be left out
+    as infeasible) go through the turning point, Q falling then rising along the path, to the launch
+    point the independent reference finds (theta as the independent variable there)."""
     ac = load_aircraft("A-10")
     fig = figure(7)
     labels = {ln.get_label(): ln for ln in fig.axes[0].get_lines()}
-    for ramp in (18, 20):
-        assert not solve(QCase(ac, 0.34, ramp * DEG, ConstantPitch()), record_path=False).feasible
-        (label,) = [k for k in labels if k.startswith(rf"$\theta_{{ramp}}$ = {ramp}$\degree$")]
-        assert "not drawn" in label
-        assert len(labels[label].get_xdata()) == 0
-    for ramp in (6, 16):
-        assert len(labels[rf"$\theta_{{ramp}}$ = {ramp}$\degree$"].get_xdata()) > 10
+    for ramp in (6, 16, 18, 20):
+        q, theta = (np.asarray(a, float) for a in labels[rf"$\theta_{{ramp}}$ = {ramp}$\degree$"].get_data())
+        assert q.size > 10
+        sol = solve(QCase(ac, 0.34, ramp * DEG, ConstantPitch()))
+        assert sol.feasible and sol.path.turning == (ramp >= 18)
+        if ramp >= 18:
+            assert np.argmin(q) not in (0, q.size - 1)  # Q has its minimum inside the drawn path
+            ref = solve_reference(REPORT_AERO["A-10"], 0.34, ramp, "constant-psi")
+            assert ref["turning"] and sol.q_launch == pytest.approx(ref["q_launch"], rel=1e-9)

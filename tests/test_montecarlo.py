@@ -151,7 +151,7 @@ def test_montecarlo_bad_input(tmp_path, extra, status, message):
 
 
 def test_infeasible_nominal_case():
-    r = run_cli("montecarlo", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "20", "--law", "constant-psi",
+    r = run_cli("montecarlo", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "26", "--law", "constant-psi",
                 "--margin-kt", "2", "--runs", "10", "--seed", "1", "--json")
     assert r.returncode == 3 and "the nominal case is infeasible" in json.loads(r.stdout)["error"]
 

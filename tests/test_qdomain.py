@@ -135,11 +135,11 @@ def test_case5_transition_follows_case4(fleet):
 
 def test_infeasible_cases_say_why(fleet):
     a10 = fleet["A-10"]
-    sol = solve(QCase(a10, 0.34, 20 * DEG))
-    assert not sol.feasible and "along-path acceleration falls to zero" in sol.reason
+    sol = solve(QCase(a10, 0.34, 26 * DEG))
+    assert not sol.feasible and "trims at alpha 26 deg, above A-10's stall limit 20 deg" in sol.reason
     assert math.isnan(sol.q_launch)
     low = solve(QCase(fleet["F-15"], 0.2, 15 * DEG))
-    assert not low.feasible and "cannot accelerate to trim" in low.reason
+    assert not low.feasible and "(thrust below drag): the aircraft cannot accelerate to trim" in low.reason
     no_trim = solve(QCase(fleet["F-16"], 3.0, 25 * DEG))
     assert not no_trim.feasible and "no trim" in no_trim.reason
 

@@ -131,7 +131,7 @@ def test_launch_at_q_speed_touches_zero_at_the_q_trim_point(fleet):
     runs = Runs.nominal(fo, [q.v_launch_kt], 0.71)
     sol = dense_solution(fo, runs)
     plant = Plant.of(fo, runs)
-    t_min = sol.t_events[2][0]  # theta' = 0 rising: the minimum of theta
+    t_min = sol.events["theta_min"][0]  # theta' = 0 rising: the minimum of theta
     _, p = rates(fo, plant, sol.sol(t_min).reshape(-1, 1), with_point=True)
     assert abs(p.theta[0]) < 1e-8
     assert p.q_nd[0] == pytest.approx(q.q_trim, rel=1e-6)
@@ -146,16 +146,17 @@ def test_events_end_runs_with_their_outcome(fleet):
     ac = fleet["F-16"]
     v_l = solve(QCase(ac, 0.57, 15 * DEG)).v_launch_kt
     fo = Flyout(ac, 15 * DEG, ConstantPitch(), PitchController(), max_sink_ft=2.0)
-    met = fly_rk4(fo, Runs.nominal(fo, [0.85 * v_l, 1.05 * v_l])).metrics
-    assert [OUTCOMES[o] for o in met.outcome] == ["sink", "flyaway"]
-    assert met.max_sink_ft[0] > 2.0 and met.max_sink_ft[1] == 0.0
+    met = fly_rk4(fo, Runs.nominal(fo, [0.75 * v_l, 0.95 * v_l, 1.05 * v_l])).metrics
+    assert [OUTCOMES[o] for o in met.outcome] == ["impact", "sink", "flyaway"]
+    assert met.drop_below_exit_ft[0] >= fo.exit_height_ft and met.max_sink_ft[1] > 2.0 and met.max_sink_ft[2] == 0.0
+    assert met.drop_below_exit_ft[1] < fo.exit_height_ft  # sank more than allowed, then flew away above the sea
     low_stall = replace(ac, alpha_stall_rad=12 * DEG)
     met = fly_rk4(replace(fo, aircraft=low_stall), Runs.nominal(fo, [1.05 * v_l])).metrics
     assert met.outcome[0] == Outcome.STALL and met.max_alpha_rad[0] > 12 * DEG
     short = fly_rk4(replace(fo, t_max_s=1.0), Runs.nominal(fo, [1.05 * v_l])).metrics
     assert short.outcome[0] == Outcome.TIMEOUT and short.t_end_s[0] == pytest.approx(1.0)
-    ref = fly_dop853(fo, Runs.nominal(fo, [0.85 * v_l, 1.05 * v_l])).metrics
-    assert list(ref.outcome) == [Outcome.SINK, Outcome.FLYAWAY]
+    ref = fly_dop853(fo, Runs.nominal(fo, [0.75 * v_l, 0.95 * v_l, 1.05 * v_l])).metrics
+    assert list(ref.outcome) == [Outcome.IMPACT, Outcome.SINK, Outcome.FLYAWAY]
 
 
 def test_optimum_alpha_reports_saturation_at_low_dynamic_pressure(fleet):

@@ -1,7 +1,7 @@
 """The behaviour snapshot: every number 51 commands print (qsolve and qfamily for both laws, the time-domain
 launch speed for both controllers, simulate with both integrators, the JSBSim cross-check of the F-16, seeded
-Monte Carlo studies and a margin) against what they printed before the code was restructured
-(``tests/snapshots/redesign.json``, recorded by ``python -m tests.snapshots.cases`` on the earlier code).
+Monte Carlo studies and a margin) against what they printed when recorded (``tests/snapshots/redesign.json``,
+by ``python -m tests.snapshots.cases``; its docstring says when and what changed on purpose).
 
 A restructuring that moves no arithmetic reproduces them bit for bit; the test allows 1e-12 relative.
 """

@@ -2,6 +2,15 @@
 
 Recorded with `python -m tests.snapshots.cases` and kept in ``redesign.json``: every number each
 command printed, so that a restructuring of the code can be shown to change none of them.
+
+History: recorded before the redesign (laws as objects, one monitor, one search), which reproduced it
+bit for bit except the DOP853 trim crossing (1e-15). Re-recorded for the verdict changes that followed,
+where 42 of the 51 stayed bit-equal (every qsolve, every time-domain launch speed and fly-out count, the
+margin) and 9 changed as intended: the A-10 ramp family's 18 and 20 deg rows are feasible (the Q domain
+through its turning point); the F-4 at 100 kt is an impact, not a flyaway; a sink no longer ends a run
+(the F-16 with --max-sink-ft 3 flies on to completion, the Monte Carlo runs that sink fly on: their sink
+and x_trim percentiles, and an impact count); completion holds for 1 s (the cross-check compares 1 s more
+of the fly-out).
 """
 
 import contextlib

@@ -163,6 +163,16 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
     return CrosscheckResult(result, histories)
 
 
+def own_error(coarse: pd.DataFrame, fine: pd.DataFrame, col: str) -> float:
+    """JSBSim's own error estimate at its step dt, from the same fly-out at dt/2: its error is first order
+    here (the command held over a step, Euler's method for the attitude), so e(dt) ~ 2 max |x(dt) - x(dt/2)|
+    at the dt sample times."""
+    f = fine.set_index(np.round(fine["t_s"], 9))[col]
+    c = coarse.set_index(np.round(coarse["t_s"], 9))[col]
+    common = c.index.intersection(f.index)
+    return 2.0 * float(np.max(np.abs(c[common] - f[common])))
+
+
 def _order(coarse: float, fine: float) -> float:
     """Observed order of convergence from the errors at dt and dt/2 (NaN when undefined)."""
     if coarse == 0 or fine == 0 or not (math.isfinite(coarse) and math.isfinite(fine)):
@@ -244,11 +254,13 @@ def report_rows(quick: bool = False) -> tuple[pd.DataFrame, pd.DataFrame, list[s
         r = crosscheck(ac, ac.nominal_tw, 15.0, ConstantPitch(), rel_tol=rel_tol, world_studies=not quick)
         fine = r["dt_study"][1]
         world = r.get("world", {})
+        h = r.histories
         rows.append({"aircraft": name, "law": r["law"], "tw": r["tw"], "ramp_deg": r["ramp_deg"],
                      "v_launch_kt_q": r["v_launch_kt_q"], "v_launch_kt_sim": r["v_launch_kt_sim"],
                      "v_launch_kt_jsbsim": r["v_launch_kt_jsbsim"], "v_launch_kt_jsbsim_half_dt":
                      fine["v_launch_kt_jsbsim"], "jsbsim_dt_s": r["jsbsim_dt_s"],
                      "max_dtheta_deg": r["max_dtheta_deg"], "max_dtheta_deg_half_dt": fine["max_dtheta_deg"],
+                     "jsbsim_theta_error_deg": own_error(h["jsbsim"], h["jsbsim_half_dt"], "theta_deg"),
                      "max_dv_kt": r["max_dv_kt"], "max_dh_ft": r["max_dh_ft"], "max_dalpha_deg": r["max_dalpha_deg"],
                      "earth_sphere_shift_rel": world.get("earth_sphere_shift_rel", math.nan),
                      "earth_sphere_shift_rel_predicted_from_g": world.get("earth_sphere_shift_rel_predicted_from_g",

@@ -26,7 +26,7 @@ import pandas as pd
 from aircraft import SEA_LEVEL, Atmosphere, InputError
 from aircraft.constants import DEG, fps_to_kt
 from qdomain import Bracketing, ConstantPitch, lowest_passing
-from sim import Flyout, FlyoutMonitor, Ideal, Metrics, Outcome, Runs, Sample, fly_dop853, pass_margin
+from sim import Criteria, Flyout, FlyoutMonitor, Ideal, Metrics, Outcome, Runs, Sample, fly_dop853, pass_margin
 from sim.dynamics import DELTA, PSI, QRATE, VX, VY, H, Plant, X, initial_state, rates
 
 from .model import DELTA_PROPERTY, PSI_CMD_PROPERTY, THRUST_PROPERTY, Planet
@@ -182,7 +182,7 @@ def _advance(flyout, runs, setup, sessions, h0_ft, record):
     delta = np.array([s.get(DELTA_PROPERTY) for s in sessions])
     lat0 = np.array([s.get("position/lat-gc-rad") for s in sessions])
     steps = int(math.ceil(flyout.t_max_s / dt - 1e-9))
-    monitor = FlyoutMonitor(plant.q_trim, ac.alpha_stall_rad, flyout.max_sink_ft)
+    monitor = FlyoutMonitor(plant.q_trim, Criteria.of(flyout))
     met, flown = Metrics.empty(n), np.zeros(n, dtype=int)
     act, sub = np.arange(n), plant  # the runs still flying and their per-run constants
     rows = [[] for _ in range(n)] if record else None

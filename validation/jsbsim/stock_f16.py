@@ -39,7 +39,7 @@ from aircraft import SEA_LEVEL, Aircraft, InfeasibleError, InputError, Tabulated
 from aircraft.constants import DEG, fps_to_kt, kt_to_fps
 from aircraft.defaults import RAMP_MAX_DEG, T_MAX_S
 from qdomain import ConstantPitch, QCase, solve, trim_q
-from sim import Flyout, FlyoutMonitor, Ideal, Sample, launch_speeds
+from sim import Criteria, Flyout, FlyoutMonitor, Ideal, Sample, launch_speeds
 
 from .fly import (
     DT_S,
@@ -376,7 +376,7 @@ def fly_stock(rig: StockRig, polar: StockPolar, v_exit_kt: float, record: bool =
     radius = s.planet.radius_ft
     steps = int(math.ceil(T_MAX_S / dt))
     rows = []
-    monitor = FlyoutMonitor(np.array([q_trim]), STALL_RAD, math.inf)
+    monitor = FlyoutMonitor(np.array([q_trim]), Criteria(STALL_RAD))
     last = first
     one = np.ones(1, dtype=bool)
     for k in range(steps + 1):

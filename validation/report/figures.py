@@ -37,6 +37,7 @@ from qdomain import (
     dtheta_dq,
     optimum_alpha,
     path_accels_g,
+    solve,
     solve_batch,
 )
 
@@ -651,3 +652,70 @@ def make_figures(out_dir, numbers: Iterable[int] | None = None) -> list[Path]:
         _write_png(render(FIGURES[n], sols), path)
         paths.append(path)
     return paths
+
+
+# ---- what a figure plots, against the solver -------------------------------------------------------
+
+def _fresh(run: Run) -> QSolution:
+    """The run solved on its own (not in the figure's batch)."""
+    ac = load_aircraft(run.aircraft)
+    return solve(QCase(ac, run.tw, run.ramp_rad, run.law), theta_stop_rad=run.theta_stop_rad, q_stop=run.q_stop)
+
+
+def _relative(got, want) -> float:
+    got, want = np.asarray(got, float), np.asarray(want, float)
+    if got.shape != want.shape:
+        return math.inf
+    return float(np.max(np.abs(got - want) / np.maximum(np.abs(want), 1e-12), initial=0.0))
+
+
+def plotted_against_solver(n: int, fig: Figure | None = None) -> float:
+    """Figure ``n`` drawn, its plotted data read back, and compared with each run solved afresh: the largest
+    relative difference of every launch marker and every curve's trim end (curves against Q), of every
+    launch and trim speed (speed figures), of the points A-D (Fig 17) and of the law's choices (Fig 18).
+    A figure that plots the wrong run, the wrong quantity or a stale number shows here (inf: a count
+    differs). ``fig``: the figure already drawn (default: draw it)."""
+    spec = FIGURES[n]
+    fig = fig if fig is not None else render(spec, solve_runs(spec.runs))
+    lines = {ln.get_label(): ln for ax in fig.axes for ln in ax.get_lines()}
+    kw = getattr(spec.draw, "keywords", {})
+    worst = 0.0
+    if "curves" in kw:
+        qty = QUANTITIES[kw["quantity"]]
+        drawn = [(c, _fresh(c.run)) for c in kw["curves"]]
+        drawn = [(c, s) for c, s in drawn if s.feasible]
+        mq, my = (np.asarray(a, float) for a in lines[kw["launch_label"]].get_data())
+        worst = max(worst, _relative(mq, [s.q_launch for _, s in drawn]),
+                    _relative(my, [qty.at_launch(s) for _, s in drawn]))
+        for c, s in drawn:
+            q, y = (np.asarray(a, float) for a in lines[c.label].get_data())
+            end = int(np.argmax(q))  # the trim end: Q is largest there
+            worst = max(worst, _relative(q[end], s.q_trim), abs(y[end] - qty.on_path(s.path)[-1]) /
+                        max(1.0, abs(qty.on_path(s.path)[-1])))
+    elif "series" in kw:
+        for series in kw["series"]:
+            sols = [_fresh(r) for r in series.runs]
+            trim = series.end == "trim"
+            sols = [s for s in sols if (s.q_trim > 0 if trim else s.feasible)]
+            want_kt = [s.v_trim_kt if trim else s.v_launch_kt for s in sols]
+            want_q = [s.q_trim if trim else s.q_launch for s in sols]
+            plotted = [ln for ax in fig.axes for ln in ax.get_lines()
+                       if ln.get_label() in (series.label, "_" + series.label) or ln.get_label().startswith(
+                           series.label + " (infeasible")]
+            for ln in plotted:
+                y = np.asarray(ln.get_ydata(), float)
+                worst = max(worst, min(_relative(y, want_kt), _relative(y, want_q)))
+    elif n == 17:
+        s = _fresh(spec.runs[0])
+        q, th = (np.asarray(a, float) for a in lines["solver: points A-D and trim"].get_data())
+        want = np.append(s.path.theta_at(np.array([q for _, q in POINT_Q])) / DEG, 0.0)
+        worst = max(worst, _relative(q, [*(q for _, q in POINT_Q), s.q_trim]), float(np.max(np.abs(th - want))))
+    elif n == 18:
+        s = _fresh(spec.runs[0])
+        ac, case = s.case.aircraft, s.case
+        for name, q in POINT_Q:
+            theta = float(s.path.theta_at(q))
+            best = optimum_alpha(ac.aero, case.tw, ac.thrust_angle_rad, q, theta, spec.runs[0].law.alpha_max_rad)
+            (ln,) = [v for k, v in lines.items() if k.startswith(f"{name}: the law's choice")]
+            worst = max(worst, _relative(ln.get_xdata(), [float(best.alpha_rad) / DEG]))
+    return worst

@@ -23,44 +23,13 @@ from aircraft.defaults import RAMP_DEG
 from qdomain import ConstantPitch, QCase, headline_cases, solve, solve_batch
 
 from . import time_domain
+from .checks import DEFAULT_TOLERANCES, FAIL, FIGURE_AGAINST_SOLVER, MONTECARLO_MISMATCHES, Check, Explanation
+from .checks import headline as headline
 from .report_numbers import AGREES, REPORT_NUMBERS
 
-DEFAULT_TOLERANCES = {
-    "ideal_vs_q": 1e-5,  # relative: time domain, ideal controller, against the Q domain
-    "default_psi_vs_q": 5e-3,  # relative: default controller, constant psi
-    "jsbsim_vs_q": 5e-3,  # relative: JSBSim (generated model) launch speed against the Q domain
-    "jsbsim_theta_deg": 0.1,  # largest theta difference, sim against JSBSim, same fly-out
-    "report_numbers": 1.0,  # difference over the reading precision, for the numbers that agree
-}
 MC_ERRORS = {"thrust_sigma": 0.03, "weight_sigma": 0.02, "speed_sigma_kt": 3.0, "temp_sigma_c": 5.0}
 MC_P_FAIL = 0.01
-
-
-@dataclass(frozen=True)
-class Check:
-    """One check: a measured value against a tolerance. The tolerance is a number, or the key of
-    one in the tolerance table (resolved when the page is written); pass or fail is computed."""
-
-    section: str
-    name: str
-    value: float
-    tolerance: float | str
-    comparison: str = "<="  # value <= tolerance, or ">=", or "=="
-    unit: str = ""
-
-    def limit(self, tolerances: Mapping) -> float:
-        return tolerances[self.tolerance] if isinstance(self.tolerance, str) else self.tolerance
-
-    def passed(self, tolerances: Mapping) -> bool:
-        if self.value is None or (isinstance(self.value, float) and math.isnan(self.value)):
-            return False
-        lim = self.limit(tolerances)
-        return {"<=": self.value <= lim, ">=": self.value >= lim, "==": self.value == lim}[self.comparison]
-
-    def row(self, tolerances: Mapping) -> dict:
-        return {"section": self.section, "check": self.name, "value": self.value, "comparison": self.comparison,
-                "tolerance": self.limit(tolerances), "unit": self.unit,
-                "result": "pass" if self.passed(tolerances) else "FAIL"}
+FRESH_SEED = 2  # the margin is found on seed 1's runs and checked on seed 2's
 
 
 @dataclass
@@ -76,22 +45,29 @@ class Section:
 
 @dataclass(frozen=True)
 class ReportData:
-    """Everything the page shows, computed once; written with a tolerance table."""
+    """Everything the page shows, computed once; written with a tolerance table. ``tolerances``: the range
+    of every check (DEFAULT_TOLERANCES and the ranges the sections add for their own checks)."""
 
     sections: tuple
     checks: tuple
     meta: dict
+    tolerances: dict
 
 
 @dataclass(frozen=True)
 class ReportResult:
     html_path: Path
     csv_paths: tuple
-    rows: tuple  # the checks as written: value, tolerance, result
+    rows: tuple  # the checks as written: value, allowed range, result
 
     @property
     def passed(self) -> bool:
-        return all(r["result"] == "pass" for r in self.rows)
+        """No check failed (a known, explained disagreement with the report is not a failure)."""
+        return all(r["result"] != FAIL for r in self.rows)
+
+    @property
+    def headline(self) -> str:
+        return headline(self.rows)
 
 
 # ---- sections ---------------------------------------------------------------------------------
@@ -108,24 +84,34 @@ def headline_section() -> Section:
     return sec
 
 
-def time_domain_section(quick: bool, workers: int) -> tuple[Section, list]:
+def time_domain_section(quick: bool, workers: int) -> tuple[Section, list, dict]:
     grid = time_domain.launch_speed_grid(ramps_deg=(15.0,) if quick else (8.0, 12.0, 15.0),
                                          tws="nominal" if quick else time_domain.NOMINAL_AND_ONE,
                                          rel_tol=1e-6 if quick else 1e-7, workers=workers)
+    turning = time_domain.turning_point_rows()
     sec = Section("time", "Q domain against time domain",
                   "Launch speed = the smallest exit speed whose flight-path angle never goes below zero. Ideal: the "
                   "law is flown exactly; default: the dynamic-inversion pitch controller (3 rad/s, damping 0.9, "
                   "effector lag 0.05 s and the aircraft's travel and rate limits), RK4 at 0.02 s.")
     sec.tables.append(("Launch speeds (kt) and the time-domain gaps (relative)", grid, "time_vs_q.csv"))
+    sec.tables.append(("Through the Q domain's turning point: cases that decelerate after the exit (ideal "
+                       "controller, RK4 at 0.01 s)", turning, "time_vs_q_turning.csv"))
     psi = grid[grid["law"] == "constant-psi"]
     opt = grid[grid["law"] == "optimum-alpha"]
     checks = [
-        Check("time", "ideal controller vs Q domain, largest |relative difference|",
-              float(np.nanmax(np.abs(grid["gap_ideal"]))), "ideal_vs_q"),
-        Check("time", "default controller, constant psi, vs Q domain, largest |relative difference|",
-              float(np.nanmax(np.abs(psi["gap_default"]))), "default_psi_vs_q"),
-        Check("time", "default controller, optimum alpha: time domain is slower than the Q domain (gap > 0)",
-              float(np.nanmin(opt["gap_default"])), 0.0, ">="),
+        Check("time", "time.ideal_vs_q", "Ideal controller against the Q domain: largest |relative difference| of the "
+              "launch speed", float(np.nanmax(np.abs(grid["gap_ideal"])))),
+        Check("time", "time.turning_ideal_vs_q", "Through the turning point (A-10, T/W 0.34, 18 and 20 deg, constant "
+              "psi): ideal controller against the Q domain, largest |relative difference|",
+              float(np.nanmax(np.abs(turning["gap_ideal"])))),
+        Check("time", "time.default_psi_gap_low", "Default controller, constant psi: smallest relative excess of the "
+              "time-domain launch speed over the Q domain's", float(np.nanmin(psi["gap_default"]))),
+        Check("time", "time.default_psi_gap_high", "Default controller, constant psi: largest relative excess over "
+              "the Q domain", float(np.nanmax(psi["gap_default"]))),
+        Check("time", "time.default_opt_gap_low", "Default controller, optimum alpha: smallest relative excess over "
+              "the Q domain (its optimum is a bound)", float(np.nanmin(opt["gap_default"]))),
+        Check("time", "time.default_opt_gap_high", "Default controller, optimum alpha: largest relative excess over "
+              "the Q domain", float(np.nanmax(opt["gap_default"]))),
     ]
     sec.notes.append(
         f"Optimum alpha with the default controller needs {100 * np.nanmin(opt['gap_default']):.1f} to "
@@ -133,33 +119,38 @@ def time_domain_section(quick: bool, workers: int) -> tuple[Section, list]:
         "the ramp at alpha 0 and must rotate to the law's alpha at the lowest dynamic pressure of the fly-out, with a "
         "limited effector. The Q domain assumes it is there at once. Constant psi asks for no such rotation. "
         "(validation/notes/time-vs-q.md: the gap against the controller's bandwidth.)")
-    return sec, checks
+    return sec, checks, {}
 
 
-def report_numbers_section() -> tuple[Section, list]:
-    rows, checks = [], []
+def report_numbers_section() -> tuple[Section, list, dict]:
+    rows, checks, ranges = [], [], {}
     for n in REPORT_NUMBERS:
         value = n.compute()
+        key = f"report.{n.key}"
+        ranges[key] = (None, n.reading_precision)
+        explanation = None if n.status == AGREES else Explanation(n.note, n.solver_value, value)
+        checks.append(Check("report", key, f"{n.quantity} ({n.where}): |solver - report|", abs(value - n.report_value),
+                            n.unit, explanation))
         rows.append({"key": n.key, "where": n.where, "quantity": n.quantity, "unit": n.unit,
                      "report": n.report_value, "reading_precision": n.reading_precision, "solver": value,
                      "difference": value - n.report_value, "verdict": n.status})
-        if n.status == AGREES:
-            checks.append(Check("report", f"{n.key}: |solver - report| / reading precision",
-                                abs(value - n.report_value) / n.reading_precision, "report_numbers"))
     sec = Section("report", "The report's own numbers against the solver",
-                  "Every number stated in the report's text (its four tables of 3.2.1 are held back for "
-                  "independent acceptance and not used). Where the solver disagrees, the disagreement is measured "
-                  "and explained (validation/notes/report-numbers.md), not tuned away.")
+                  "Every number stated in the report's text, each a check within the reading precision of the plot it "
+                  "was read from. The report's four tables of section 3.2.1 are held back for independent "
+                  "acceptance and not used here. Where the solver disagrees, the disagreement is measured and "
+                  "explained (validation/notes/report-numbers.md), not tuned away: such a check is marked 'differs, "
+                  "explained' while the solver still gives the number the explanation was written for, and FAIL if "
+                  "that number moves.")
     sec.tables.append(("Report text numbers", pd.DataFrame(rows), "report_numbers.csv"))
     explained = {}
     for n in REPORT_NUMBERS:  # one explanation per distinct reason, naming the numbers it covers
         if n.status != AGREES:
             explained.setdefault(n.note, []).append(n.key)
     sec.footnotes.extend(f"{', '.join(keys)}: {note}" for note, keys in explained.items())
-    return sec, checks
+    return sec, checks, ranges
 
 
-def jsbsim_section(quick: bool) -> tuple[Section, list]:
+def jsbsim_section(quick: bool) -> tuple[Section, list, dict]:
     from ..jsbsim.compare import report_rows
     frame, stock, notes = report_rows(quick=quick)
     sec = Section("jsbsim", "Time domain against JSBSim",
@@ -171,74 +162,93 @@ def jsbsim_section(quick: bool) -> tuple[Section, list]:
     if stock is not None:
         sec.tables.append(("Stock JSBSim F-16", stock, "jsbsim_stock_f16.csv"))
     sec.notes.extend(notes)
+    rel = frame["v_launch_kt_jsbsim"] / frame["v_launch_kt_q"] - 1
     checks = [
-        Check("jsbsim", "JSBSim launch speed vs Q domain, largest |relative difference|",
-              float(np.nanmax(np.abs(frame["v_launch_kt_jsbsim"] / frame["v_launch_kt_q"] - 1))), "jsbsim_vs_q"),
-        Check("jsbsim", "sim vs JSBSim, same fly-out: largest |theta difference|",
-              float(np.nanmax(frame["max_dtheta_deg"])), "jsbsim_theta_deg", unit="deg"),
+        Check("jsbsim", "jsbsim.launch_vs_q_low", "JSBSim (generated models, default controller): smallest relative "
+              "excess of its launch speed over the Q domain's", float(np.nanmin(rel))),
+        Check("jsbsim", "jsbsim.launch_vs_q_high", "JSBSim: largest relative excess of its launch speed over the Q "
+              "domain's", float(np.nanmax(rel))),
+        Check("jsbsim", "jsbsim.theta_over_own_error", "Same fly-out, sim against JSBSim: largest |theta difference| "
+              "over JSBSim's own error estimate (from its run at half the step)",
+              float(np.nanmax(frame["max_dtheta_deg"] / frame["jsbsim_theta_error_deg"]))),
     ]
-    return sec, checks
+    return sec, checks, {}
 
 
-def montecarlo_section(quick: bool, workers: int) -> tuple[Section, list]:
+def montecarlo_section(quick: bool, workers: int) -> tuple[Section, list, dict]:
     from dataclasses import replace
 
-    from montecarlo import ErrorModel, Study, failure_curve, margin_study, run_study
+    from montecarlo import ErrorModel, Study, failure_curve, margin_study, run_study, wilson_interval
     from sim import Flyout, PitchController
 
     runs = 200 if quick else 2000
     p_fail = 0.05 if quick else MC_P_FAIL
     margins = (0.0, 2.5, 5.0, 10.0)
-    rows, curves, checks = [], [], []
+    rows, curves, checks, ranges = [], [], [], {}
     for name in shipped_aircraft_names():
         ac = load_aircraft(name)
-        v_q = solve(QCase(ac, ac.nominal_tw, 15 * DEG, ConstantPitch())).v_launch_kt
-        flyout = Flyout(ac, 15 * DEG, ConstantPitch(), PitchController(), max_sink_ft=0.0)
+        v_q = solve(QCase(ac, ac.nominal_tw, RAMP_DEG * DEG, ConstantPitch())).v_launch_kt
+        flyout = Flyout(ac, RAMP_DEG * DEG, ConstantPitch(), PitchController(), max_sink_ft=0.0)
         study = Study(flyout, ac.nominal_tw, ac.weight_lb, SEA_LEVEL, v_q, ErrorModel(**MC_ERRORS), runs, seed=1)
         m = margin_study(study, p_fail, workers=workers)
         crit = m.table["critical_margin_kt"].to_numpy()
         at = failure_curve(crit, np.array(margins))
+        at_margin = replace(study, v_exit_kt=v_q + m.margin_kt)
         # The same runs flown at that margin: each must fail exactly when its critical margin is above it.
-        flown = run_study(replace(study, v_exit_kt=v_q + m.margin_kt), workers=workers).table["failed"].to_numpy()
+        flown = run_study(at_margin, workers=workers).table["failed"].to_numpy()
         clear = np.abs(crit - m.margin_kt) > 2e-3
         mismatches = int(np.sum(flown[clear] != (crit > m.margin_kt)[clear]))
+        # Fresh runs (another seed) flown at that margin: their failure rate must be consistent with the target.
+        fresh = run_study(replace(at_margin, seed=FRESH_SEED), workers=workers).table["failed"].to_numpy()
+        fresh_lo, fresh_hi = (float(x) for x in wilson_interval(int(fresh.sum()), fresh.size))
         rows.append({"aircraft": name, "tw": ac.nominal_tw, "v_q_launch_kt": v_q, "runs": runs,
                      "margin_kt_for_p_fail": m.margin_kt, "p_fail_target": p_fail,
                      "ci_high_at_margin": m.summary["ci_high"], "p_fail_flown_at_margin": float(flown.mean()),
+                     "p_fail_fresh_seed": float(fresh.mean()), "ci_fresh_seed_low": fresh_lo,
+                     "ci_fresh_seed_high": fresh_hi,
                      **{f"p_fail_at_{g:g}_kt": p for g, p in zip(margins, at["p_fail"], strict=True)}})
         curves.append((name, m.curve))
-        checks.append(Check("montecarlo", f"{name}: runs flown at the margin that disagree with their critical margin",
-                            float(mismatches), 0.0, "=="))
-        checks.append(Check("montecarlo", f"{name}: upper bound of p_fail at the margin <= target",
-                            m.summary["ci_high"], p_fail))
+        key = f"montecarlo.{name}"
+        ranges[f"{key}.mismatches"] = MONTECARLO_MISMATCHES
+        ranges[f"{key}.fresh"] = (None, p_fail)
+        checks.append(Check("montecarlo", f"{key}.mismatches", f"{name}: runs flown at the margin whose outcome "
+                            "disagrees with their critical margin", float(mismatches), "runs"))
+        checks.append(Check("montecarlo", f"{key}.fresh", f"{name}: {runs} fresh runs (seed {FRESH_SEED}) flown at the "
+                            f"margin: lower end of the 95 % interval of their p_fail, against the target {p_fail:g}",
+                            fresh_lo))
     sec = Section("montecarlo", "Monte Carlo: failure probability against margin",
                   f"Constant psi = 15 deg ramp, default controller, nominal T/W, {runs} runs each (seed 1). Errors, "
                   f"1 sigma: thrust {100 * MC_ERRORS['thrust_sigma']:g} %, "
                   f"weight {100 * MC_ERRORS['weight_sigma']:g} %, "
                   f"exit speed {MC_ERRORS['speed_sigma_kt']:g} kt, temperature {MC_ERRORS['temp_sigma_c']:g} C. A run "
-                  "fails if theta goes below zero, it stalls or does not finish. Margin = exit speed above the "
-                  "Q-domain launch speed; the interval is Wilson's, 95 %.")
+                  "fails if theta goes below zero, it hits the surface, stalls or does not complete. Margin = exit "
+                  "speed above the Q-domain launch speed; the interval is Wilson's, 95 %. The margin is found on seed "
+                  f"1's runs and checked on seed {FRESH_SEED}'s: fresh runs at that margin must not fail significantly "
+                  "more often than the target.")
     sec.tables.append(("Margin for the target failure probability, and p_fail at a few margins", pd.DataFrame(rows),
                        "montecarlo_margins.csv"))
     sec.figures.append(("Failure probability against margin (shaded: 95 % interval)", _margin_png(curves, p_fail)))
-    return sec, checks
+    return sec, checks, ranges
 
 
-def figures_section(quick: bool) -> tuple[Section, list]:
-    import tempfile
-
-    from .figures import make_figures
-    numbers = (3, 5, 23, 29) if quick else None
-    with tempfile.TemporaryDirectory() as tmp:
-        paths = make_figures(tmp, numbers)
-        pngs = [(p.stem, p.read_bytes()) for p in paths]
+def figures_section(quick: bool) -> tuple[Section, list, dict]:
+    from .figures import DPI, FIGURES, plotted_against_solver, render, solve_runs
+    numbers = (3, 5, 7, 23, 29) if quick else tuple(sorted(FIGURES))
+    sols = solve_runs(r for n in numbers for r in FIGURES[n].runs)
     sec = Section("figures", "The report's figures, from the Q-domain solver",
                   "Figures 1-33 of the report redrawn by `skijump figures` (curves continue past the launch point, "
-                  "which is marked; infeasible cases are left out and the legend says so).")
-    for stem, png in pngs:
-        sec.figures.append((f"Figure {int(stem[3:])}", png))
-    want = 4 if quick else 33
-    return sec, [Check("figures", "figures drawn", float(len(pngs)), float(want), "==")]
+                  "which is marked; a case with no launch is left out and the legend says why). Each figure's plotted "
+                  "data are read back and compared with its runs solved afresh.")
+    checks, ranges = [], {}
+    for n in numbers:
+        fig = render(FIGURES[n], sols)
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=DPI)
+        sec.figures.append((FIGURES[n].title, buf.getvalue()))
+        ranges[f"figures.{n}"] = FIGURE_AGAINST_SOLVER
+        checks.append(Check("figures", f"figures.{n}", f"Figure {n}: plotted launch and trim points against its runs "
+                            "solved afresh, largest relative difference", plotted_against_solver(n, fig)))
+    return sec, checks, ranges
 
 
 # ---- assembling the page -------------------------------------------------------------------------
@@ -333,9 +343,8 @@ def _png_html(caption: str, png: bytes) -> str:
 
 def render(data: ReportData, tolerances: Mapping) -> str:
     rows = [c.row(tolerances) for c in data.checks]
-    passed = sum(r["result"] == "pass" for r in rows)
-    ok = passed == len(rows)
-    badge = f'<span class="badge {"ok" if ok else "bad"}">{passed} of {len(rows)} checks pass</span>'
+    ok = all(r["result"] != FAIL for r in rows)
+    badge = f'<span class="badge {"ok" if ok else "bad"}">{headline(rows)}</span>'
     sections, meta = data.sections, data.meta
     nav = "".join(f'<a href="#{s.key}">{html.escape(s.title)}</a>' for s in sections)
     parts = [
@@ -346,9 +355,10 @@ def render(data: ReportData, tolerances: Mapping) -> str:
         f"<p class='sub'>{html.escape(meta['generated'])} &middot; {'quick grid' if meta['quick'] else 'full grid'}"
         f" &middot; computed in {meta['elapsed_s']:.0f} s &middot; {badge}</p>",
         f"<nav><a href='#checks'>Checks</a>{nav}<a href='#versions'>Versions</a></nav>",
-        "<h2 id='checks'>Checks</h2><p>Each mark is computed from the numbers on this page against the tolerance "
-        "shown (the same numbers are in the CSV files next to this page).</p>",
-        _table_html("All checks", pd.DataFrame(rows)),
+        "<h2 id='checks'>Checks</h2><p>Each mark is computed from the numbers on this page against the range "
+        "shown (the same numbers are in the CSV files next to this page): pass inside it; 'differs, explained' for a "
+        "known disagreement with the report whose explanation still applies; FAIL otherwise.</p>",
+        _table_html("All checks", pd.DataFrame(rows).drop(columns=["key"])),
     ]
     for s in sections:
         parts.append(f"<h2 id='{s.key}'>{html.escape(s.title)}</h2><p>{html.escape(s.intro)}</p>")
@@ -369,23 +379,25 @@ def render(data: ReportData, tolerances: Mapping) -> str:
 def compute_report(quick: bool = False, workers: int = 2, with_jsbsim: bool = True) -> ReportData:
     """Run every section (the expensive part)."""
     t0 = time.perf_counter()
-    sections, checks = [headline_section()], []
+    sections, checks, tolerances = [headline_section()], [], dict(DEFAULT_TOLERANCES)
     builders = [lambda: time_domain_section(quick, workers), report_numbers_section]
     if with_jsbsim:
         builders.append(lambda: jsbsim_section(quick))
     builders += [lambda: montecarlo_section(quick, workers), lambda: figures_section(quick)]
     for build in builders:
-        sec, cs = build()
+        sec, cs, ranges = build()
         sections.append(sec)
         checks.extend(cs)
+        tolerances.update(ranges)
     meta = {"generated": time.strftime("generated %Y-%m-%d %H:%M UTC", time.gmtime()), "quick": quick,
             "elapsed_s": time.perf_counter() - t0, "versions": versions()}
-    return ReportData(tuple(sections), tuple(checks), meta)
+    return ReportData(tuple(sections), tuple(checks), meta, tolerances)
 
 
 def write_report(data: ReportData, out_dir, tolerances: Mapping | None = None) -> ReportResult:
-    """index.html and the CSV tables (checks.csv among them) into ``out_dir``."""
-    tol = {**DEFAULT_TOLERANCES, **(tolerances or {})}
+    """index.html and the CSV tables (checks.csv among them) into ``out_dir``; ``tolerances``: ranges that
+    replace the report's own (key -> (low, high))."""
+    tol = {**data.tolerances, **(tolerances or {})}
     out = Path(out_dir)
     csv_paths = []
     for s in data.sections:

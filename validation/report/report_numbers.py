@@ -112,11 +112,13 @@ def _transition_end_q():
 
 
 def _min_tw_positive_accel():
-    """Smallest T/W at which the constant-psi 15 deg fly-out is feasible (F > 0 to the ramp)."""
+    """Smallest T/W at which the constant-psi 15 deg fly-out accelerates all the way from the ramp (F > 0 at
+    launch); below it the aircraft decelerates first (a turning point in the Q domain) down to T/W 0.2,
+    where thrust no longer exceeds drag at trim."""
     def margin(tw):
         sol = solve(QCase(_f15(), tw, 15 * DEG, ConstantPitch()))
         return sol.accel_along_g if sol.feasible else -1.0
-    return brentq(margin, 0.2, 0.4, xtol=1e-7)
+    return brentq(margin, 0.25, 0.4, xtol=1e-9)
 
 
 def _normal_accel_at_launch_worst():
@@ -168,8 +170,9 @@ REPORT_NUMBERS: tuple[ReportNumber, ...] = (
                  lambda: _alpha_leaves_max_q(20, 0.13), AGREES),
     ReportNumber("min_tw_accel", "3.1.3", "minimum T/W with positive acceleration, F-15, constant psi 15 deg", "",
                  0.4, 0.05, _min_tw_positive_accel, DIFFERS,
-                 "'about the minimum' read off Fig 11; the solver keeps F > 0 to the ramp down to T/W 0.30 "
-                 "(F at launch is 0.106 g at T/W 0.4)", 0.3011141),
+                 "'about the minimum' read off Fig 11; the solver keeps F > 0 from the ramp down to T/W 0.30 "
+                 "(F at launch is 0.106 g at T/W 0.4), and below it the aircraft still flies out, decelerating "
+                 "first", 0.301113612),
     ReportNumber("normal_accel_launch", "3.1.3", "normal acceleration leaving the ramp, constant psi 15 deg, "
                  "T/W 0.4-2.0 (most negative)", "g", -1.0, 0.1, _normal_accel_at_launch_worst, AGREES),
 )

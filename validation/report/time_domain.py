@@ -1,5 +1,6 @@
 """Time domain against Q domain: launch speeds over a grid, and the optimum-alpha gap against the
-controller's bandwidth. `python -m validation.time_domain` prints the tables of
+controller's bandwidth, and the Q domain through its turning point. `python -m validation.report.time_domain`
+prints the tables of
 validation/notes/time-vs-q.md and keeps them in validation/results/time_vs_q.json.
 """
 
@@ -62,6 +63,39 @@ def _grid_rows(name, ramps_deg, which_tws, laws, rel_tol):
     return rows
 
 
+TURNING_CASES = (("A-10", 0.34, 18.0), ("A-10", 0.34, 20.0))
+"""The Q domain through its turning point: the A-10 decelerates after these ramps before it accelerates."""
+
+
+def turning_point_rows(cases=TURNING_CASES, dt: float = 0.01) -> pd.DataFrame:
+    """Constant psi through the Q domain's turning point: the Q-domain launch speed against the ideal time
+    domain (RK4 at ``dt``), with the lowest Q on the path (below the launch Q: the aircraft decelerates first)."""
+    rows = []
+    for name, tw, ramp in cases:
+        ac = load_aircraft(name)
+        q = solve_batch([QCase(ac, tw, ramp * DEG, ConstantPitch())], record_path=True)[0]
+        ideal = launch_speeds(Flyout(ac, ramp * DEG, ConstantPitch(), Ideal()), [tw], dt=dt, rel_tol=1e-10)[0]
+        rows.append({"aircraft": name, "law": ConstantPitch.name, "ramp_deg": ramp, "tw": tw, "v_q_kt": q.v_launch_kt,
+                     "q_launch": q.q_launch, "q_min_on_path": q.path.q_min, "accel_along_g_at_launch": q.accel_along_g,
+                     "v_ideal_kt": ideal.v_launch_kt, "gap_ideal": ideal.v_launch_kt / q.v_launch_kt - 1})
+    return pd.DataFrame(rows)
+
+
+def turning_point_convergence(dts=(0.005, 0.0025, 0.00125, 0.000625)) -> pd.DataFrame:
+    """Optimum alpha through a turning point (A-10, T/W 0.34, 18 deg): the law's alpha jumps where F first
+    turns positive for some alpha, so RK4 converges to first order; the ideal time-domain launch speed against
+    the Q domain's as dt halves."""
+    ac = load_aircraft("A-10")
+    law = OptimumAlpha(15 * DEG)
+    v_q = solve_batch([QCase(ac, 0.34, 18 * DEG, law)])[0].v_launch_kt
+    fo = Flyout(ac, 18 * DEG, law, Ideal())
+    rows = []
+    for dt in dts:
+        v = launch_speeds(fo, [0.34], dt=dt, rel_tol=1e-10, guess_kt=[v_q])[0].v_launch_kt
+        rows.append({"dt_s": dt, "v_q_kt": v_q, "v_ideal_kt": v, "gap_ideal": v / v_q - 1})
+    return pd.DataFrame(rows)
+
+
 def bandwidth_sweep(names=None, bandwidths=BANDWIDTHS_RAD_S, ramp_deg=15.0) -> pd.DataFrame:
     """Optimum-alpha gap (time-domain over Q-domain launch speed - 1) against the attitude loop's
     bandwidth, with the aircraft's effector limits and with them lifted."""
@@ -85,13 +119,20 @@ def bandwidth_sweep(names=None, bandwidths=BANDWIDTHS_RAD_S, ramp_deg=15.0) -> p
 def main():
     grid = launch_speed_grid(workers=2)
     sweep = bandwidth_sweep()
+    turning, convergence = turning_point_rows(), turning_point_convergence()
     pd.set_option("display.width", 200)
     print(grid.to_string(index=False, float_format=lambda x: f"{x:.6g}"))
     print()
     print(sweep.pivot_table(index=["aircraft", "effector_limits"], columns="omega_rad_s", values="gap")
           .to_string(float_format=lambda x: f"{100 * x:.2f}%"))
+    print()
+    print(turning.to_string(index=False, float_format=lambda x: f"{x:.9g}"))
+    print()
+    print(convergence.to_string(index=False, float_format=lambda x: f"{x:.9g}"))
     path = keep("time_vs_q", {"grid": grid.to_dict(orient="records"),
-                              "bandwidth_sweep": sweep.to_dict(orient="records")})
+                              "bandwidth_sweep": sweep.to_dict(orient="records"),
+                              "turning_point": turning.to_dict(orient="records"),
+                              "turning_point_optimum_alpha_convergence": convergence.to_dict(orient="records")})
     print(f"kept in {path}")
 
 

@@ -1,0 +1,172 @@
+"""Verdicts that are true of the physics (issue: outcomes, feasibility through the Q domain's turning
+point, one default controller). Each numbered case of the issue, from its own command line."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from aircraft import DEG
+from aircraft.defaults import COMPLETION_HOLD_S, EXIT_HEIGHT_FT
+from qdomain import ConstantPitch, OptimumAlpha, QCase, solve, solve_batch
+from sim import OUTCOMES, Flyout, Ideal, PitchController, Runs, fly_rk4, launch_speeds
+from tests.reference_q import REPORT_AERO, solve_reference
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=600)
+
+
+F4_100KT = ["simulate", "--aircraft", "F-4", "--tw", "0.6", "--ramp", "12", "--law", "constant-psi",
+            "--v-exit-kt", "100"]
+
+
+def test_case1_an_aircraft_below_the_deck_is_not_flying_away():
+    """Case 1: 174 ft below the ramp exit used to print flyaway. It comes down to the surface (60 ft below the
+    exit by default): impact; with the surface far below, it sinks (theta below zero), which the sink column
+    and the verdict both say."""
+    for extra in ([], ["--max-sink-ft", "0"]):
+        r = run(*F4_100KT, *extra, "--json")
+        s = json.loads(r.stdout)
+        assert r.returncode == 0 and s["outcome"] == "impact", r.stderr
+        assert s["drop_below_exit_ft"] >= EXIT_HEIGHT_FT and s["min_theta_deg"] < -6
+    s = json.loads(run(*F4_100KT, "--exit-height-ft", "5000", "--json").stdout)
+    assert s["outcome"] == "sink" and s["max_sink_ft"] > 100 and s["drop_below_exit_ft"] > 100
+    text = run(*F4_100KT).stdout
+    assert "impact: came down to the surface 60 ft below the ramp exit" in text
+
+
+def test_case1_the_sink_column_is_never_zero_beside_a_sink():
+    """Just below the launch speed the sink is a few thousandths of a foot: printed as such, not as 0.00."""
+    v_l = solve(QCase(*_f16_case())).v_launch_kt
+    r = run("simulate", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi",
+            "--controller", "ideal", "--v-exit-kt", f"{v_l - 0.01:.4f}")
+    row = r.stdout.splitlines()[4].split()
+    assert row[0] == "sink" and row[2] != "0.00" and float(row[2]) > 0, r.stdout
+    assert "theta went below 0" in r.stdout
+
+
+def _f16_case():
+    from aircraft import load_aircraft
+    return load_aircraft("F-16"), 0.57, 15 * DEG
+
+
+@pytest.mark.slow
+def test_case2_the_q_domain_goes_through_its_turning_point():
+    """Case 2: the A-10 at T/W 0.34 on an 18 deg ramp decelerates after the exit; the Q domain used to call it
+    infeasible while the time domain flew it out. Its launch speed exists, agrees with the ideal time domain
+    to 1e-6 (18 and 20 deg), and the independent reference (theta as the independent variable there) to 1e-9."""
+    q = run("launch-speed", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "18", "--law", "constant-psi", "--method",
+            "q", "--json")
+    assert q.returncode == 0, q.stderr
+    v_q = json.loads(q.stdout)["v_launch_kt"]
+    t = json.loads(run("launch-speed", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "18", "--law", "constant-psi",
+                       "--method", "time", "--controller", "ideal", "--json").stdout)
+    assert t["v_launch_kt"] == pytest.approx(v_q, rel=1e-6) and v_q == pytest.approx(98.11, abs=0.01)
+    sim = json.loads(run("simulate", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "18", "--law", "constant-psi",
+                         "--controller", "ideal", "--v-exit-kt", "98.2", "--json").stdout)
+    assert sim["min_theta_deg"] >= 0 and sim["outcome"] == "flyaway"
+
+
+STEEP_LOW_TW = {"F-4": [(0.3, 20), (0.35, 24), (0.4, 24)], "A-10": [(0.34, 18), (0.34, 20), (0.3, 16)],
+                "F-15": [(0.3, 20), (0.35, 24), (0.4, 28)], "F-16": [(0.3, 16), (0.35, 20), (0.4, 24)]}
+"""Cases that decelerate after the exit, each with psi = ramp below the aircraft's stall limit."""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(STEEP_LOW_TW))
+def test_steep_ramp_low_thrust_grid_agrees_with_the_time_domain(fleet, name):
+    """Steep ramps at low T/W, where the aircraft decelerates first: Q domain (through the turning point)
+    against the ideal time domain (RK4 at 0.01 s) to 1e-6, and against the independent reference to 1e-9."""
+    ac = fleet[name]
+    for tw, ramp in STEEP_LOW_TW[name]:
+        sol = solve(QCase(ac, tw, ramp * DEG, ConstantPitch()))
+        assert sol.feasible and sol.path.turning and sol.accel_along_g < 0, (name, tw, ramp, sol.reason)
+        ref = solve_reference(REPORT_AERO[name], tw, ramp, "constant-psi")
+        assert sol.q_launch == pytest.approx(ref["q_launch"], rel=1e-9)
+        assert -sol.s_launch_nd == pytest.approx(ref["s_nd"], rel=1e-8)
+        found = launch_speeds(Flyout(ac, ramp * DEG, ConstantPitch(), Ideal()), [tw], dt=0.01, rel_tol=1e-10)[0]
+        assert found.v_launch_kt == pytest.approx(sol.v_launch_kt, rel=1e-6), (name, tw, ramp)
+
+
+@pytest.mark.slow
+def test_optimum_alpha_through_the_turning_point_converges_to_the_q_domain(fleet):
+    """Optimum alpha through a turning point: its alpha jumps where F first turns positive for some alpha, so
+    RK4 converges to first order there. Flown at the Q-domain launch speed, the smallest theta goes to zero as
+    dt halves (about halving), and the independent reference gives the same launch Q to 5e-6."""
+    ac = fleet["A-10"]
+    sol = solve(QCase(ac, 0.34, 18 * DEG, OptimumAlpha()))
+    assert sol.feasible and sol.path.turning
+    ref = solve_reference(REPORT_AERO["A-10"], 0.34, 18, "optimum-alpha")
+    assert sol.q_launch == pytest.approx(ref["q_launch"], rel=5e-6)
+    fo = Flyout(ac, 18 * DEG, OptimumAlpha(), Ideal(), t_max_s=14.0)
+    runs = Runs.nominal(fo, [sol.v_launch_kt], 0.34)
+    err = [abs(fly_rk4(fo, runs, dt=dt).metrics.min_theta_rad[0]) for dt in (0.01, 0.005, 0.0025)]
+    assert err[2] < err[1] < err[0] and err[2] < 1e-4, err
+
+
+def test_case3_thrust_below_drag_never_flies_away():
+    """Case 3: with T/W 0.01 the trim point cannot be held (thrust below drag); the completion test used to fire
+    on the first step above trim speed. Now the fly-out is not a flyaway, the time domain finds no launch
+    speed and the Q domain says why."""
+    base = ["--aircraft", "F-16", "--tw", "0.01", "--ramp", "15", "--law", "constant-psi"]
+    s = json.loads(run("simulate", *base, "--v-exit-kt", "150", "--controller", "ideal", "--json").stdout)
+    assert s["outcome"] != "flyaway" and s["t_end_s"] > 1.0
+    t = run("launch-speed", *base, "--method", "time", "--controller", "ideal")
+    assert t.returncode == 3 and "no exit speed" in t.stderr, t.stderr
+    q = run("launch-speed", *base, "--method", "q")
+    assert q.returncode == 3 and "thrust below drag" in q.stderr
+
+
+def test_completion_holds_for_the_stated_time(fleet):
+    """A flyaway ends only after its conditions of completion (past trim speed, theta >= 0, climbing and
+    accelerating) held for COMPLETION_HOLD_S: over that last stretch of the history they hold at every step."""
+    ac = fleet["F-16"]
+    fo = Flyout(ac, 15 * DEG, ConstantPitch(), PitchController())
+    v = 1.03 * solve(QCase(ac, 0.57, 15 * DEG)).v_launch_kt
+    res = fly_rk4(fo, Runs.nominal(fo, [v], 0.57), record=[0])
+    m, h = res.metrics, res.histories[0].frame
+    assert OUTCOMES[m.outcome[0]] == "flyaway"
+    last = h[h["t_s"] >= m.t_end_s[0] - COMPLETION_HOLD_S + 1e-9]
+    q_trim = solve(QCase(ac, 0.57, 15 * DEG)).q_trim
+    assert (last["q_nd"] >= q_trim).all() and (last["theta_deg"] >= 0).all() and (last["accel_along_g"] >= 0).all()
+    assert m.t_end_s[0] - m.t_trim_s[0] >= COMPLETION_HOLD_S - 1e-9
+
+
+def test_a_zoom_above_trim_speed_is_not_a_flyaway(fleet):
+    """Exits far above the optimum-alpha launch speed (the law holds alpha_trim above trim speed) zoom: climbing
+    while slowing down. The first second above trim speed and climbing no longer makes them a flyaway; their
+    verdict is the one their whole flight earns."""
+    ac = fleet["A-10"]
+    fo = Flyout(ac, 18 * DEG, OptimumAlpha(), Ideal())
+    met = fly_rk4(fo, Runs.nominal(fo, [125.0, 130.0], 0.34), dt=0.01).metrics
+    assert all(OUTCOMES[o] == "sink" for o in met.outcome) and np.all(met.min_theta_rad < 0)
+
+
+def test_case5_one_default_controller_for_every_command_that_flies():
+    base = ["--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"]
+    cmds = [["launch-speed", *base, "--method", "time"], ["simulate", *base, "--v-exit-kt", "110"],
+            ["montecarlo", *base, "--margin-kt", "5", "--runs", "50", "--seed", "1", "--workers", "1"],
+            ["margin", *base, "--p-fail", "0.1", "--runs", "40", "--workers", "1"]]
+    for cmd in cmds:
+        r = run(*cmd, "--json")
+        assert r.returncode == 0 and json.loads(r.stdout)["controller"] == "default", (cmd, r.stderr)
+        assert "the default of every command that flies" in " ".join(run(cmd[0], "--help").stdout.split())
+    r = run("launch-speed", *base, "--method", "q", "--controller", "ideal")
+    assert r.returncode == 2 and "--controller belongs to --method time" in r.stderr
+
+
+def test_families_no_longer_drop_decelerating_cases(fleet):
+    """Every family and figure used to leave out the cases that decelerate first: the report's ramp family of
+    the A-10 (6 to 20 deg at its nominal T/W) is now whole for constant psi, and whole to 18 deg for optimum
+    alpha. From 20 deg optimum alpha is infeasible: going back from trim it holds level flight where it can,
+    and its path never climbs past 18.55 deg; the time domain flying that law finds no launch speed either."""
+    ac = fleet["A-10"]
+    psi = solve_batch([QCase(ac, 0.34, r * DEG, ConstantPitch()) for r in range(6, 21, 2)])
+    opt = solve_batch([QCase(ac, 0.34, r * DEG, OptimumAlpha()) for r in range(6, 21, 2)])
+    assert all(s.feasible for s in psi) and all(s.feasible for s in opt[:-1])
+    assert not opt[-1].feasible and "at most theta = 18.55" in opt[-1].reason and "under this law" in opt[-1].reason
+    found = launch_speeds(Flyout(ac, 20 * DEG, OptimumAlpha(), Ideal()), [0.34], dt=0.01, rel_tol=1e-6)[0]
+    assert not found.found

@@ -1,0 +1,90 @@
+"""The report page's checks: a measured value, its allowed range, and a mark computed from the two.
+
+Marks: *pass* (the value is inside its range), *differs, explained* (a known disagreement with the report,
+its explanation attached, and the solver still gives the value the explanation was written for), *FAIL*
+(anything else: outside the range, NaN, or a known disagreement whose number has moved). Every range
+lives in one table, ``DEFAULT_TOLERANCES`` (keyed by the check's key; a key missing from the table is a
+FAIL, not a pass), so that a test can tighten each one and watch its mark flip.
+"""
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+PASS, DIFFERS, FAIL = "pass", "differs, explained", "FAIL"
+RECORDED_REL = 1e-6  # a known disagreement is explained for the solver value recorded with it, to this much
+
+DEFAULT_TOLERANCES: dict[str, tuple[float | None, float | None]] = {
+    # time domain against Q domain (relative differences of launch speeds)
+    "time.ideal_vs_q": (None, 1e-5),
+    "time.turning_ideal_vs_q": (None, 1e-6),
+    "time.default_psi_gap_low": (-1e-6, None),  # a controller cannot beat the law flown exactly
+    "time.default_psi_gap_high": (None, 5e-3),
+    "time.default_opt_gap_low": (0.0, None),  # the Q domain's optimum alpha is a bound no controller beats
+    "time.default_opt_gap_high": (None, 0.25),  # seen 1.8-18.4 % (validation/notes/time-vs-q.md)
+    # JSBSim (relative launch-speed differences; the theta difference over JSBSim's own error estimate)
+    "jsbsim.launch_vs_q_low": (-1e-4, None),
+    "jsbsim.launch_vs_q_high": (None, 5e-3),
+    "jsbsim.theta_over_own_error": (None, 1.5),
+    # Monte Carlo (per aircraft keys are added by the section: montecarlo.<aircraft>.*)
+    # figures (figures.<n>: plotted data against a fresh solve, relative)
+}
+MONTECARLO_MISMATCHES = (0.0, 0.0)
+FIGURE_AGAINST_SOLVER = (None, 1e-9)
+
+
+@dataclass(frozen=True)
+class Explanation:
+    """Why a number differs from the report, and the solver value the explanation was written for."""
+
+    note: str
+    recorded: float
+    current: float
+
+    @property
+    def applies(self) -> bool:
+        return abs(self.current - self.recorded) <= RECORDED_REL * max(abs(self.recorded), 1e-12)
+
+
+@dataclass(frozen=True)
+class Check:
+    """One check: ``value`` (in ``unit``) against the range ``tolerances[key]`` = (low, high), either end
+    None for unbounded. ``name`` says in words what is compared."""
+
+    section: str
+    key: str
+    name: str
+    value: float
+    unit: str = ""
+    explanation: Explanation | None = None
+
+    def result(self, tolerances: Mapping) -> str:
+        if self.key not in tolerances or self.value is None or (isinstance(self.value, float)
+                                                                and math.isnan(self.value)):
+            return FAIL
+        low, high = tolerances[self.key]
+        inside = (low is None or self.value >= low) and (high is None or self.value <= high)
+        if inside:
+            return PASS
+        return DIFFERS if self.explanation is not None and self.explanation.applies else FAIL
+
+    def row(self, tolerances: Mapping) -> dict:
+        low, high = tolerances.get(self.key, (math.nan, math.nan))
+        return {"section": self.section, "check": self.name, "value": self.value, "allowed": allowed(low, high),
+                "unit": self.unit, "result": self.result(tolerances),
+                "explanation": self.explanation.note if self.explanation is not None else "", "key": self.key}
+
+
+def allowed(low, high) -> str:
+    """The range in words: '<= 1e-05', '>= 0', 'in [-0.0001, 0.005]', '== 0'."""
+    if low is not None and high is not None:
+        return f"== {low:g}" if low == high else f"in [{low:g}, {high:g}]"
+    if high is not None:
+        return f"<= {high:g}"
+    return f">= {low:g}" if low is not None else "any"
+
+
+def headline(rows) -> str:
+    """'18 pass, 8 differ with explanation, 0 fail'."""
+    n = {mark: sum(r["result"] == mark for r in rows) for mark in (PASS, DIFFERS, FAIL)}
+    return f"{n[PASS]} pass, {n[DIFFERS]} differ with explanation, {n[FAIL]} fail"
