@@ -13,6 +13,7 @@ Tables are interpolated linearly by default (what JSBSim does with the same tabl
 not-a-knot cubic spline; outside their range they are held at the end values (also as JSBSim).
 """
 
+from collections import namedtuple
 from dataclasses import dataclass, field
 from typing import ClassVar, Protocol
 
@@ -23,6 +24,15 @@ from .constants import DEG
 from .errors import InputError
 
 INTERPOLATIONS = ("linear", "cubic")
+
+# How each model describes itself to the compiled fly-out kernel (sim.kernel): a named tuple of its
+# parameters, one tuple class per model; the kernel's dispatch on the tuple's class is the compiled
+# counterpart of calling the model's methods. Angles in radians, slopes per radian.
+AnalyticAeroModel = namedtuple("AnalyticAeroModel", "cl_alpha_per_rad cl_offset cl_alpha_per_deg cd0 k_induced")
+LinearTableAeroModel = namedtuple("LinearTableAeroModel", "alpha_rad cl cd cl_slope cd_slope")
+CubicTableAeroModel = namedtuple("CubicTableAeroModel", "alpha_rad cl_coef cd_coef")
+LinearPitchModel = namedtuple("LinearPitchModel", "cm0 cm_alpha_per_rad cm_q_per_rad cm_delta_per_rad")
+TabulatedPitchModel = namedtuple("TabulatedPitchModel", "alpha_rad delta_rad cm_grid cm_q_per_rad step_rad")
 
 
 class LiftDragModel(Protocol):
@@ -108,6 +118,13 @@ class AnalyticAero:
         """One model whose parameters are arrays, element i those of ``models[i]``: batches of
         several aircraft then evaluate in one set of numpy operations."""
         return cls(*(np.array([getattr(m, f) for m in models], dtype=float) for f in _ANALYTIC_FIELDS))
+
+    def kernel_model(self) -> AnalyticAeroModel:
+        """This model for the compiled kernel (sim.kernel): C_L = cl_alpha_per_rad alpha - cl_offset."""
+        if np.ndim(self.cd0) != 0:
+            raise ValueError("a stacked model has no single kernel description")
+        return AnalyticAeroModel(float(self.cl_alpha_per_deg / DEG), float(self.cl_alpha_per_deg * self.alpha_zero_lift_deg),
+                                 float(self.cl_alpha_per_deg), float(self.cd0), float(self.k_induced))
 
     def tabulate(self, alpha_deg) -> "TabulatedAero":
         """The same model as a table at the given angles of attack (degrees)."""
@@ -195,6 +212,15 @@ class TabulatedAero:
     def take(self, indices) -> "TabulatedAero":
         return self
 
+    def kernel_model(self) -> LinearTableAeroModel | CubicTableAeroModel:
+        """This table for the compiled kernel (sim.kernel): the rows and their segment slopes (linear), or
+        the spline's polynomial coefficients per segment (cubic, scipy's PPoly layout)."""
+        alpha = np.ascontiguousarray(self.alpha_rad, dtype=float)
+        if self._splines:
+            return CubicTableAeroModel(alpha, *(np.ascontiguousarray(s.c, dtype=float) for s in self._splines))
+        cl, cd = (np.ascontiguousarray(t, dtype=float) for t in (self.cl_table, self.cd_table))
+        return LinearTableAeroModel(alpha, cl, cd, np.diff(cl) / np.diff(alpha), np.diff(cd) / np.diff(alpha))
+
     @property
     def stack_key(self) -> int:
         """A table stacks only with itself."""
@@ -227,6 +253,11 @@ class LinearPitch:
         return (self.cm_alpha_per_rad * alpha_rad + self.cm0) + (self.cm_q_per_rad * qhat
                                                                 + self.cm_delta_per_rad * delta_rad)
 
+    def kernel_model(self) -> LinearPitchModel:
+        """This model for the compiled kernel (sim.kernel)."""
+        return LinearPitchModel(float(self.cm0), float(self.cm_alpha_per_rad), float(self.cm_q_per_rad),
+                                float(self.cm_delta_per_rad))
+
     def cm_delta(self, alpha_rad, delta_rad):
         return np.full(np.broadcast(np.asarray(alpha_rad), np.asarray(delta_rad)).shape,
                        self.cm_delta_per_rad)
@@ -250,6 +281,17 @@ class TabulatedPitch:
                                          method="linear", bounds_error=False, fill_value=None)
         object.__setattr__(self, "_interp", interp)
 
+    def kernel_model(self) -> TabulatedPitchModel:
+        """This table for the compiled kernel (sim.kernel): its axes, grid, damping and the half-step of the
+        central difference that gives C_m_delta."""
+        return TabulatedPitchModel(np.ascontiguousarray(self.alpha_rad, dtype=float),
+                                   np.ascontiguousarray(self.delta_rad, dtype=float),
+                                   np.ascontiguousarray(self.cm_grid, dtype=float), float(self.cm_q_per_rad),
+                                   self._cm_delta_step())
+
+    def _cm_delta_step(self) -> float:
+        return 0.5 * float(np.min(np.diff(self.delta_rad)))
+
     def _points(self, alpha_rad, delta_rad):
         a, d = np.broadcast_arrays(np.asarray(alpha_rad, float), np.asarray(delta_rad, float))
         a = np.clip(a, self.alpha_rad[0], self.alpha_rad[-1])
@@ -263,6 +305,6 @@ class TabulatedPitch:
     def cm_delta(self, alpha_rad, delta_rad):
         """Local dC_m/d delta (per rad): a central difference across the grid spacing, taken inside
         the table (beyond its ends the table is held, which would give zero)."""
-        step = 0.5 * float(np.min(np.diff(self.delta_rad)))
+        step = self._cm_delta_step()
         d = np.clip(delta_rad, self.delta_rad[0] + step, self.delta_rad[-1] - step)
         return (self.cm(alpha_rad, d + step, 0.0) - self.cm(alpha_rad, d - step, 0.0)) / (2 * step)

@@ -69,3 +69,14 @@ SPEEDS_PER_ROUND = 8
 
 REPORT_WORKERS = 2
 """Local worker processes of the report (and the demo that writes it)."""
+
+ENGINE = "compiled"
+"""The fly-out engine of every command that flies and of the library: the compiled kernel (sim.kernel), or
+"numpy", the reference engine (also the one that keeps time histories). Where numba cannot be imported the
+compiled engine falls back to numpy, with one warning."""
+
+KERNEL_LANES = 256
+"""Runs the compiled kernel flies side by side in one block (one vectorised loop over them per step)."""
+
+KERNEL_GROUP_RUNS = 2048
+"""Runs per unit of work of one kernel thread (a block refills its lanes from its group as runs end)."""

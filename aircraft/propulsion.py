@@ -6,6 +6,7 @@ linear interpolation, held at the ends). Adding a model means one class and one 
 ``THRUST_MODELS``.
 """
 
+from collections import namedtuple
 from dataclasses import dataclass
 from typing import ClassVar, Protocol
 
@@ -14,6 +15,11 @@ import numpy as np
 from .constants import fps_to_kt
 from .errors import InputError
 from .model import Aircraft, ThrustTable
+
+
+# How each model describes itself to the compiled fly-out kernel (sim.kernel), as in aircraft.aero.
+ConstantThrustModel = namedtuple("ConstantThrustModel", "")
+ThrustTableModel = namedtuple("ThrustTableModel", "airspeed_kt thrust_ratio")
 
 
 class Propulsion(Protocol):
@@ -38,6 +44,10 @@ class ConstantThrust:
     def thrust_lb(self, nominal_lb, v_fps):
         return nominal_lb
 
+    def kernel_model(self) -> ConstantThrustModel:
+        """This model for the compiled kernel (sim.kernel)."""
+        return ConstantThrustModel()
+
     @classmethod
     def of(cls, aircraft: Aircraft) -> "ConstantThrust":
         return cls()
@@ -55,6 +65,11 @@ class TabulatedThrust:
 
     def thrust_lb(self, nominal_lb, v_fps):
         return nominal_lb * self.table.ratio(fps_to_kt(v_fps))
+
+    def kernel_model(self) -> ThrustTableModel:
+        """This model for the compiled kernel (sim.kernel): the table, airspeed in kt."""
+        return ThrustTableModel(*(np.ascontiguousarray(a, dtype=float) for a in (self.table.airspeed_kt,
+                                                                                 self.table.thrust_ratio)))
 
     @classmethod
     def of(cls, aircraft: Aircraft) -> "TabulatedThrust":

@@ -10,6 +10,7 @@ member, the ramp angle resolved), and ``take(idx)`` selects members, as the aero
 """
 
 import math
+from collections import namedtuple
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import ClassVar, Protocol
@@ -21,7 +22,15 @@ from aircraft.constants import DEG, deg_out
 from aircraft.defaults import ALPHA_MAX_DEG
 
 from .equations import path_accels_g
-from .optimum import AlphaChoice, optimum_alpha
+from .optimum import AlphaChoice, optimum_alpha, search_grid
+
+# How each law describes itself to the compiled fly-out kernel (sim.kernel): a named tuple of its
+# parameters for one fly-out (ramp resolved), one tuple class per law; the kernel's dispatch on the tuple's
+# class is the compiled counterpart of calling the law's methods. Radians.
+ConstantPitchModel = namedtuple("ConstantPitchModel", "psi_rad")
+OptimumAlphaModel = namedtuple("OptimumAlphaModel", (
+    "alpha_max_rad alpha_trim_rad alpha_min_rad grid_rad grid_sin grid_cos grid_cl grid_cd "
+    "max_sin max_cos max_cl max_cd max_cl_slope max_cd_slope max_cl_curvature max_cd_curvature"))
 
 
 class Law(Protocol):
@@ -64,6 +73,10 @@ class Law(Protocol):
     def attitude_command(self, aero, tau, alpha_e, q, theta, theta_dot: Callable, ramp_rad: float, q_trim):
         """Time domain: (psi_cmd, psi_dot_cmd) for a pitch controller; ``theta_dot()`` gives the flight-path
         angle rate when the law needs it."""
+
+    def kernel_model(self, aircraft: Aircraft, ramp_rad: float) -> tuple:
+        """This law flown by ``aircraft`` from this ramp, for the compiled kernel (sim.kernel): its named
+        tuple of parameters (radians)."""
 
 
 def _scalar_or_take(value, idx):
@@ -127,6 +140,9 @@ class ConstantPitch:
 
     def attitude_command(self, aero, tau, alpha_e, q, theta, theta_dot, ramp_rad, q_trim):
         return self.psi(ramp_rad), 0.0
+
+    def kernel_model(self, aircraft: Aircraft, ramp_rad: float) -> ConstantPitchModel:
+        return ConstantPitchModel(float(self.psi(ramp_rad)))
 
 
 @dataclass(frozen=True)
@@ -202,6 +218,22 @@ class OptimumAlpha:
 
     def attitude_command(self, aero, tau, alpha_e, q, theta, theta_dot, ramp_rad, q_trim):
         return self.flown_alpha(aero, tau, alpha_e, q, theta, ramp_rad, q_trim) + theta, theta_dot()
+
+    def kernel_model(self, aircraft: Aircraft, ramp_rad: float) -> OptimumAlphaModel:
+        """The law's limits and, evaluated once here with numpy as ``optimum_alpha`` evaluates them, the search
+        grid (``optimum.search_grid``) with sin and cos of alpha + alpha_e, C_L and C_D at its angles, and the
+        model's values and derivatives at alpha_max."""
+        aero, alpha_e = aircraft.aero, aircraft.thrust_angle_rad
+        amin, amax = float(aero.alpha_min_rad), float(self.alpha_max_rad)
+        grid = np.ascontiguousarray(search_grid(aero, np.array([amin]), np.array([amax]))[0])
+        cl, cd = (np.ascontiguousarray(np.broadcast_to(c, grid.shape), dtype=float) for c in aero.coefficients(grid))
+        top = np.array([amax])
+        cl_max, cd_max = (float(c[0]) for c in aero.coefficients(top))
+        at_max = [float(np.broadcast_to(f(top), (1,))[0]) for f in (aero.lift_slope, aero.drag_slope,
+                                                                      aero.lift_curvature, aero.drag_curvature)]
+        return OptimumAlphaModel(amax, float(self.trim_alpha()), amin, grid, np.sin(grid + alpha_e),
+                                 np.cos(grid + alpha_e), cl, cd, float(np.sin(top + alpha_e)[0]),
+                                 float(np.cos(top + alpha_e)[0]), cl_max, cd_max, *at_max)
 
 
 LAWS: dict[str, type[Law]] = {ConstantPitch.name: ConstantPitch, OptimumAlpha.name: OptimumAlpha}

@@ -139,7 +139,7 @@ def optimum_alpha(aero, tau, alpha_e, q, theta, alpha_max) -> AlphaChoice:
     return AlphaChoice(alpha.reshape(shape), normal.reshape(shape), along.reshape(shape), level.reshape(shape))
 
 
-def _search_grid(aero, amin, amax):
+def search_grid(aero, amin, amax):
     """(k, m) sorted angles per element: evenly spaced from amin to amax, plus the model's
     breakpoints, so that between neighbouring samples the model is smooth."""
     frac = np.linspace(0.0, 1.0, OPTIMUM_GRID_POINTS)
@@ -153,7 +153,7 @@ def _search_grid(aero, amin, amax):
 
 def _best_ratio_alpha(aero, tau, alpha_e, q, theta, amin, amax):
     """argmax of N/F over alpha in [amin, amax] with F > 0 (NaN where F <= 0 everywhere)."""
-    grid = _search_grid(aero, amin, amax)
+    grid = search_grid(aero, amin, amax)
     k, m = grid.shape
     rep = np.repeat(np.arange(k), m)
     n, f = path_accels_g(aero.take(rep), tau[rep], alpha_e[rep], q[rep], grid.ravel(), theta[rep])

@@ -8,6 +8,7 @@ and one line in ``CONTROLLERS``.
 State rows (sim.dynamics): x, h, vx, vy, psi, q, delta.
 """
 
+from collections import namedtuple
 from dataclasses import dataclass
 from typing import ClassVar, Protocol
 
@@ -16,6 +17,13 @@ import numpy as np
 from aircraft import InputError
 
 PSI, QRATE, DELTA = 4, 5, 6
+
+# How each controller describes itself to the compiled fly-out kernel (sim.kernel), as the laws and models do:
+# one named tuple class per controller, its parameters for one aircraft (the pitch model's own description
+# inside). The kernel's dispatch on the tuple's class is the compiled counterpart of calling these methods.
+IdealModel = namedtuple("IdealModel", "")
+PitchControllerModel = namedtuple("PitchControllerModel", (
+    "omega_sq damping inv_tau iyy inv_iyy chord half_chord delta_min delta_max rate_max moment"))
 
 
 class Controller(Protocol):
@@ -30,6 +38,9 @@ class Controller(Protocol):
 
     def pitch_rates(self, flyout, plant, s, d, alpha, theta, theta_dot, q_nd, qbar_s, inv_v, tau, with_point):
         """Write d[PSI], d[QRATE], d[DELTA]; return (delta_cmd, saturated) or (None, None)."""
+
+    def kernel_model(self, aircraft) -> tuple:
+        """This controller on ``aircraft`` for the compiled kernel (sim.kernel): its named tuple."""
 
 
 @dataclass(frozen=True)
@@ -53,6 +64,9 @@ class Ideal:
     def pitch_rates(self, flyout, plant, s, d, alpha, theta, theta_dot, q_nd, qbar_s, inv_v, tau, with_point):
         d[PSI:] = 0.0
         return None, None
+
+    def kernel_model(self, aircraft) -> IdealModel:
+        return IdealModel()
 
 
 @dataclass(frozen=True)
@@ -80,6 +94,15 @@ class PitchController:
         if aircraft.pitch is None or aircraft.iyy_slug_ft2 is None:
             raise InputError(f"{aircraft.name} has no pitch data ([pitch] and mass.iyy_slug_ft2): the default "
                              "controller needs them; use the ideal controller")
+
+    def kernel_model(self, aircraft) -> PitchControllerModel:
+        """The gains as ``pitch_rates`` forms them, the aircraft's inertia, chord and effector limits, and its
+        pitch model's own description."""
+        w, eff = self.omega_rad_s, aircraft.pitch.effector
+        return PitchControllerModel(w * w, 2.0 * self.zeta * w, 1.0 / self.actuator_tau_s, aircraft.iyy_slug_ft2,
+                                    1.0 / aircraft.iyy_slug_ft2, aircraft.mean_chord_ft, 0.5 * aircraft.mean_chord_ft,
+                                    eff.delta_min_rad, eff.delta_max_rad, eff.rate_max_rad_s,
+                                    aircraft.pitch.moment.kernel_model())
 
     def alpha(self, flyout, plant, s, tau, q_nd, theta):
         return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad  # alpha + alpha_e + theta

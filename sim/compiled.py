@@ -1,0 +1,90 @@
+"""The compiled fly-out engine: the batch RK4 of ``sim.engine`` flown by the numba kernel (``sim.kernel``).
+
+The same equations, law, controller, effector model and monitor rules as the numpy engine, which stays as
+the reference it is tested against (tests/test_kernel.py) and as the engine of time histories. The trim
+point and the exit state come from the numpy engine's own code (``Plant.of``, ``initial_state``); the kernel
+integrates from there and applies the monitor's rules run by run.
+
+What each run's aircraft, law, controller and thrust model are reaches the kernel through their
+``kernel_model`` methods (named tuples of parameters, one class each); numba compiles one kernel per
+combination of those classes, cached on disk (``cache=True``), so only the first start on a machine
+compiles (see ``KERNEL_LANES`` for the layout).
+"""
+
+import math
+
+import numpy as np
+
+from aircraft import InputError
+from aircraft.defaults import DT_S, ENGINE_CHUNK_RUNS, KERNEL_GROUP_RUNS, KERNEL_LANES
+
+from .dynamics import Plant, initial_state
+from .monitor import Criteria
+from .results import Metrics
+from .setup import Flyout, Runs
+
+
+def kernel_inputs(flyout: Flyout, runs: Runs, chunk: int = ENGINE_CHUNK_RUNS):
+    """(exit states (7, n), per-run constants (5, n): rho S / 2, weight, mass, thrust, trim Q), by the numpy
+    engine's own code, chunk by chunk (the optimum-alpha law's first command is a batch solve)."""
+    n = len(runs)
+    init, plant_rows = np.empty((7, n)), np.empty((5, n))
+    for start in range(0, n, chunk):
+        idx = np.arange(start, min(n, start + chunk))
+        plant = Plant.of(flyout, runs.take(idx))
+        init[:, idx] = initial_state(flyout, plant)
+        plant_rows[:, idx] = np.vstack([plant.rho_s, plant.weight, plant.mass, plant.thrust, plant.q_trim])
+    return init, plant_rows
+
+
+def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: bool = True,
+                 threads: int | None = None, lanes: int = KERNEL_LANES, group: int = KERNEL_GROUP_RUNS) -> Metrics:
+    """Fly every run from the ramp exit to its outcome (or to t_max) with the compiled RK4 kernel.
+
+    Parameters
+    ----------
+    flyout : Flyout
+    runs : Runs
+    dt : float
+        RK4 step, s.
+    stop_when_done : bool
+        False integrates every run to t_max (the benchmark's fixed workload); outcomes are those of the first end.
+    threads : int, optional
+        Threads sharing the runs (numba's; default: numba's default, one per core); 1 flies in this thread.
+    lanes, group : int
+        Runs flown side by side in a block, and runs per unit of work of a thread (results do not depend on
+        either).
+
+    Returns
+    -------
+    Metrics
+        Per run, as ``sim.engine.fly_rk4`` gives them (angles in rad, heights in ft, times in s).
+    """
+    from . import kernel  # numba: imported only when the compiled engine flies
+    from .kernel.flight import N_METRICS, N_SETTINGS, fly_parallel, fly_serial
+
+    if not (dt > 0 and math.isfinite(dt)):
+        raise InputError("dt must be > 0")
+    if not (lanes >= 1 and group >= 1):
+        raise InputError("kernel lanes and group must be >= 1")
+    ac = flyout.aircraft
+    law = flyout.law.kernel_model(ac, flyout.ramp_rad)
+    ctl = flyout.controller.kernel_model(ac)
+    aero = ac.aero.kernel_model()
+    prop = flyout.propulsion.kernel_model()
+    crit = Criteria.of(flyout)
+    steps = int(math.ceil(flyout.t_max_s / dt - 1e-9))
+    settings = np.zeros(N_SETTINGS)
+    settings[:] = (ac.thrust_angle_rad, dt, steps, crit.exit_height_ft, crit.stall_rad, crit.max_sink_ft,
+                   crit.hold_s, 1.0 if stop_when_done else 0.0)
+    init, plant_rows = kernel_inputs(flyout, runs)
+    n = len(runs)
+    metrics = np.empty((N_METRICS, n))
+    outcomes = np.empty(n, dtype=np.int8)
+    args = (ctl, law, aero, prop, settings, init, plant_rows, metrics, outcomes, int(group), int(lanes))
+    threads = kernel.threads(threads)
+    if threads > 1 and n > group:
+        kernel.with_threads(threads, fly_parallel, *args)
+    else:
+        fly_serial(*args)
+    return Metrics(outcomes, *(np.ascontiguousarray(row) for row in metrics))

@@ -1,0 +1,60 @@
+"""The compiled fly-out kernel (numba); ``sim.compiled`` drives it, ``sim.engine`` falls back to the numpy
+engine where numba cannot be imported.
+
+- ``fastmath``: branch-free atan2 and sincos (so that the loops vectorise; numba from the package index has
+  no SVML).
+- ``models``: the compiled counterparts of the models, laws and controllers, chosen by the class of their
+  ``kernel_model`` descriptions.
+- ``flight``: the blocked RK4 integration, the monitor's rules per run, and the thread-parallel driver.
+
+Compiled code is cached on disk (numba's ``cache=True``, in ``__pycache__`` beside these files). numba keys
+a cached function on its own source file only; the kernel inlines code from several files, so a cache
+locator (``_Locator``) stamps every function of these files with a hash of all of them and of sim/monitor.py
+(whose formulas the kernel compiles), and a change to any of them recompiles the kernel.
+"""
+
+import hashlib
+from pathlib import Path
+
+from numba import config, get_num_threads, set_num_threads
+from numba.core import caching
+
+_HERE = Path(__file__).resolve().parent
+_SOURCES = sorted(_HERE.glob("*.py")) + [_HERE.parent / "monitor.py"]
+_STAMP = hashlib.sha256(b"".join(p.read_bytes() for p in _SOURCES)).hexdigest()
+
+
+_InTree = getattr(caching, "InTreeCacheLocator", None) or getattr(caching, "_InTreeCacheLocator")
+_Impl = getattr(caching, "CacheImpl", None) or getattr(caching, "_CacheImpl")
+
+
+class _Locator(_InTree):
+    """numba's in-tree cache locator for the kernel's files, stamped with the hash of all of them."""
+
+    def get_source_stamp(self):
+        return _STAMP
+
+    @classmethod
+    def from_function(cls, py_func, py_file):
+        if Path(py_file).resolve().parent != _HERE:
+            return None
+        return super().from_function(py_func, py_file)
+
+
+if _Locator not in _Impl._locator_classes:
+    _Impl._locator_classes.insert(0, _Locator)
+
+
+def threads(wanted: int | None) -> int:
+    """The number of threads to fly with: ``wanted``, or numba's default (one per core)."""
+    return max(1, int(config.NUMBA_NUM_THREADS if wanted is None else wanted))
+
+
+def with_threads(n: int, fun, *args):
+    """fun(*args) with n numba threads (numba's setting is per calling thread; restored after)."""
+    before = get_num_threads()
+    set_num_threads(min(n, config.NUMBA_NUM_THREADS))
+    try:
+        return fun(*args)
+    finally:
+        set_num_threads(before)

@@ -1,0 +1,394 @@
+"""The compiled batch RK4 fly-out: blocks of runs in a flat work array, the time loop outside, the four RK4
+stages fused into one vectorised loop over the block per step, the monitor in a scalar loop over the block.
+
+Layout: a group of runs (a contiguous range, one thread's unit of work) is flown ``lanes`` runs at a time.
+The work array ``w`` holds one row of ``lanes`` values per quantity, rows at constant offsets (row r of lane
+i is ``w[r * lanes + i]``): one array with fixed strides is what lets LLVM vectorise the loop (many separate
+arrays make it give up). A lane whose run ends takes the next run of the group (its own step count, so runs
+need not start together), so the vector lanes stay full until the group's runs run out; then the active
+lanes are packed to the front and the loop shortens.
+
+A law solved per run (``models.LAWS[...].per_run``, the optimum-alpha law) splits each stage into a
+vectorised loop (kinematics), a scalar loop (the law's alpha, each run to its own convergence) and a
+vectorised loop (forces, controller, RK4 combination). A closed-form law is fused.
+
+The monitor (``observe``) restates ``sim.monitor.FlyoutMonitor.observe`` for one run of an engine with
+rates: the same rules in the same order, the completion margin and the Hermite cubic compiled from
+sim.monitor's own functions; tests/test_kernel.py holds the two together (outcomes identical, metrics to
+1e-10, theta_min to 1e-13 rad).
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+from numba.extending import overload
+
+from aircraft.constants import G0_FT_S2
+
+from .. import monitor as _monitor
+from ..results import Outcome
+from .fastmath import atan2, sincos
+from .models import JIT, LAWS, _clip, alpha_of, flown_alpha, pitch_rates, thrust_lb
+from .models import aero_coefficients as _coefficients
+
+_completion_margin = njit(**JIT)(_monitor.completion_margin)
+_cubic = njit(**JIT)(_monitor._cubic)
+_FLYAWAY, _SINK, _STALL, _TIMEOUT, _DIVERGED, _IMPACT = (int(o) for o in (
+    Outcome.FLYAWAY, Outcome.SINK, Outcome.STALL, Outcome.TIMEOUT, Outcome.DIVERGED, Outcome.IMPACT))
+
+# Rows of the work array. State (sim.dynamics order), per-run constants, the sample of stage 1 (what the
+# monitor reads), and for the split stages the kinematics, the law's alpha and the RK4 partial sums.
+X, H, VX, VY, PSI, QR, DELTA = range(7)
+RHO_S, WEIGHT, MASS, THRUST, Q_TRIM = range(7, 12)
+P_THETA, P_THETA_DOT, P_ALPHA, P_Q, P_NZ, P_ALONG, P_SAT, P_H, P_X, P_VY, P_DELTA = range(12, 23)
+K_V2, K_V, K_INV_V, K_THETA, K_COS, K_SIN, K_QBAR_S, K_Q, K_THRUST, K_TAU, K_LAW = range(23, 34)
+S0 = 34  # 7 rows: the stage's state
+D1 = 41  # 7 rows: stage 1 rates
+D23 = 48  # 7 rows: stage 2 rates, then stages 2 + 3
+N_ROWS = 55
+
+# Per-run monitor and metrics (scalar loop, its own array, one row per quantity).
+M_H_MAX, M_SANK, M_OK_SINCE, M_ENDED, M_PREV_THETA, M_PREV_THETA_DOT, M_PREV_H, M_PREV_VY, M_PREV_Q, M_PREV_X = range(10)
+M_MIN_THETA, M_MAX_SINK, M_DROP, M_MAX_ALPHA, M_MAX_NZ, M_T_TRIM, M_X_TRIM, M_T_END, M_SATURATION = range(10, 19)
+N_MON = 19
+METRICS = M_MIN_THETA  # the metric rows, in sim.results.Metrics field order after the outcome
+N_METRICS = 9
+
+# Settings (one float array): alpha_e, dt, steps, exit height, stall alpha, allowed sink, hold, stop when done.
+C_ALPHA_E, C_DT, C_STEPS, C_EXIT_HEIGHT, C_STALL, C_MAX_SINK, C_HOLD, C_STOP = range(8)
+N_SETTINGS = 8
+
+
+@njit(**JIT)
+def kinematics(prop, vx, vy, rho_s, weight, thrust_nom):
+    """sim.dynamics.rates up to the law: v^2, v, 1/v, theta, cos and sin of theta, qbar S, Q, T, T/W."""
+    v2 = vx * vx + vy * vy
+    v = math.sqrt(v2)
+    inv_v = 1.0 / v
+    theta = atan2(vy, vx)
+    qbar_s = rho_s * v2
+    thrust = thrust_lb(prop, thrust_nom, v)
+    return v2, v, inv_v, theta, vx * inv_v, vy * inv_v, qbar_s, qbar_s / weight, thrust, thrust / weight
+
+
+@njit(**JIT)
+def dynamics(ctl, law, aero, alpha_e, law_alpha, vx, vy, psi, q, delta, weight, mass, v2, inv_v, theta, cos_t,
+             sin_t, qbar_s, thrust):
+    """sim.dynamics.rates from the law's alpha on: (x', h', vx', vy', psi', q', delta') and the sample."""
+    alpha, thrust_dir = alpha_of(ctl, law_alpha, psi, theta, alpha_e)
+    cl, cd = _coefficients(aero, alpha)
+    lift, drag = cl * qbar_s, cd * qbar_s
+    s_td, c_td = sincos(thrust_dir)
+    tx, ty = thrust * c_td, thrust * s_td
+    inv_m = 1.0 / mass
+    ax = (tx - drag * cos_t - lift * sin_t) * inv_m
+    ay = (ty + lift * cos_t - drag * sin_t - weight) * inv_m
+    theta_dot = (vx * ay - vy * ax) / v2
+    d_psi, d_q, d_delta, delta_cmd, saturated = pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta,
+                                                            theta_dot, qbar_s, inv_v)
+    s_load = sincos(alpha + alpha_e)[0]
+    load_factor = (lift + thrust * s_load) / weight
+    along = (ax * cos_t + ay * sin_t) * (1.0 / G0_FT_S2)
+    return vx, vy, ax, ay, d_psi, d_q, d_delta, theta_dot, alpha, load_factor, along, saturated
+
+
+@njit(**JIT)
+def fused_step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
+    """One RK4 step of lanes [0, n): the sample at the current state into the P_ rows, the state advanced."""
+    half, sixth = 0.5 * dt, dt / 6.0
+    for i in range(n):
+        rho_s, weight, mass = w[RHO_S * lanes + i], w[WEIGHT * lanes + i], w[MASS * lanes + i]
+        thrust_nom, q_trim = w[THRUST * lanes + i], w[Q_TRIM * lanes + i]
+        s0 = (w[X * lanes + i], w[H * lanes + i], w[VX * lanes + i], w[VY * lanes + i], w[PSI * lanes + i],
+              w[QR * lanes + i], w[DELTA * lanes + i])
+        # stage 1 (and the sample)
+        v2, v, inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust, tau = kinematics(prop, s0[2], s0[3], rho_s, weight,
+                                                                                 thrust_nom)
+        la = flown_alpha(law, aero, tau, alpha_e, q_nd, theta, q_trim)
+        r1 = dynamics(ctl, law, aero, alpha_e, la, s0[2], s0[3], s0[4], s0[5], s0[6], weight, mass, v2, inv_v,
+                      theta, cos_t, sin_t, qbar_s, thrust)
+        w[P_THETA * lanes + i], w[P_THETA_DOT * lanes + i], w[P_ALPHA * lanes + i] = theta, r1[7], r1[8]
+        w[P_Q * lanes + i], w[P_NZ * lanes + i], w[P_ALONG * lanes + i] = q_nd, r1[9], r1[10]
+        w[P_SAT * lanes + i], w[P_H * lanes + i], w[P_X * lanes + i] = 1.0 if r1[11] else 0.0, s0[1], s0[0]
+        w[P_VY * lanes + i], w[P_DELTA * lanes + i] = s0[3], s0[6]
+        # stages 2, 3, 4
+        a = (s0[0] + half * r1[0], s0[1] + half * r1[1], s0[2] + half * r1[2], s0[3] + half * r1[3],
+             s0[4] + half * r1[4], s0[5] + half * r1[5], s0[6] + half * r1[6])
+        v2, v, inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust, tau = kinematics(prop, a[2], a[3], rho_s, weight,
+                                                                                 thrust_nom)
+        la = flown_alpha(law, aero, tau, alpha_e, q_nd, theta, q_trim)
+        r2 = dynamics(ctl, law, aero, alpha_e, la, a[2], a[3], a[4], a[5], a[6], weight, mass, v2, inv_v, theta,
+                      cos_t, sin_t, qbar_s, thrust)
+        b = (s0[0] + half * r2[0], s0[1] + half * r2[1], s0[2] + half * r2[2], s0[3] + half * r2[3],
+             s0[4] + half * r2[4], s0[5] + half * r2[5], s0[6] + half * r2[6])
+        v2, v, inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust, tau = kinematics(prop, b[2], b[3], rho_s, weight,
+                                                                                 thrust_nom)
+        la = flown_alpha(law, aero, tau, alpha_e, q_nd, theta, q_trim)
+        r3 = dynamics(ctl, law, aero, alpha_e, la, b[2], b[3], b[4], b[5], b[6], weight, mass, v2, inv_v, theta,
+                      cos_t, sin_t, qbar_s, thrust)
+        c = (s0[0] + dt * r3[0], s0[1] + dt * r3[1], s0[2] + dt * r3[2], s0[3] + dt * r3[3],
+             s0[4] + dt * r3[4], s0[5] + dt * r3[5], s0[6] + dt * r3[6])
+        v2, v, inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust, tau = kinematics(prop, c[2], c[3], rho_s, weight,
+                                                                                 thrust_nom)
+        la = flown_alpha(law, aero, tau, alpha_e, q_nd, theta, q_trim)
+        r4 = dynamics(ctl, law, aero, alpha_e, la, c[2], c[3], c[4], c[5], c[6], weight, mass, v2, inv_v, theta,
+                      cos_t, sin_t, qbar_s, thrust)
+        w[X * lanes + i] = s0[0] + sixth * (r1[0] + 2.0 * (r2[0] + r3[0]) + r4[0])
+        w[H * lanes + i] = s0[1] + sixth * (r1[1] + 2.0 * (r2[1] + r3[1]) + r4[1])
+        w[VX * lanes + i] = s0[2] + sixth * (r1[2] + 2.0 * (r2[2] + r3[2]) + r4[2])
+        w[VY * lanes + i] = s0[3] + sixth * (r1[3] + 2.0 * (r2[3] + r3[3]) + r4[3])
+        w[PSI * lanes + i] = s0[4] + sixth * (r1[4] + 2.0 * (r2[4] + r3[4]) + r4[4])
+        w[QR * lanes + i] = s0[5] + sixth * (r1[5] + 2.0 * (r2[5] + r3[5]) + r4[5])
+        w[DELTA * lanes + i] = s0[6] + sixth * (r1[6] + 2.0 * (r2[6] + r3[6]) + r4[6])
+
+
+@njit(**JIT)
+def split_step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
+    """fused_step for a law solved per run: per stage, kinematics (vector loop), the law (scalar loop, each run
+    to its own convergence), the rest (vector loop). The same arithmetic as fused_step."""
+    half, sixth = 0.5 * dt, dt / 6.0
+    for stage in range(4):
+        src = X if stage == 0 else S0
+        for i in range(n):
+            k = kinematics(prop, w[(src + 2) * lanes + i], w[(src + 3) * lanes + i], w[RHO_S * lanes + i],
+                           w[WEIGHT * lanes + i], w[THRUST * lanes + i])
+            for r in range(10):
+                w[(K_V2 + r) * lanes + i] = k[r]
+        for i in range(n):
+            w[K_LAW * lanes + i] = flown_alpha(law, aero, w[K_TAU * lanes + i], alpha_e, w[K_Q * lanes + i],
+                                               w[K_THETA * lanes + i], w[Q_TRIM * lanes + i])
+        for i in range(n):
+            r = dynamics(ctl, law, aero, alpha_e, w[K_LAW * lanes + i], w[(src + 2) * lanes + i],
+                         w[(src + 3) * lanes + i], w[(src + 4) * lanes + i], w[(src + 5) * lanes + i],
+                         w[(src + 6) * lanes + i], w[WEIGHT * lanes + i], w[MASS * lanes + i],
+                         w[K_V2 * lanes + i], w[K_INV_V * lanes + i], w[K_THETA * lanes + i], w[K_COS * lanes + i],
+                         w[K_SIN * lanes + i], w[K_QBAR_S * lanes + i], w[K_THRUST * lanes + i])
+            if stage == 0:
+                w[P_THETA * lanes + i], w[P_THETA_DOT * lanes + i] = w[K_THETA * lanes + i], r[7]
+                w[P_ALPHA * lanes + i], w[P_Q * lanes + i] = r[8], w[K_Q * lanes + i]
+                w[P_NZ * lanes + i], w[P_ALONG * lanes + i] = r[9], r[10]
+                w[P_SAT * lanes + i] = 1.0 if r[11] else 0.0
+                w[P_H * lanes + i], w[P_X * lanes + i] = w[H * lanes + i], w[X * lanes + i]
+                w[P_VY * lanes + i], w[P_DELTA * lanes + i] = w[VY * lanes + i], w[DELTA * lanes + i]
+            rates = (r[0], r[1], r[2], r[3], r[4], r[5], r[6])
+            for j in range(7):
+                rate = rates[j]
+                s = w[(X + j) * lanes + i]
+                if stage == 0:
+                    w[(D1 + j) * lanes + i] = rate
+                    w[(S0 + j) * lanes + i] = s + half * rate
+                elif stage == 1:
+                    w[(D23 + j) * lanes + i] = rate
+                    w[(S0 + j) * lanes + i] = s + half * rate
+                elif stage == 2:
+                    w[(D23 + j) * lanes + i] = w[(D23 + j) * lanes + i] + rate
+                    w[(S0 + j) * lanes + i] = s + dt * rate
+                else:
+                    w[(X + j) * lanes + i] = s + sixth * (w[(D1 + j) * lanes + i] + 2.0 * w[(D23 + j) * lanes + i]
+                                                          + rate)
+
+
+def step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
+    """One RK4 step of lanes [0, n): ``split_step`` for a law solved per run, else ``fused_step``."""
+
+
+@overload(step, jit_options={"error_model": "numpy"})
+def _step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
+    chosen = split_step if LAWS[law.instance_class].per_run else fused_step
+
+    def impl(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
+        chosen(ctl, law, aero, prop, alpha_e, dt, w, lanes, n)
+    return impl
+
+
+@njit(**JIT)
+def hermite_min(y0, d0, y1, d1, h):
+    """sim.monitor.hermite_min for one run (restated: the numpy one selects with np.where)."""
+    a, b, c, e = _cubic(y0, d0, y1, d1, h)
+    best = min(y0, y1) if (y0 == y0 and y1 == y1) else np.nan
+    disc = math.sqrt(max(c * c - 3.0 * e * b, 0.0))
+    for k in range(3):
+        if k == 0:
+            root = (-c + disc) / (3.0 * e)
+        elif k == 1:
+            root = (-c - disc) / (3.0 * e)
+        else:
+            root = -b / (2.0 * c) if e == 0.0 else np.nan
+        if math.isfinite(root) and root > 0.0 and root < 1.0:
+            value = a + root * (b + root * (c + root * e))
+            best = best if value != value else min(best, value)
+    return best
+
+
+@njit(**JIT)
+def _fmax(a, b):
+    return b if a != a else (a if b != b else max(a, b))
+
+
+@njit(**JIT)
+def _fmin(a, b):
+    return b if a != a else (a if b != b else min(a, b))
+
+
+@njit(**JIT)
+def observe(mon, lanes, i, k, w, settings, outcome):
+    """sim.monitor.FlyoutMonitor.observe for the run in lane i at step k (restated per run, rules in the same
+    order); returns whether the run goes on (``keep``). ``outcome`` is the lane's outcome code (array of 1)."""
+    dt = settings[C_DT]
+    steps = int(settings[C_STEPS])
+    t = k * dt
+    dt_after = dt if k < steps else 0.0
+    theta, h, x = w[P_THETA * lanes + i], w[P_H * lanes + i], w[P_X * lanes + i]
+    q_nd, alpha, nz = w[P_Q * lanes + i], w[P_ALPHA * lanes + i], w[P_NZ * lanes + i]
+    theta_dot, vy, along = w[P_THETA_DOT * lanes + i], w[P_VY * lanes + i], w[P_ALONG * lanes + i]
+    qt = w[Q_TRIM * lanes + i]
+    finite = math.isfinite(theta) and math.isfinite(w[P_DELTA * lanes + i]) and math.isfinite(h)
+    theta_low, h_low, h_high = theta, h, h
+    if k > 0:
+        p_theta, p_theta_dot = mon[M_PREV_THETA, i], mon[M_PREV_THETA_DOT, i]
+        p_h, p_vy, p_q, p_x = mon[M_PREV_H, i], mon[M_PREV_VY, i], mon[M_PREV_Q, i], mon[M_PREV_X, i]
+        if p_theta_dot < 0 and theta_dot >= 0:
+            theta_low = hermite_min(p_theta, p_theta_dot, theta, theta_dot, dt)
+        if p_vy < 0 and vy >= 0:
+            h_low = hermite_min(p_h, p_vy, h, vy, dt)
+        if p_vy > 0 and vy <= 0:
+            h_high = -hermite_min(-p_h, -p_vy, -h, -vy, dt)
+        if q_nd >= qt and p_q < qt and mon[M_T_TRIM, i] != mon[M_T_TRIM, i]:
+            frac = _clip((qt - p_q) / (q_nd - p_q), 0.0, 1.0)
+            mon[M_T_TRIM, i] = t - dt + frac * dt
+            mon[M_X_TRIM, i] = p_x + frac * (x - p_x)
+    elif q_nd >= qt:  # launched at or above the trim speed
+        mon[M_T_TRIM, i], mon[M_X_TRIM, i] = 0.0, 0.0
+    mon[M_H_MAX, i] = _fmax(mon[M_H_MAX, i], h_high)
+    mon[M_MAX_ALPHA, i] = _fmax(mon[M_MAX_ALPHA, i], alpha)
+    mon[M_MAX_NZ, i] = _fmax(mon[M_MAX_NZ, i], nz)
+    mon[M_MIN_THETA, i] = _fmin(mon[M_MIN_THETA, i], _fmin(theta_low, theta))
+    mon[M_MAX_SINK, i] = _fmax(mon[M_MAX_SINK, i], mon[M_H_MAX, i] - h_low)
+    mon[M_DROP, i] = _fmax(mon[M_DROP, i], -h_low)
+    if dt_after > 0 and w[P_SAT * lanes + i] != 0.0:
+        mon[M_SATURATION, i] += dt_after
+
+    impact = finite and h_low <= -settings[C_EXIT_HEIGHT]
+    stalled = finite and not impact and alpha > settings[C_STALL]
+    if finite and mon[M_MAX_SINK, i] > settings[C_MAX_SINK]:
+        mon[M_SANK, i] = 1.0
+    holding = finite and _completion_margin(theta, theta_dot, q_nd, qt, along, nz) >= 0
+    if holding:
+        if mon[M_OK_SINCE, i] != mon[M_OK_SINCE, i]:
+            mon[M_OK_SINCE, i] = t
+    else:
+        mon[M_OK_SINCE, i] = np.nan
+    done = holding and (t - mon[M_OK_SINCE, i] >= settings[C_HOLD] - 1e-9)
+    stop = (not finite) or impact or stalled or done
+    ended = mon[M_ENDED, i] != 0.0
+    stop_when_done = settings[C_STOP] != 0.0
+    if not stop_when_done:
+        stop = stop and not ended
+    if stop:
+        cause = _FLYAWAY if done else _TIMEOUT
+        if mon[M_SANK, i] != 0.0:
+            cause = _SINK
+        if not finite:
+            cause = _DIVERGED
+        elif impact:
+            cause = _IMPACT
+        elif stalled:
+            cause = _STALL
+        outcome[0] = cause
+        mon[M_T_END, i] = t
+        mon[M_ENDED, i] = 1.0
+        ended = True
+    mon[M_PREV_THETA, i], mon[M_PREV_THETA_DOT, i], mon[M_PREV_H, i] = theta, theta_dot, h
+    mon[M_PREV_VY, i], mon[M_PREV_Q, i], mon[M_PREV_X, i] = vy, q_nd, x
+    return (not ended) if stop_when_done else finite
+
+
+@njit(**JIT)
+def _load(w, mon, lanes, i, run, init, plant):
+    """Lane i takes run ``run``: its exit state and constants; its monitor and metrics as new."""
+    for r in range(7):
+        w[(X + r) * lanes + i] = init[r, run]
+    for r in range(5):
+        w[(RHO_S + r) * lanes + i] = plant[r, run]
+    mon[:, i] = 0.0
+    mon[M_OK_SINCE, i] = np.nan
+    mon[M_MIN_THETA, i] = np.inf
+    mon[M_MAX_ALPHA, i], mon[M_MAX_NZ, i] = -np.inf, -np.inf
+    mon[M_T_TRIM, i], mon[M_X_TRIM, i], mon[M_T_END, i] = np.nan, np.nan, np.nan
+
+
+@njit(**JIT)
+def _move(w, mon, lanes, rows, src, dst):
+    for r in range(rows):
+        w[r * lanes + dst] = w[r * lanes + src]
+    mon[:, dst] = mon[:, src]
+
+
+@njit(**JIT)
+def fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, first, stop, lanes):
+    """Fly runs [first, stop) to their outcomes, ``lanes`` at a time; write their metrics and outcomes."""
+    n_runs = stop - first
+    lanes = max(1, min(lanes, n_runs))
+    rows = N_ROWS
+    w = np.zeros(rows * lanes)
+    mon = np.zeros((N_MON, lanes))
+    run = np.empty(lanes, dtype=np.int64)
+    at = np.zeros(lanes, dtype=np.int64)  # each lane's step
+    code = np.empty(lanes, dtype=np.int8)
+    one = np.empty(1, dtype=np.int8)
+    steps = int(settings[C_STEPS])
+    alpha_e, dt = settings[C_ALPHA_E], settings[C_DT]
+    for i in range(lanes):
+        run[i] = first + i
+        _load(w, mon, lanes, i, first + i, init, plant)
+        code[i] = _TIMEOUT
+    nxt = first + lanes
+    n = lanes
+    while n > 0:
+        step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n)
+        i = 0
+        while i < n:
+            one[0] = code[i]
+            keep = observe(mon, lanes, i, at[i], w, settings, one)
+            code[i] = one[0]
+            if keep and at[i] < steps:
+                at[i] += 1
+                i += 1
+                continue
+            r = run[i]  # the run leaves: its metrics (finish: those still flying time out, or sank)
+            if mon[M_ENDED, i] == 0.0:
+                mon[M_T_END, i] = steps * dt
+                if mon[M_SANK, i] != 0.0:
+                    code[i] = _SINK
+            for m in range(N_METRICS):
+                metrics[m, r] = mon[METRICS + m, i]
+            outcomes[r] = code[i]
+            if nxt < stop:  # the lane takes the next run
+                run[i], at[i], code[i] = nxt, 0, _TIMEOUT
+                _load(w, mon, lanes, i, nxt, init, plant)
+                nxt += 1
+                i += 1
+            else:  # no run left: the last active lane moves here and the loop shortens
+                n -= 1
+                if i < n:
+                    _move(w, mon, lanes, rows, n, i)
+                    run[i], at[i], code[i] = run[n], at[n], code[n]
+
+
+@njit(**JIT)
+def fly_serial(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, group, lanes):
+    """Every run, group after group, in this thread."""
+    n = init.shape[1]
+    for g in range((n + group - 1) // group):
+        fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, g * group,
+                  min(n, (g + 1) * group), lanes)
+
+
+@njit(parallel=True, **JIT)
+def fly_parallel(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, group, lanes):
+    """Every run, the groups shared among numba's threads (prange)."""
+    n = init.shape[1]
+    for g in prange((n + group - 1) // group):
+        fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, g * group,
+                  min(n, (g + 1) * group), lanes)
