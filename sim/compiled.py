@@ -8,7 +8,7 @@ integrates from there and applies the monitor's rules run by run.
 What each run's aircraft, law, controller and thrust model are reaches the kernel through their
 ``kernel_model`` methods (named tuples of parameters, one class each); numba compiles one kernel per
 combination of those classes, cached on disk (``cache=True``), so only the first start on a machine
-compiles (see ``KERNEL_LANES`` for the layout).
+compiles (``sim.kernel.flight`` describes the layout).
 """
 
 import math
@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from aircraft import InputError
-from aircraft.defaults import DT_S, ENGINE_CHUNK_RUNS, KERNEL_GROUP_RUNS, KERNEL_LANES
+from aircraft.defaults import DT_S, ENGINE_CHUNK_RUNS, KERNEL_GROUP_RUNS
 
 from .dynamics import Plant, initial_state
 from .monitor import Criteria
@@ -38,7 +38,7 @@ def kernel_inputs(flyout: Flyout, runs: Runs, chunk: int = ENGINE_CHUNK_RUNS):
 
 
 def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: bool = True,
-                 threads: int | None = None, lanes: int = KERNEL_LANES, group: int = KERNEL_GROUP_RUNS) -> Metrics:
+                 threads: int | None = None, group: int = KERNEL_GROUP_RUNS) -> Metrics:
     """Fly every run from the ramp exit to its outcome (or to t_max) with the compiled RK4 kernel.
 
     Parameters
@@ -51,9 +51,8 @@ def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: b
         False integrates every run to t_max (the benchmark's fixed workload); outcomes are those of the first end.
     threads : int, optional
         Threads sharing the runs (numba's; default: numba's default, one per core); 1 flies in this thread.
-    lanes, group : int
-        Runs flown side by side in a block, and runs per unit of work of a thread (results do not depend on
-        either).
+    group : int
+        Runs per unit of work of a thread (results do not depend on it; a block flies KERNEL_LANES side by side).
 
     Returns
     -------
@@ -65,8 +64,8 @@ def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: b
 
     if not (dt > 0 and math.isfinite(dt)):
         raise InputError("dt must be > 0")
-    if not (lanes >= 1 and group >= 1):
-        raise InputError("kernel lanes and group must be >= 1")
+    if not group >= 1:
+        raise InputError("kernel group must be >= 1")
     ac = flyout.aircraft
     law = flyout.law.kernel_model(ac, flyout.ramp_rad)
     ctl = flyout.controller.kernel_model(ac)
@@ -81,7 +80,7 @@ def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: b
     n = len(runs)
     metrics = np.empty((N_METRICS, n))
     outcomes = np.empty(n, dtype=np.int8)
-    args = (ctl, law, aero, prop, settings, init, plant_rows, metrics, outcomes, int(group), int(lanes))
+    args = (ctl, law, aero, prop, settings, init, plant_rows, metrics, outcomes, int(group))
     threads = kernel.threads(threads)
     if threads > 1 and n > group:
         kernel.with_threads(threads, fly_parallel, *args)

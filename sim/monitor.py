@@ -87,9 +87,15 @@ def stall_margin(alpha, stall_rad):
 def completion_margin(theta, theta_dot, q_nd, q_trim, along_g, nz_g):
     """>= 0 where the conditions of completion hold (see the module docstring; 1 s scales theta', and the
     normal acceleration is N = nz - cos theta); completion needs them held for ``hold_s``."""
+    return completion_margin_of(theta, np.sin(theta), np.cos(theta), theta_dot, q_nd, q_trim, along_g, nz_g)
+
+
+def completion_margin_of(theta, sin_theta, cos_theta, theta_dot, q_nd, q_trim, along_g, nz_g):
+    """``completion_margin`` given sin and cos of theta: the one formula, which the compiled kernel compiles
+    too (it has them from the velocity, vy / V and vx / V)."""
     climbing_out = np.minimum(theta_dot, along_g)
-    not_losing_energy = along_g + np.sin(theta)  # (T - D) / W
-    steady = np.minimum(STEADY_G - np.maximum(np.abs(along_g), np.abs(nz_g - np.cos(theta))), not_losing_energy)
+    not_losing_energy = along_g + sin_theta  # (T - D) / W
+    steady = np.minimum(STEADY_G - np.maximum(np.abs(along_g), np.abs(nz_g - cos_theta)), not_losing_energy)
     return np.minimum(np.minimum(theta, (q_nd - q_trim) / q_trim), np.maximum(climbing_out, steady))
 
 

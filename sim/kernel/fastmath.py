@@ -27,7 +27,7 @@ _TWO_OVER_PI = 2.0 / math.pi
 _HALF_PI = 0.5 * math.pi
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def atan2(y, x):
     """atan2(y, x), rad, in (-pi, pi]: no branch, one divide."""
     ax, ay = abs(x), abs(y)
@@ -62,7 +62,7 @@ def atan2(y, x):
     return -r if y < 0.0 else r
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def sincos(x):
     """(sin x, cos x): no branch; x in rad."""
     qf = math.floor(x * _TWO_OVER_PI + 0.5)

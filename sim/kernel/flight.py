@@ -13,8 +13,8 @@ vectorised loop (kinematics), a scalar loop (the law's alpha, each run to its ow
 vectorised loop (forces, controller, RK4 combination). A closed-form law is fused.
 
 The monitor (``observe``) restates ``sim.monitor.FlyoutMonitor.observe`` for one run of an engine with
-rates: the same rules in the same order, the completion margin and the Hermite cubic compiled from
-sim.monitor's own functions; tests/test_kernel.py holds the two together (outcomes identical, metrics to
+rates: the same rules in the same order, the completion margin (computed in the vectorised loop, with sin
+and cos of theta from the velocity) and the Hermite cubic compiled from sim.monitor's own functions; tests/test_kernel.py holds the two together (outcomes identical, metrics to
 1e-10, theta_min to 1e-13 rad).
 """
 
@@ -25,14 +25,15 @@ from numba import njit, prange
 from numba.extending import overload
 
 from aircraft.constants import G0_FT_S2
+from aircraft.defaults import KERNEL_LANES
 
 from .. import monitor as _monitor
 from ..results import Outcome
 from .fastmath import atan2, sincos
-from .models import JIT, LAWS, _clip, alpha_of, flown_alpha, pitch_rates, thrust_lb
+from .models import INLINE, JIT, LAWS, _clip, alpha_of, flown_alpha, pitch_rates, thrust_lb
 from .models import aero_coefficients as _coefficients
 
-_completion_margin = njit(**JIT)(_monitor.completion_margin)
+_completion_margin = njit(**INLINE)(_monitor.completion_margin_of)
 _cubic = njit(**JIT)(_monitor._cubic)
 _FLYAWAY, _SINK, _STALL, _TIMEOUT, _DIVERGED, _IMPACT = (int(o) for o in (
     Outcome.FLYAWAY, Outcome.SINK, Outcome.STALL, Outcome.TIMEOUT, Outcome.DIVERGED, Outcome.IMPACT))
@@ -41,12 +42,13 @@ _FLYAWAY, _SINK, _STALL, _TIMEOUT, _DIVERGED, _IMPACT = (int(o) for o in (
 # monitor reads), and for the split stages the kinematics, the law's alpha and the RK4 partial sums.
 X, H, VX, VY, PSI, QR, DELTA = range(7)
 RHO_S, WEIGHT, MASS, THRUST, Q_TRIM = range(7, 12)
-P_THETA, P_THETA_DOT, P_ALPHA, P_Q, P_NZ, P_ALONG, P_SAT, P_H, P_X, P_VY, P_DELTA = range(12, 23)
+P_THETA, P_THETA_DOT, P_ALPHA, P_Q, P_NZ, P_MARGIN, P_SAT, P_H, P_X, P_VY, P_DELTA = range(12, 23)
 K_V2, K_V, K_INV_V, K_THETA, K_COS, K_SIN, K_QBAR_S, K_Q, K_THRUST, K_TAU, K_LAW = range(23, 34)
 S0 = 34  # 7 rows: the stage's state
 D1 = 41  # 7 rows: stage 1 rates
 D23 = 48  # 7 rows: stage 2 rates, then stages 2 + 3
 N_ROWS = 55
+LANES = KERNEL_LANES  # a compile-time constant: rows a known distance apart is what lets LLVM vectorise
 
 # Per-run monitor and metrics (scalar loop, its own array, one row per quantity).
 M_H_MAX, M_SANK, M_OK_SINCE, M_ENDED, M_PREV_THETA, M_PREV_THETA_DOT, M_PREV_H, M_PREV_VY, M_PREV_Q, M_PREV_X = range(10)
@@ -60,7 +62,7 @@ C_ALPHA_E, C_DT, C_STEPS, C_EXIT_HEIGHT, C_STALL, C_MAX_SINK, C_HOLD, C_STOP = r
 N_SETTINGS = 8
 
 
-@njit(**JIT)
+@njit(**INLINE)
 def kinematics(prop, vx, vy, rho_s, weight, thrust_nom):
     """sim.dynamics.rates up to the law: v^2, v, 1/v, theta, cos and sin of theta, qbar S, Q, T, T/W."""
     v2 = vx * vx + vy * vy
@@ -72,7 +74,7 @@ def kinematics(prop, vx, vy, rho_s, weight, thrust_nom):
     return v2, v, inv_v, theta, vx * inv_v, vy * inv_v, qbar_s, qbar_s / weight, thrust, thrust / weight
 
 
-@njit(**JIT)
+@njit(**INLINE)
 def dynamics(ctl, law, aero, alpha_e, law_alpha, vx, vy, psi, q, delta, weight, mass, v2, inv_v, theta, cos_t,
              sin_t, qbar_s, thrust):
     """sim.dynamics.rates from the law's alpha on: (x', h', vx', vy', psi', q', delta') and the sample."""
@@ -87,15 +89,16 @@ def dynamics(ctl, law, aero, alpha_e, law_alpha, vx, vy, psi, q, delta, weight, 
     theta_dot = (vx * ay - vy * ax) / v2
     d_psi, d_q, d_delta, delta_cmd, saturated = pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta,
                                                             theta_dot, qbar_s, inv_v)
-    s_load = sincos(alpha + alpha_e)[0]
+    s_load = s_td * cos_t - c_td * sin_t  # sin(alpha + alpha_e): thrust_dir - theta is alpha + alpha_e
     load_factor = (lift + thrust * s_load) / weight
     along = (ax * cos_t + ay * sin_t) * (1.0 / G0_FT_S2)
     return vx, vy, ax, ay, d_psi, d_q, d_delta, theta_dot, alpha, load_factor, along, saturated
 
 
 @njit(**JIT)
-def fused_step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
-    """One RK4 step of lanes [0, n): the sample at the current state into the P_ rows, the state advanced."""
+def fused_step(ctl, law, aero, prop, alpha_e, dt, w, n):
+    """One RK4 step of lanes [0, n) of w: the sample at the current state into the P_ rows, the state advanced."""
+    lanes = LANES  # the compile-time constant (see LANES)
     half, sixth = 0.5 * dt, dt / 6.0
     for i in range(n):
         rho_s, weight, mass = w[RHO_S * lanes + i], w[WEIGHT * lanes + i], w[MASS * lanes + i]
@@ -109,7 +112,8 @@ def fused_step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
         r1 = dynamics(ctl, law, aero, alpha_e, la, s0[2], s0[3], s0[4], s0[5], s0[6], weight, mass, v2, inv_v,
                       theta, cos_t, sin_t, qbar_s, thrust)
         w[P_THETA * lanes + i], w[P_THETA_DOT * lanes + i], w[P_ALPHA * lanes + i] = theta, r1[7], r1[8]
-        w[P_Q * lanes + i], w[P_NZ * lanes + i], w[P_ALONG * lanes + i] = q_nd, r1[9], r1[10]
+        w[P_Q * lanes + i], w[P_NZ * lanes + i] = q_nd, r1[9]
+        w[P_MARGIN * lanes + i] = _completion_margin(theta, sin_t, cos_t, r1[7], q_nd, q_trim, r1[10], r1[9])
         w[P_SAT * lanes + i], w[P_H * lanes + i], w[P_X * lanes + i] = 1.0 if r1[11] else 0.0, s0[1], s0[0]
         w[P_VY * lanes + i], w[P_DELTA * lanes + i] = s0[3], s0[6]
         # stages 2, 3, 4
@@ -144,9 +148,10 @@ def fused_step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
 
 
 @njit(**JIT)
-def split_step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
+def split_step(ctl, law, aero, prop, alpha_e, dt, w, n):
     """fused_step for a law solved per run: per stage, kinematics (vector loop), the law (scalar loop, each run
     to its own convergence), the rest (vector loop). The same arithmetic as fused_step."""
+    lanes = LANES  # the compile-time constant (see LANES)
     half, sixth = 0.5 * dt, dt / 6.0
     for stage in range(4):
         src = X if stage == 0 else S0
@@ -167,7 +172,10 @@ def split_step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
             if stage == 0:
                 w[P_THETA * lanes + i], w[P_THETA_DOT * lanes + i] = w[K_THETA * lanes + i], r[7]
                 w[P_ALPHA * lanes + i], w[P_Q * lanes + i] = r[8], w[K_Q * lanes + i]
-                w[P_NZ * lanes + i], w[P_ALONG * lanes + i] = r[9], r[10]
+                w[P_NZ * lanes + i] = r[9]
+                w[P_MARGIN * lanes + i] = _completion_margin(w[K_THETA * lanes + i], w[K_SIN * lanes + i],
+                                                             w[K_COS * lanes + i], r[7], w[K_Q * lanes + i],
+                                                             w[Q_TRIM * lanes + i], r[10], r[9])
                 w[P_SAT * lanes + i] = 1.0 if r[11] else 0.0
                 w[P_H * lanes + i], w[P_X * lanes + i] = w[H * lanes + i], w[X * lanes + i]
                 w[P_VY * lanes + i], w[P_DELTA * lanes + i] = w[VY * lanes + i], w[DELTA * lanes + i]
@@ -189,16 +197,16 @@ def split_step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
                                                           + rate)
 
 
-def step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
+def step(ctl, law, aero, prop, alpha_e, dt, w, n):
     """One RK4 step of lanes [0, n): ``split_step`` for a law solved per run, else ``fused_step``."""
 
 
-@overload(step, jit_options={"error_model": "numpy"})
-def _step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
+@overload(step, jit_options={"error_model": "numpy"}, inline="always")
+def _step(ctl, law, aero, prop, alpha_e, dt, w, n):
     chosen = split_step if LAWS[law.instance_class].per_run else fused_step
 
-    def impl(ctl, law, aero, prop, alpha_e, dt, w, lanes, n):
-        chosen(ctl, law, aero, prop, alpha_e, dt, w, lanes, n)
+    def impl(ctl, law, aero, prop, alpha_e, dt, w, n):
+        chosen(ctl, law, aero, prop, alpha_e, dt, w, n)
     return impl
 
 
@@ -231,7 +239,7 @@ def _fmin(a, b):
     return b if a != a else (a if b != b else min(a, b))
 
 
-@njit(**JIT)
+@njit(**INLINE)
 def observe(mon, lanes, i, k, w, settings, outcome):
     """sim.monitor.FlyoutMonitor.observe for the run in lane i at step k (restated per run, rules in the same
     order); returns whether the run goes on (``keep``). ``outcome`` is the lane's outcome code (array of 1)."""
@@ -241,7 +249,7 @@ def observe(mon, lanes, i, k, w, settings, outcome):
     dt_after = dt if k < steps else 0.0
     theta, h, x = w[P_THETA * lanes + i], w[P_H * lanes + i], w[P_X * lanes + i]
     q_nd, alpha, nz = w[P_Q * lanes + i], w[P_ALPHA * lanes + i], w[P_NZ * lanes + i]
-    theta_dot, vy, along = w[P_THETA_DOT * lanes + i], w[P_VY * lanes + i], w[P_ALONG * lanes + i]
+    theta_dot, vy = w[P_THETA_DOT * lanes + i], w[P_VY * lanes + i]
     qt = w[Q_TRIM * lanes + i]
     finite = math.isfinite(theta) and math.isfinite(w[P_DELTA * lanes + i]) and math.isfinite(h)
     theta_low, h_low, h_high = theta, h, h
@@ -273,7 +281,7 @@ def observe(mon, lanes, i, k, w, settings, outcome):
     stalled = finite and not impact and alpha > settings[C_STALL]
     if finite and mon[M_MAX_SINK, i] > settings[C_MAX_SINK]:
         mon[M_SANK, i] = 1.0
-    holding = finite and _completion_margin(theta, theta_dot, q_nd, qt, along, nz) >= 0
+    holding = finite and w[P_MARGIN * lanes + i] >= 0
     if holding:
         if mon[M_OK_SINCE, i] != mon[M_OK_SINCE, i]:
             mon[M_OK_SINCE, i] = t
@@ -326,10 +334,10 @@ def _move(w, mon, lanes, rows, src, dst):
 
 
 @njit(**JIT)
-def fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, first, stop, lanes):
-    """Fly runs [first, stop) to their outcomes, ``lanes`` at a time; write their metrics and outcomes."""
-    n_runs = stop - first
-    lanes = max(1, min(lanes, n_runs))
+def fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, first, stop):
+    """Fly runs [first, stop) to their outcomes, LANES at a time; write their metrics and outcomes."""
+    lanes = LANES
+    n_lanes = min(lanes, stop - first)
     rows = N_ROWS
     w = np.zeros(rows * lanes)
     mon = np.zeros((N_MON, lanes))
@@ -339,14 +347,14 @@ def fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, fi
     one = np.empty(1, dtype=np.int8)
     steps = int(settings[C_STEPS])
     alpha_e, dt = settings[C_ALPHA_E], settings[C_DT]
-    for i in range(lanes):
+    for i in range(n_lanes):
         run[i] = first + i
         _load(w, mon, lanes, i, first + i, init, plant)
         code[i] = _TIMEOUT
-    nxt = first + lanes
-    n = lanes
+    nxt = first + n_lanes
+    n = n_lanes
     while n > 0:
-        step(ctl, law, aero, prop, alpha_e, dt, w, lanes, n)
+        step(ctl, law, aero, prop, alpha_e, dt, w, n)
         i = 0
         while i < n:
             one[0] = code[i]
@@ -377,18 +385,18 @@ def fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, fi
 
 
 @njit(**JIT)
-def fly_serial(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, group, lanes):
+def fly_serial(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, group):
     """Every run, group after group, in this thread."""
     n = init.shape[1]
     for g in range((n + group - 1) // group):
         fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, g * group,
-                  min(n, (g + 1) * group), lanes)
+                  min(n, (g + 1) * group))
 
 
 @njit(parallel=True, **JIT)
-def fly_parallel(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, group, lanes):
+def fly_parallel(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, group):
     """Every run, the groups shared among numba's threads (prange)."""
     n = init.shape[1]
     for g in prange((n + group - 1) // group):
         fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, g * group,
-                  min(n, (g + 1) * group), lanes)
+                  min(n, (g + 1) * group))

@@ -38,6 +38,9 @@ JIT = {"cache": True, "error_model": "numpy", "nogil": True}
 """Options of every compiled function of the kernel: cached on disk, division by zero gives inf or NaN as in
 numpy (no Python exception, so that loops vectorise), no interpreter lock."""
 
+INLINE = {**JIT, "inline": "always"}
+"""The same, inlined where called (numba's own inlining: a call left in a loop keeps it from vectorising)."""
+
 
 def _dispatch(stub, table):
     """Make ``stub`` a compiled operation whose implementation is ``table[class of its first argument]``."""
@@ -50,7 +53,7 @@ def _dispatch(stub, table):
         return getattr(impl, name)
 
     _choose.__signature__ = inspect.signature(stub)  # numba matches the typing and implementing signatures
-    overload(stub, jit_options={"error_model": "numpy"})(_choose)
+    overload(stub, jit_options={"error_model": "numpy"}, inline="always")(_choose)
     return stub
 
 
