@@ -1,12 +1,12 @@
-"""Where chunks of runs are flown: in this process, in local worker processes, or on a Dask
-cluster. Each executor maps one pure function over run ranges and yields the results in range
+"""Where chunks of runs are flown: in this process, in local worker threads (the compiled engine, which
+releases the interpreter lock) or processes (the numpy engine), or on a Dask cluster. Each executor maps one pure function over run ranges and yields the results in range
 order, with a bounded number of chunks in flight (so memory stays flat as N grows)."""
 
 import multiprocessing
 import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, ThreadPoolExecutor
 from concurrent.futures import wait as wait_futures
 
 from aircraft import InputError
@@ -35,11 +35,17 @@ def _ordered(fun: Callable, ranges: Sequence, submit: Callable, wait_any: Callab
             done[futures.pop(f)] = f.result()
 
 
-def run_local(fun: Callable, ranges: Sequence, workers: int) -> Iterator:
-    """In this process for one worker; otherwise a pool of local processes (fork on Linux)."""
+def run_local(fun: Callable, ranges: Sequence, workers: int, threads: bool = False) -> Iterator:
+    """In this process for one worker; otherwise a pool of local threads (``threads``: for work that releases
+    the interpreter lock, as the compiled kernel does) or processes (fork on Linux)."""
     if workers <= 1 or len(ranges) <= 1:
         for r in ranges:
             yield fun(r)
+        return
+    if threads:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            yield from _ordered(fun, ranges, pool.submit,
+                                lambda fs: wait_futures(fs, return_when=FIRST_COMPLETED).done, 2 * workers)
         return
     method = "fork" if sys.platform.startswith("linux") else "spawn"
     with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context(method)) as pool:

@@ -14,8 +14,8 @@ import numpy as np
 import pandas as pd
 
 from aircraft import InfeasibleError, InputError
-from aircraft.defaults import MARGIN_CHUNK_RUNS, MARGIN_SEARCH_REL_TOL
-from sim import launch_speeds
+from aircraft.defaults import ENGINE, MARGIN_CHUNK_RUNS, MARGIN_SEARCH_REL_TOL
+from sim import launch_speeds, resolve_engine
 
 from .execute import connect, default_workers, run_dask, run_local
 from .runner import chunk_ranges
@@ -23,27 +23,28 @@ from .stats import CI_METHOD, min_runs_to_show, wilson_interval
 from .study import Study, draw
 
 
-def critical_margins(study: Study, bounds: tuple[int, int]) -> pd.DataFrame:
-    """Runs [start, stop): sampled inputs, the exit speed each needs, and its critical margin (kt).
-    ``study.v_exit_kt`` is the Q-domain launch speed V_q (margin zero)."""
+def critical_margins(study: Study, bounds: tuple[int, int], engine: str = ENGINE) -> pd.DataFrame:
+    """Runs [start, stop): sampled inputs, the exit speed each needs, and its critical margin (kt), searched with
+    ``engine``. ``study.v_exit_kt`` is the Q-domain launch speed V_q (margin zero)."""
     start, stop = bounds
     inputs = draw(study, start, stop)
     found = launch_speeds(study.flyout, inputs["tw"].to_numpy(), weight_lb=inputs["weight_lb"].to_numpy(),
                           max_sink_ft=study.flyout.max_sink_ft, dt=study.dt_s, rel_tol=MARGIN_SEARCH_REL_TOL,
                           rho=inputs["density_slug_ft3"].to_numpy(),
                           guess_kt=study.v_exit_kt * np.sqrt(study.atmosphere.density_slug_ft3
-                                                             / inputs["density_slug_ft3"].to_numpy()))
+                                                             / inputs["density_slug_ft3"].to_numpy()),
+                          engine=engine)
     v_needed = np.array([f.v_launch_kt if f.found else np.inf for f in found])
     return inputs.assign(v_needed_kt=v_needed,
                          critical_margin_kt=v_needed - (study.v_exit_kt + inputs["speed_error_kt"].to_numpy()))
 
 
 class _Margins:
-    def __init__(self, study):
-        self.study = study
+    def __init__(self, study, engine=ENGINE):
+        self.study, self.engine = study, engine
 
     def __call__(self, bounds):
-        return critical_margins(self.study, bounds)
+        return critical_margins(self.study, bounds, self.engine)
 
 
 @dataclass(frozen=True)
@@ -84,7 +85,7 @@ def required_margin(critical: np.ndarray, p_fail: float) -> float:
 
 
 def margin_study(study: Study, p_fail: float, workers: int | None = None, scheduler: str | None = None,
-                 chunk_runs: int = MARGIN_CHUNK_RUNS) -> MarginResult:
+                 chunk_runs: int = MARGIN_CHUNK_RUNS, engine: str = ENGINE) -> MarginResult:
     """The margin of safety for a failure probability, and the whole curve p_fail(margin).
 
     Parameters
@@ -93,7 +94,7 @@ def margin_study(study: Study, p_fail: float, workers: int | None = None, schedu
         Its ``v_exit_kt`` must be the Q-domain launch speed V_q (margin zero): see ``nominal_study``.
     p_fail : float
         Allowed failure probability, in (0, 1), met by the Wilson 95 % upper bound.
-    workers, scheduler, chunk_runs
+    workers, scheduler, chunk_runs, engine
         As ``run_study``.
 
     Returns
@@ -106,11 +107,13 @@ def margin_study(study: Study, p_fail: float, workers: int | None = None, schedu
         raise InputError(f"`p_fail` {p_fail:g} is not allowed: it must be between 0 and 1")
     workers = default_workers() if workers is None else workers
     ranges = chunk_ranges(study.runs, chunk_runs)
-    fun = _Margins(study)
+    engine = resolve_engine(engine)
+    fun = _Margins(study, engine)
     t0 = time.perf_counter()
     client = connect(scheduler) if scheduler else None
     try:
-        parts = list(run_dask(fun, ranges, client) if client is not None else run_local(fun, ranges, workers))
+        parts = list(run_dask(fun, ranges, client) if client is not None
+                     else run_local(fun, ranges, workers, threads=engine == "compiled"))
     finally:
         if client is not None:
             client.close()

@@ -11,8 +11,8 @@ import pandas as pd
 
 from aircraft import AtomicFile, InputError
 from aircraft.constants import DEG, deg_out
-from aircraft.defaults import STUDY_CHUNK_RUNS
-from sim import OUTCOMES, Outcome, fly_rk4
+from aircraft.defaults import ENGINE, STUDY_CHUNK_RUNS
+from sim import OUTCOMES, Outcome, fly_batch, resolve_engine
 
 from .execute import connect, default_workers, run_dask, run_local
 from .stats import CI_METHOD, percentiles, sensitivity, wilson_interval
@@ -23,14 +23,15 @@ COMPACT = ("run", *ERROR_NAMES, "failed", "outcome", "max_sink_ft", "min_theta_d
 """The columns kept in memory for the summary (the whole table goes to the output file)."""
 
 
-def fly_range(study: Study, bounds: tuple[int, int]) -> pd.DataFrame:
-    """Runs [start, stop) of a study: every sampled input and every outcome, one row per run.
+def fly_range(study: Study, bounds: tuple[int, int], engine: str = ENGINE) -> pd.DataFrame:
+    """Runs [start, stop) of a study: every sampled input and every outcome, one row per run, flown by
+    ``engine`` ("compiled" or "numpy", in this thread).
 
     A run fails when it sinks more than the flyout's max_sink_ft, passes the stall alpha, or does
     not finish (timeout, divergence)."""
     start, stop = bounds
     inputs = draw(study, start, stop)
-    met = fly_rk4(study.flyout, runs_of(inputs), dt=study.dt_s).metrics
+    met = fly_batch(study.flyout, runs_of(inputs), dt=study.dt_s, engine=engine)
     out = inputs.assign(
         outcome=pd.Categorical.from_codes(met.outcome, categories=OUTCOMES), failed=met.outcome != Outcome.FLYAWAY,
         max_sink_ft=met.max_sink_ft,
@@ -45,13 +46,13 @@ def chunk_ranges(runs: int, chunk: int) -> list[tuple[int, int]]:
 
 
 class _Fly:
-    """A picklable 'fly this range of this study' for worker processes and Dask."""
+    """A picklable 'fly this range of this study' for worker threads or processes and Dask."""
 
-    def __init__(self, study):
-        self.study = study
+    def __init__(self, study, engine=ENGINE):
+        self.study, self.engine = study, engine
 
     def __call__(self, bounds):
-        return fly_range(self.study, bounds)
+        return fly_range(self.study, bounds, self.engine)
 
 
 class Progress:
@@ -126,7 +127,7 @@ class StudyResult:
 
 def run_study(study: Study, chunk_runs: int = STUDY_CHUNK_RUNS, workers: int | None = None,
               scheduler: str | None = None, out: Path | None = None, progress: bool = False, keep_table: bool = False,
-              q_launch_kt: float | None = None) -> StudyResult:
+              q_launch_kt: float | None = None, engine: str = ENGINE) -> StudyResult:
     """Fly every run of ``study`` and summarise. Identical runs whatever chunk_runs, workers or
     scheduler (each run's inputs depend only on the seed and its index).
 
@@ -136,7 +137,8 @@ def run_study(study: Study, chunk_runs: int = STUDY_CHUNK_RUNS, workers: int | N
     chunk_runs : int
         Runs per unit of work.
     workers : int, optional
-        Local worker processes (default: one per core); ignored with ``scheduler``.
+        Local workers (default: one per core): threads flying the compiled kernel side by side, or with the
+        numpy engine worker processes; ignored with ``scheduler`` (Dask workers fly the same engine).
     scheduler : str, optional
         A Dask scheduler address (``tcp://host:8786``).
     out : Path, optional
@@ -145,6 +147,8 @@ def run_study(study: Study, chunk_runs: int = STUDY_CHUNK_RUNS, workers: int | N
         Keep every column of every run in memory (default: the columns the summary needs).
     q_launch_kt : float, optional
         The Q-domain launch speed, kt, for the margin in the summary.
+    engine : {"compiled", "numpy"}
+        The RK4 engine (``sim.resolve_engine``: the compiled kernel by default, numpy where numba is missing).
 
     Returns
     -------
@@ -158,14 +162,16 @@ def run_study(study: Study, chunk_runs: int = STUDY_CHUNK_RUNS, workers: int | N
     if workers < 1:
         raise InputError(f"`workers` {workers} is not allowed: it must be >= 1")
     ranges = chunk_ranges(study.runs, chunk_runs)
-    fun = _Fly(study)
+    engine = resolve_engine(engine)
+    fun = _Fly(study, engine)
     client = connect(scheduler) if scheduler else None
     writer = _Writer(out)
     bar = Progress(study.runs, progress)
     parts = []
     t0 = time.perf_counter()
     try:
-        results = run_dask(fun, ranges, client) if client is not None else run_local(fun, ranges, workers)
+        results = (run_dask(fun, ranges, client) if client is not None
+                   else run_local(fun, ranges, workers, threads=engine == "compiled"))
         for frame in results:
             writer.write(frame)
             parts.append(frame if keep_table else frame[list(COMPACT)])

@@ -1,4 +1,5 @@
-"""Fixed-step RK4 over a whole batch of fly-outs at once: the Monte Carlo engine.
+"""Fixed-step RK4 over a whole batch of fly-outs at once: the numpy engine (the reference), and the choice of
+engine (``fly_batch``: the compiled kernel of ``sim.compiled`` by default, this one with ``engine="numpy"``).
 
 Every run advances by the same step in one set of numpy operations on (component, run) arrays;
 runs that finish leave the batch. A large batch is flown in chunks of ENGINE_CHUNK_RUNS runs,
@@ -6,7 +7,9 @@ which keeps each chunk's arrays in cache (and memory flat). Each step's state an
 fly-out monitor (sim.monitor), which locates extremes inside the step and decides the outcomes.
 """
 
+import functools
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,7 +17,7 @@ import pandas as pd
 
 from aircraft import InputError
 from aircraft.constants import fps_to_kt
-from aircraft.defaults import DT_S, ENGINE_CHUNK_RUNS
+from aircraft.defaults import DT_S, ENGINE, ENGINE_CHUNK_RUNS
 
 from .dynamics import DELTA, VY, H, Plant, X, history_rows, initial_state, rates
 from .monitor import Criteria, FlyoutMonitor, Sample
@@ -32,12 +35,66 @@ class FlyoutResult:
     histories: dict  # run index -> History
     method: str
     dt_s: float | None
+    engine: str = "numpy"  # the RK4 engine that flew the metrics ("compiled" or "numpy")
 
     def to_frame(self):
         """One row per run: its inputs (kt, lb, slug/ft^3) and its metrics, units in the column names."""
         runs = pd.DataFrame({"v_exit_kt": fps_to_kt(self.runs.v_exit_fps), "tw": self.runs.tw,
                              "weight_lb": self.runs.weight_lb, "density_slug_ft3": self.runs.rho})
         return pd.concat([runs, self.metrics.to_frame()], axis=1)
+
+
+ENGINES = ("compiled", "numpy")
+"""The RK4 engines: the compiled kernel (sim.compiled, numba) and the numpy reference (this module)."""
+
+
+@functools.cache
+def _numba_missing() -> str:
+    """Why numba cannot be imported ("" when it can)."""
+    try:
+        import numba  # noqa: F401
+    except Exception as exc:  # ImportError, or a broken install
+        return f"{type(exc).__name__}: {exc}"
+    return ""
+
+
+def resolve_engine(engine: str) -> str:
+    """The engine that will fly: ``engine``, except that "compiled" falls back to "numpy" where numba cannot be
+    imported (with a warning, shown once)."""
+    if engine not in ENGINES:
+        raise InputError(f"`engine` {engine!r} is not known: allowed {', '.join(ENGINES)}")
+    if engine == "compiled" and _numba_missing():
+        warnings.warn(f"the compiled fly-out engine needs numba ({_numba_missing()}): flying with the numpy engine",
+                      RuntimeWarning, stacklevel=3)
+        return "numpy"
+    return engine
+
+
+def fly_batch(flyout: Flyout, runs: Runs, dt: float = DT_S, engine: str = ENGINE, stop_when_done: bool = True,
+              threads: int | None = 1) -> Metrics:
+    """The metrics of every run, flown by ``engine`` ("compiled" or "numpy"; see ``resolve_engine``).
+
+    Parameters
+    ----------
+    flyout, runs
+        What the runs share, and each run's inputs.
+    dt : float
+        RK4 step, s.
+    engine : {"compiled", "numpy"}
+    stop_when_done : bool
+        False flies every run to t_max (outcomes are still those of the first end).
+    threads : int, optional
+        Threads of the compiled engine (None: one per core).
+
+    Returns
+    -------
+    Metrics
+        One element per run (angles in rad, heights in ft, times in s).
+    """
+    if resolve_engine(engine) == "compiled":
+        from .compiled import fly_compiled
+        return fly_compiled(flyout, runs, dt=dt, stop_when_done=stop_when_done, threads=threads)
+    return fly_rk4(flyout, runs, dt=dt, stop_when_done=stop_when_done).metrics
 
 
 def sample_of(state: np.ndarray, point) -> Sample:

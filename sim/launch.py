@@ -15,10 +15,10 @@ import numpy as np
 
 from aircraft import SEA_LEVEL, Atmosphere, InputError
 from aircraft.constants import kt_to_fps
-from aircraft.defaults import DT_S, SEARCH_REL_TOL, SPEEDS_PER_ROUND, V_SEARCH_KT
+from aircraft.defaults import DT_S, ENGINE, SEARCH_REL_TOL, SPEEDS_PER_ROUND, V_SEARCH_KT
 from qdomain import Bracketing, QCase, lowest_passing, q_from_airspeed, solve_batch
 
-from .engine import fly_rk4
+from .engine import fly_batch, resolve_engine
 from .monitor import pass_margin
 from .reference import fly_dop853
 from .setup import Flyout, Runs
@@ -49,7 +49,8 @@ class LaunchSpeed:
 
 def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = SEA_LEVEL,
                   max_sink_ft: float = 0.0, method: str = "rk4", dt: float = DT_S, rel_tol: float = SEARCH_REL_TOL,
-                  speeds_per_round: int = SPEEDS_PER_ROUND, rho=None, guess_kt=None) -> list[LaunchSpeed]:
+                  speeds_per_round: int = SPEEDS_PER_ROUND, rho=None, guess_kt=None,
+                  engine: str = ENGINE) -> list[LaunchSpeed]:
     """Time-domain launch speeds of ``flyout`` for each T/W in ``tw``, searched together.
 
     Parameters
@@ -68,6 +69,8 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
         Relative width of the last bracket.
     guess_kt : array of float, optional
         One first guess per case, kt; by default the Q-domain launch speed.
+    engine : {"compiled", "numpy"}
+        The RK4 engine (``sim.engine.resolve_engine``).
 
     Returns
     -------
@@ -84,11 +87,12 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
     weight = np.broadcast_to(np.asarray(ac.weight_lb if weight_lb is None else weight_lb, dtype=float), (n,))
     rho = np.broadcast_to(np.asarray(atmosphere.density_slug_ft3 if rho is None else rho, dtype=float), (n,))
     search = replace(flyout, max_sink_ft=max_sink_ft)  # the search's criterion decides
+    engine = resolve_engine(engine) if method == "rk4" else engine
 
     def evaluate(case_index, v_kt):
         runs = Runs(kt_to_fps(v_kt), tw[case_index], weight[case_index], rho[case_index])
-        res = fly_rk4(search, runs, dt=dt) if method == "rk4" else fly_dop853(search, runs)
-        return pass_margin(res.metrics, max_sink_ft)
+        met = fly_batch(search, runs, dt=dt, engine=engine) if method == "rk4" else fly_dop853(search, runs).metrics
+        return pass_margin(met, max_sink_ft)
 
     if guess_kt is None:
         qs = solve_batch([QCase(ac, t, flyout.ramp_rad, flyout.law, atmosphere, w)

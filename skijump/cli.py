@@ -25,7 +25,7 @@ from aircraft import defaults as D
 from aircraft.propulsion import THRUST_MODELS
 from montecarlo import ErrorModel, margin_study, nominal_study, run_study
 from qdomain import LAWS, QCase, headline_cases, make_law, solve, solve_batch, solve_family
-from sim import CONTROLLERS, METHODS, Flyout, Runs, fly, launch_speed
+from sim import CONTROLLERS, ENGINES, METHODS, Flyout, Runs, fly, launch_speed
 
 from . import __version__, output
 
@@ -163,7 +163,7 @@ def cmd_simulate(args):
     flyout = _flyout(args)
     atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
     runs = Runs.nominal(flyout, [args.v_exit_kt], args.tw, args.weight_lb, atmosphere)
-    result = fly(flyout, runs, method=args.integrator, dt=args.dt, record=[0])
+    result = fly(flyout, runs, method=args.integrator, dt=args.dt, record=[0], engine=args.engine)
     history = result.histories[0]
     if args.csv:
         output.write_csv_atomic(history.frame, args.csv)
@@ -189,7 +189,7 @@ def cmd_launch_speed(args):
         flyout = _flyout(args)
         atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
         found = launch_speed(flyout, args.tw, weight_lb=args.weight_lb, atmosphere=atmosphere,
-                             max_sink_ft=args.max_sink_ft, method=args.integrator, dt=args.dt)
+                             max_sink_ft=args.max_sink_ft, method=args.integrator, dt=args.dt, engine=args.engine)
         if not found.found:
             raise InfeasibleError(found.reason)
         summary = {**found.summary(), "ramp_deg": args.ramp, "weight_lb": found.weight_lb,
@@ -209,7 +209,7 @@ def _study(args, **nominal):
 def cmd_montecarlo(args):
     study, v_q = _study(args, margin_kt=args.margin_kt, v_exit_kt=args.v_exit_kt)
     result = run_study(study, chunk_runs=args.chunk_runs, workers=args.workers, scheduler=args.scheduler,
-                       out=args.out, progress=not (args.quiet or args.json), q_launch_kt=v_q)
+                       out=args.out, progress=not (args.quiet or args.json), q_launch_kt=v_q, engine=args.engine)
     if args.plot:
         from .plots import montecarlo_figure, save_figure
         save_figure(montecarlo_figure(result), args.plot)
@@ -219,7 +219,7 @@ def cmd_montecarlo(args):
 
 def cmd_margin(args):
     study, _ = _study(args)
-    result = margin_study(study, args.p_fail, workers=args.workers, scheduler=args.scheduler)
+    result = margin_study(study, args.p_fail, workers=args.workers, scheduler=args.scheduler, engine=args.engine)
     if args.csv:
         output.write_csv_atomic(result.curve, args.csv)
     if args.plot:
@@ -290,6 +290,9 @@ def _add_flight(p):
                    help=f"end of time, s (default {D.T_MAX_S:g})")
     p.add_argument("--integrator", choices=METHODS, default="rk4", help="batch RK4 or the DOP853 reference")
     p.add_argument("--dt", type=float, default=D.DT_S, metavar="S", help=f"RK4 step, s (default {D.DT_S:g})")
+    p.add_argument("--engine", choices=ENGINES, default=D.ENGINE,
+                   help=f"the RK4 engine: compiled (the numba kernel; numpy where numba is missing, with a warning) "
+                        f"or numpy (the reference; time histories are always its) (default {D.ENGINE})")
     _add_condition(p)
 
 
