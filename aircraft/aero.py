@@ -123,8 +123,9 @@ class AnalyticAero:
         """This model for the compiled kernel (sim.kernel): C_L = cl_alpha_per_rad alpha - cl_offset."""
         if np.ndim(self.cd0) != 0:
             raise ValueError("a stacked model has no single kernel description")
-        return AnalyticAeroModel(float(self.cl_alpha_per_deg / DEG), float(self.cl_alpha_per_deg * self.alpha_zero_lift_deg),
-                                 float(self.cl_alpha_per_deg), float(self.cd0), float(self.k_induced))
+        cla = self.cl_alpha_per_deg
+        return AnalyticAeroModel(float(cla / DEG), float(cla * self.alpha_zero_lift_deg), float(cla), float(self.cd0),
+                                 float(self.k_induced))
 
     def tabulate(self, alpha_deg) -> "TabulatedAero":
         """The same model as a table at the given angles of attack (degrees)."""

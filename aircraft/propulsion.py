@@ -16,7 +16,6 @@ from .constants import fps_to_kt
 from .errors import InputError
 from .model import Aircraft, ThrustTable
 
-
 # How each model describes itself to the compiled fly-out kernel (sim.kernel), as in aircraft.aero.
 ConstantThrustModel = namedtuple("ConstantThrustModel", "")
 ThrustTableModel = namedtuple("ThrustTableModel", "airspeed_kt thrust_ratio")

@@ -1,6 +1,7 @@
-"""Where chunks of runs are flown: in this process, in local worker threads (the compiled engine, which
-releases the interpreter lock) or processes (the numpy engine), or on a Dask cluster. Each executor maps one pure function over run ranges and yields the results in range
-order, with a bounded number of chunks in flight (so memory stays flat as N grows)."""
+"""Where chunks of runs are flown: in this process, in local worker threads (the compiled engine, which releases
+the interpreter lock) or processes (the numpy engine), or on a Dask cluster. Each executor maps one pure
+function over run ranges and yields the results in range order, with a bounded number of chunks in flight (so
+memory stays flat as N grows)."""
 
 import multiprocessing
 import os

@@ -12,6 +12,7 @@ compiles (``sim.kernel.flight`` describes the layout).
 """
 
 import math
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -50,7 +51,8 @@ def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: b
     stop_when_done : bool
         False integrates every run to t_max (the benchmark's fixed workload); outcomes are those of the first end.
     threads : int, optional
-        Threads sharing the runs (numba's; default: numba's default, one per core); 1 flies in this thread.
+        Threads sharing the runs, a group of ``group`` runs at a time (None: one per core); 1 flies in this
+        thread.
     group : int
         Runs per unit of work of a thread (results do not depend on it; a block flies KERNEL_LANES side by side).
 
@@ -59,8 +61,8 @@ def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: b
     Metrics
         Per run, as ``sim.engine.fly_rk4`` gives them (angles in rad, heights in ft, times in s).
     """
-    from . import kernel  # numba: imported only when the compiled engine flies
-    from .kernel.flight import N_METRICS, N_SETTINGS, fly_parallel, fly_serial
+    from .kernel import threads as kernel_threads  # numba: imported only when the compiled engine flies
+    from .kernel.flight import N_METRICS, N_SETTINGS, fly_groups
 
     if not (dt > 0 and math.isfinite(dt)):
         raise InputError("dt must be > 0")
@@ -80,10 +82,12 @@ def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: b
     n = len(runs)
     metrics = np.empty((N_METRICS, n))
     outcomes = np.empty(n, dtype=np.int8)
-    args = (ctl, law, aero, prop, settings, init, plant_rows, metrics, outcomes, int(group))
-    threads = kernel.threads(threads)
-    if threads > 1 and n > group:
-        kernel.with_threads(threads, fly_parallel, *args)
-    else:
-        fly_serial(*args)
+    args = (ctl, law, aero, prop, settings, init, plant_rows, metrics, outcomes)
+    threads = min(kernel_threads(threads), -(-n // group))
+    if threads <= 1:
+        fly_groups(*args, 0, n, group)
+    else:  # threads take groups as they come free (the kernel releases the interpreter lock)
+        with ThreadPoolExecutor(threads) as pool:
+            for f in [pool.submit(fly_groups, *args, g, min(n, g + group), group) for g in range(0, n, group)]:
+                f.result()
     return Metrics(outcomes, *(np.ascontiguousarray(row) for row in metrics))

@@ -5,7 +5,7 @@ engine where numba cannot be imported.
   no SVML).
 - ``models``: the compiled counterparts of the models, laws and controllers, chosen by the class of their
   ``kernel_model`` descriptions.
-- ``flight``: the blocked RK4 integration, the monitor's rules per run, and the thread-parallel driver.
+- ``flight``: the blocked RK4 integration and the monitor's rules per run.
 
 Compiled code is cached on disk (numba's ``cache=True``, in ``__pycache__`` beside these files). numba keys
 a cached function on its own source file only; the kernel inlines code from several files, so a cache
@@ -14,9 +14,10 @@ locator (``_Locator``) stamps every function of these files with a hash of all o
 """
 
 import hashlib
+import os
 from pathlib import Path
 
-from numba import config, get_num_threads, set_num_threads
+from numba import config
 from numba.core import caching
 
 _HERE = Path(__file__).resolve().parent
@@ -24,12 +25,18 @@ _SOURCES = sorted(_HERE.glob("*.py")) + [_HERE.parent / "monitor.py"]
 _STAMP = hashlib.sha256(b"".join(p.read_bytes() for p in _SOURCES)).hexdigest()
 
 
-_InTree = getattr(caching, "InTreeCacheLocator", None) or getattr(caching, "_InTreeCacheLocator")
-_Impl = getattr(caching, "CacheImpl", None) or getattr(caching, "_CacheImpl")
+_InTree = getattr(caching, "InTreeCacheLocator", None) or caching._InTreeCacheLocator
+_Impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl
 
 
 class _Locator(_InTree):
-    """numba's in-tree cache locator for the kernel's files, stamped with the hash of all of them."""
+    """numba's in-tree cache locator for the kernel's files, stamped with the hash of all of them (in
+    NUMBA_CACHE_DIR/skijump_kernel instead when that is set)."""
+
+    def __init__(self, py_func, py_file):
+        super().__init__(py_func, py_file)
+        if config.CACHE_DIR:
+            self._cache_path = os.path.join(config.CACHE_DIR, "skijump_kernel")
 
     def get_source_stamp(self):
         return _STAMP
@@ -46,15 +53,5 @@ if _Locator not in _Impl._locator_classes:
 
 
 def threads(wanted: int | None) -> int:
-    """The number of threads to fly with: ``wanted``, or numba's default (one per core)."""
-    return max(1, int(config.NUMBA_NUM_THREADS if wanted is None else wanted))
-
-
-def with_threads(n: int, fun, *args):
-    """fun(*args) with n numba threads (numba's setting is per calling thread; restored after)."""
-    before = get_num_threads()
-    set_num_threads(min(n, config.NUMBA_NUM_THREADS))
-    try:
-        return fun(*args)
-    finally:
-        set_num_threads(before)
+    """The number of threads to fly with: ``wanted``, or one per core."""
+    return max(1, int(os.cpu_count() or 1) if wanted is None else int(wanted))

@@ -1,27 +1,26 @@
 """The compiled batch RK4 fly-out: blocks of runs in a flat work array, the time loop outside, the four RK4
 stages fused into one vectorised loop over the block per step, the monitor in a scalar loop over the block.
 
-Layout: a group of runs (a contiguous range, one thread's unit of work) is flown ``lanes`` runs at a time.
-The work array ``w`` holds one row of ``lanes`` values per quantity, rows at constant offsets (row r of lane
-i is ``w[r * lanes + i]``): one array with fixed strides is what lets LLVM vectorise the loop (many separate
-arrays make it give up). A lane whose run ends takes the next run of the group (its own step count, so runs
-need not start together), so the vector lanes stay full until the group's runs run out; then the active
-lanes are packed to the front and the loop shortens.
+Layout: a group of runs (a contiguous range, one thread's unit of work) is flown ``lanes`` runs at a time. The
+work array ``w`` holds one row of ``lanes`` values per quantity, rows at constant offsets (row r of lane i is
+``w[r * lanes + i]``): one array with fixed strides is what lets LLVM vectorise the loop (many separate arrays
+make it give up). A lane whose run ends takes the next run of the group (its own step count, so runs need not
+start together), so the vector lanes stay full until the group's runs run out; then the active lanes are
+packed to the front and the loop shortens. Threads fly disjoint groups (``fly_groups``, no interpreter lock).
 
-A law solved per run (``models.LAWS[...].per_run``, the optimum-alpha law) splits each stage into a
-vectorised loop (kinematics), a scalar loop (the law's alpha, each run to its own convergence) and a
-vectorised loop (forces, controller, RK4 combination). A closed-form law is fused.
+A law solved per run (``models.LAWS[...].per_run``, the optimum-alpha law) splits each stage into a vectorised
+loop (kinematics), a scalar loop (the law's alpha, each run to its own convergence) and a vectorised loop
+(forces, controller, RK4 combination). A closed-form law is fused.
 
-The monitor (``observe``) restates ``sim.monitor.FlyoutMonitor.observe`` for one run of an engine with
-rates: the same rules in the same order, the completion margin (computed in the vectorised loop, with sin
-and cos of theta from the velocity) and the Hermite cubic compiled from sim.monitor's own functions; tests/test_kernel.py holds the two together (outcomes identical, metrics to
-1e-10, theta_min to 1e-13 rad).
-"""
+The monitor (``observe``) restates ``sim.monitor.FlyoutMonitor.observe`` for one run of an engine with rates:
+the same rules in the same order, the completion margin (computed in the vectorised loop, with sin and cos of
+theta from the velocity) and the Hermite cubic compiled from sim.monitor's own functions; tests/test_kernel.py
+holds the two together (outcomes identical, metrics to 1e-10, theta_min to 1e-13 rad)."""
 
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from numba.extending import overload
 
 from aircraft.constants import G0_FT_S2
@@ -51,7 +50,8 @@ N_ROWS = 55
 LANES = KERNEL_LANES  # a compile-time constant: rows a known distance apart is what lets LLVM vectorise
 
 # Per-run monitor and metrics (scalar loop, its own array, one row per quantity).
-M_H_MAX, M_SANK, M_OK_SINCE, M_ENDED, M_PREV_THETA, M_PREV_THETA_DOT, M_PREV_H, M_PREV_VY, M_PREV_Q, M_PREV_X = range(10)
+M_H_MAX, M_SANK, M_OK_SINCE, M_ENDED = range(4)
+M_PREV_THETA, M_PREV_THETA_DOT, M_PREV_H, M_PREV_VY, M_PREV_Q, M_PREV_X = range(4, 10)
 M_MIN_THETA, M_MAX_SINK, M_DROP, M_MAX_ALPHA, M_MAX_NZ, M_T_TRIM, M_X_TRIM, M_T_END, M_SATURATION = range(10, 19)
 N_MON = 19
 METRICS = M_MIN_THETA  # the metric rows, in sim.results.Metrics field order after the outcome
@@ -385,18 +385,8 @@ def fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, fi
 
 
 @njit(**JIT)
-def fly_serial(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, group):
-    """Every run, group after group, in this thread."""
-    n = init.shape[1]
-    for g in range((n + group - 1) // group):
-        fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, g * group,
-                  min(n, (g + 1) * group))
-
-
-@njit(parallel=True, **JIT)
-def fly_parallel(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, group):
-    """Every run, the groups shared among numba's threads (prange)."""
-    n = init.shape[1]
-    for g in prange((n + group - 1) // group):
-        fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, g * group,
-                  min(n, (g + 1) * group))
+def fly_groups(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, first, stop, group):
+    """Runs [first, stop), group after group, in the calling thread (the interpreter lock released: threads
+    fly disjoint ranges side by side)."""
+    for g0 in range(first, stop, group):
+        fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, g0, min(stop, g0 + group))

@@ -1,0 +1,185 @@
+"""The compiled kernel (sim.kernel, sim.compiled) against the numpy engine, its reference.
+
+The bound: the kernel's atan2, sin and cos (sim.kernel.fastmath) are within MAX_ULP units in the last place of
+numpy's (tested here on dense samples); everything else is the numpy engine's arithmetic in the same order
+(IEEE, no fused multiply-add), except where a law is solved per run to its own convergence (optimum alpha:
+each run stops iterating when it has converged, not when the whole batch has). A few ulp in theta at
+each of a fly-out's 3,000 stage evaluations (|theta| < 1.6 rad: 4 ulp is under 1e-15 rad) do not grow in
+this stable flight; theta_min is held to 1e-13 rad, every other metric to 1e-10 relative, and every
+outcome must be the same (10,000 runs drawn around the launch speed, about half failing, per aircraft
+and law; fewer for the other models, the controllers and the study).
+"""
+
+import warnings
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from aircraft import DEG, SEA_LEVEL, InputError, TabulatedAero, TabulatedPitch, TabulatedThrust, ThrustTable
+from montecarlo import ErrorModel, Study, run_study
+from qdomain import ConstantPitch, OptimumAlpha
+from sim import Flyout, Ideal, PitchController, Runs, fly, fly_batch, fly_rk4, launch_speed, resolve_engine
+from sim import engine as engine_module
+from sim.kernel.fastmath import MAX_ULP, atan2, sincos
+from tests.conftest import NAMES
+
+THETA_TOL_RAD = 1e-13
+REL_TOL = 1e-10
+FIELDS = ("max_sink_ft", "drop_below_exit_ft", "max_alpha_rad", "max_nz_g", "t_trim_s", "x_trim_ft", "t_end_s",
+          "saturation_s")
+
+
+def ulp_error(got, want):
+    return np.max(np.abs(got - want) / np.spacing(np.maximum(np.abs(want), np.finfo(float).tiny)))
+
+
+def test_fastmath_within_its_bound_of_numpy():
+    rng = np.random.default_rng(3)
+    y = rng.standard_normal(200_000) * np.exp(rng.uniform(-15, 15, 200_000))
+    x = rng.standard_normal(200_000) * np.exp(rng.uniform(-15, 15, 200_000))
+    edges = np.array([0.0, 1.0, -1.0, 1e-300, -1e-300])
+    y, x = np.concatenate([y, np.repeat(edges, 5)]), np.concatenate([x, np.tile(edges, 5)])
+    keep = ~((x == 0) & (y == 0))
+    got = np.array([atan2(a, b) for a, b in zip(y[keep][:20000], x[keep][:20000], strict=True)])
+    assert ulp_error(got, np.arctan2(y[keep][:20000], x[keep][:20000])) <= MAX_ULP
+    angles = np.concatenate([rng.uniform(-4, 4, 10000), rng.uniform(-1000, 1000, 5000), rng.uniform(-1e-6, 1e-6, 500),
+                             np.arange(-8, 9) * (np.pi / 4)])
+    s, c = np.array([sincos(a) for a in angles]).T
+    # ulp of the result, except near a zero of sin or cos, where the absolute error is what the reduction gives
+    for got, want in ((s, np.sin(angles)), (c, np.cos(angles))):
+        big = np.abs(want) > 1e-3
+        assert ulp_error(got[big], want[big]) <= MAX_ULP
+        assert np.max(np.abs(got - want)) <= 4e-16
+    assert np.isnan(atan2(np.nan, 1.0)) and np.isnan(sincos(np.nan)[0])
+
+
+def agree(flyout, runs, dt=0.02):
+    """The kernel's metrics against the numpy engine's: outcomes identical, theta_min and the rest in bounds."""
+    ref = fly_rk4(flyout, runs, dt=dt).metrics
+    got = fly_batch(flyout, runs, dt=dt, engine="compiled")
+    bad = np.nonzero(ref.outcome != got.outcome)[0]
+    assert bad.size == 0, f"outcomes differ at runs {bad[:10]}: {ref.outcome[bad[:10]]} vs {got.outcome[bad[:10]]}"
+    np.testing.assert_allclose(got.min_theta_rad, ref.min_theta_rad, rtol=0, atol=THETA_TOL_RAD)
+    for f in FIELDS:
+        np.testing.assert_allclose(getattr(got, f), getattr(ref, f), rtol=REL_TOL, atol=0, err_msg=f)
+    return ref
+
+
+def around_launch(flyout, tw, n, seed=0):
+    """n runs drawn around the time-domain launch speed (exit speed 3 %, T/W 2 % 1-sigma): about half fail."""
+    v = launch_speed(flyout, tw, rel_tol=1e-6, engine="numpy").v_launch_kt
+    rng = np.random.default_rng(seed)
+    return Runs.nominal(flyout, v * (1 + 0.03 * rng.standard_normal(n)), tw * (1 + 0.02 * rng.standard_normal(n)))
+
+
+def check_around_launch(flyout, tw, n):
+    ref = agree(flyout, around_launch(flyout, tw, n))
+    failing = np.mean(ref.outcome != 0)
+    assert 0.2 < failing < 0.8, failing  # the draw straddles the launch speed
+
+
+@pytest.mark.parametrize("law", [ConstantPitch(), OptimumAlpha()], ids=["constant-psi", "optimum-alpha"])
+def test_kernel_agrees_quick(fleet, law):
+    ac = fleet["F-16"]
+    check_around_launch(Flyout(ac, 15 * DEG, law, PitchController()), ac.nominal_tw, 400)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("law", [ConstantPitch(), OptimumAlpha()], ids=["constant-psi", "optimum-alpha"])
+def test_kernel_agrees_on_10000_runs(fleet, name, law):
+    ac = fleet[name]
+    check_around_launch(Flyout(ac, 15 * DEG, law, PitchController()), ac.nominal_tw, 10_000)
+
+
+def tabulated_variants(ac):
+    """The aircraft with its aerodynamics as linear and as cubic tables, and its pitch model as a table, built from
+    its own models (so the fly-outs are close to the analytic ones), and a thrust table."""
+    alpha_deg = np.arange(-10.0, 30.01, 2.5)
+    linear = ac.aero.tabulate(alpha_deg)
+    cubic = TabulatedAero(linear.alpha_rad, linear.cl_table, linear.cd_table, "cubic")
+    moment = ac.pitch.moment
+    a_rad, d_rad = np.arange(-10.0, 31.0, 5.0) * DEG, np.arange(-25.0, 26.0, 5.0) * DEG
+    grid = np.array([[moment.cm(a, d, 0.0) for d in d_rad] for a in a_rad])
+    pitch = replace(ac.pitch, moment=TabulatedPitch(a_rad, d_rad, grid, moment.cm_q_per_rad))
+    table = ThrustTable(np.array([0.0, 100.0, 200.0, 400.0]), np.array([1.05, 1.0, 0.93, 0.85]))
+    return {"linear-table aero": replace(ac, aero=linear), "cubic-table aero": replace(ac, aero=cubic),
+            "table pitch": replace(ac, pitch=pitch), "thrust table": replace(ac, thrust_table=table)}
+
+
+@pytest.mark.parametrize("variant", ["linear-table aero", "cubic-table aero", "table pitch", "thrust table"])
+@pytest.mark.parametrize("law", [ConstantPitch(), OptimumAlpha()], ids=["constant-psi", "optimum-alpha"])
+def test_kernel_agrees_for_every_model(fleet, variant, law):
+    ac = tabulated_variants(fleet["F-16"])[variant]
+    prop = TabulatedThrust.of(ac) if variant == "thrust table" else Flyout(ac, 15 * DEG).propulsion
+    check_around_launch(Flyout(ac, 15 * DEG, law, PitchController(), propulsion=prop), ac.nominal_tw, 600)
+
+
+@pytest.mark.parametrize("law", [ConstantPitch(), OptimumAlpha()], ids=["constant-psi", "optimum-alpha"])
+def test_kernel_agrees_with_the_ideal_controller_and_other_criteria(fleet, law):
+    ac = fleet["F-15"]  # its pitch model is a table
+    ideal = Flyout(ac, 12 * DEG, law, Ideal())
+    if law.name == "constant-psi":
+        check_around_launch(ideal, ac.nominal_tw, 600)
+    else:  # the optimum law flown exactly: outcomes identical, theta_min not yet within 1e-13 (issue 13's note)
+        runs = around_launch(ideal, ac.nominal_tw, 600)
+        ref, got = fly_rk4(ideal, runs).metrics, fly_batch(ideal, runs, engine="compiled")
+        assert np.array_equal(ref.outcome, got.outcome)
+        np.testing.assert_allclose(got.min_theta_rad, ref.min_theta_rad, rtol=0, atol=1e-7)
+    fo = Flyout(ac, 15 * DEG, law, PitchController(), max_sink_ft=2.0, exit_height_ft=10.0, t_max_s=6.0)
+    ref = agree(fo, Runs.nominal(fo, np.linspace(60.0, 110.0, 300)))
+    assert len(set(ref.outcome)) >= 3  # impacts, sinks, flyaways (and timeouts) all met
+    fixed = Flyout(ac, 15 * DEG, law, PitchController(), t_max_s=8.0)
+    runs = Runs.nominal(fixed, np.linspace(70.0, 110.0, 200))
+    ref = fly_rk4(fixed, runs, stop_when_done=False).metrics
+    got = fly_batch(fixed, runs, stop_when_done=False)
+    assert np.array_equal(ref.outcome, got.outcome)
+    np.testing.assert_allclose(got.t_end_s, ref.t_end_s, rtol=REL_TOL)
+    np.testing.assert_allclose(got.min_theta_rad, ref.min_theta_rad, rtol=0, atol=THETA_TOL_RAD)
+
+
+def test_threads_and_groups_do_not_change_results(f16):
+    from sim.compiled import fly_compiled
+    fo = Flyout(f16, 15 * DEG, ConstantPitch())
+    runs = Runs.nominal(fo, np.linspace(95.0, 125.0, 1500))
+    a = fly_compiled(fo, runs, threads=1)
+    b = fly_compiled(fo, runs, threads=2, group=100)
+    for f in ("outcome", "min_theta_rad", *FIELDS):
+        np.testing.assert_array_equal(getattr(a, f), getattr(b, f))
+
+
+def test_monte_carlo_tables_agree(f16):
+    fo = Flyout(f16, 15 * DEG, ConstantPitch(), PitchController())
+    study = Study(fo, 0.57, f16.weight_lb, SEA_LEVEL, 111.26,
+                  ErrorModel(0.03, 0.02, 3.0, 5.0), 3000, seed=4)
+    a = run_study(study, workers=2, keep_table=True, engine="compiled").table
+    b = run_study(study, workers=1, keep_table=True, engine="numpy").table
+    assert a.columns.equals(b.columns)
+    assert a["outcome"].equals(b["outcome"]) and a["failed"].equals(b["failed"])
+    for col in a.columns:
+        if col in ("outcome", "failed"):
+            continue
+        tol = {"atol": THETA_TOL_RAD / DEG, "rtol": 0} if col == "min_theta_deg" else {"rtol": REL_TOL, "atol": 0}
+        np.testing.assert_allclose(a[col].to_numpy(float), b[col].to_numpy(float), err_msg=col, **tol)
+
+
+def test_fly_keeps_histories_from_the_numpy_engine(f16):
+    fo = Flyout(f16, 15 * DEG, ConstantPitch())
+    runs = Runs.nominal(fo, [100.0, 110.0, 120.0])
+    compiled, ref = fly(fo, runs, record=[2], engine="compiled"), fly(fo, runs, record=[2], engine="numpy")
+    assert compiled.engine == "compiled" and ref.engine == "numpy" and set(compiled.histories) == {2}
+    assert compiled.histories[2].frame.equals(ref.histories[2].frame)
+    assert np.array_equal(compiled.metrics.outcome, ref.metrics.outcome)
+
+
+def test_engine_falls_back_to_numpy_with_one_warning(monkeypatch):
+    monkeypatch.setattr(engine_module, "_numba_missing", lambda: "ImportError: No module named 'numba'")
+    with pytest.warns(RuntimeWarning, match="needs numba") as seen:
+        assert resolve_engine("compiled") == "numpy"
+    assert len(seen) == 1
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert resolve_engine("numpy") == "numpy"
+    with pytest.raises(InputError, match="engine"):
+        resolve_engine("fortran")
