@@ -46,16 +46,16 @@ K_V2, K_V, K_INV_V, K_THETA, K_COS, K_SIN, K_QBAR_S, K_Q, K_THRUST, K_TAU, K_LAW
 S0 = 34  # 7 rows: the stage's state
 D1 = 41  # 7 rows: stage 1 rates
 D23 = 48  # 7 rows: stage 2 rates, then stages 2 + 3
-N_ROWS = 55
-LANES = KERNEL_LANES  # a compile-time constant: rows a known distance apart is what lets LLVM vectorise
-
-# Per-run monitor and metrics (scalar loop, its own array, one row per quantity).
-M_H_MAX, M_SANK, M_OK_SINCE, M_ENDED = range(4)
-M_PREV_THETA, M_PREV_THETA_DOT, M_PREV_H, M_PREV_VY, M_PREV_Q, M_PREV_X = range(4, 10)
-M_MIN_THETA, M_MAX_SINK, M_DROP, M_MAX_ALPHA, M_MAX_NZ, M_T_TRIM, M_X_TRIM, M_T_END, M_SATURATION = range(10, 19)
-N_MON = 19
+# Per-run monitor and metrics, the lane's step count and whether its sample needs the full rules (an event).
+M_H_MAX, M_SANK, M_OK_SINCE, M_ENDED = range(55, 59)
+M_PREV_THETA, M_PREV_THETA_DOT, M_PREV_H, M_PREV_VY, M_PREV_Q, M_PREV_X = range(59, 65)
+M_MIN_THETA, M_MAX_SINK, M_DROP, M_MAX_ALPHA, M_MAX_NZ, M_T_TRIM, M_X_TRIM, M_T_END, M_SATURATION = range(65, 74)
+STEP, EVENT = 74, 75
+N_ROWS = 76
+M_FIRST, N_MON = M_H_MAX, 19
 METRICS = M_MIN_THETA  # the metric rows, in sim.results.Metrics field order after the outcome
 N_METRICS = 9
+LANES = KERNEL_LANES  # a compile-time constant: rows a known distance apart is what lets LLVM vectorise
 
 # Settings (one float array): alpha_e, dt, steps, exit height, stall alpha, allowed sink, hold, stop when done.
 C_ALPHA_E, C_DT, C_STEPS, C_EXIT_HEIGHT, C_STALL, C_MAX_SINK, C_HOLD, C_STOP = range(8)
@@ -96,9 +96,10 @@ def dynamics(ctl, law, aero, alpha_e, law_alpha, vx, vy, psi, q, delta, weight, 
 
 
 @njit(**JIT)
-def fused_step(ctl, law, aero, prop, alpha_e, dt, w, n):
+def fused_step(ctl, law, aero, prop, settings, w, n):
     """One RK4 step of lanes [0, n) of w: the sample at the current state into the P_ rows, the state advanced."""
     lanes = LANES  # the compile-time constant (see LANES)
+    alpha_e, dt = settings[C_ALPHA_E], settings[C_DT]
     half, sixth = 0.5 * dt, dt / 6.0
     for i in range(n):
         rho_s, weight, mass = w[RHO_S * lanes + i], w[WEIGHT * lanes + i], w[MASS * lanes + i]
@@ -113,9 +114,13 @@ def fused_step(ctl, law, aero, prop, alpha_e, dt, w, n):
                       theta, cos_t, sin_t, qbar_s, thrust)
         w[P_THETA * lanes + i], w[P_THETA_DOT * lanes + i], w[P_ALPHA * lanes + i] = theta, r1[7], r1[8]
         w[P_Q * lanes + i], w[P_NZ * lanes + i] = q_nd, r1[9]
-        w[P_MARGIN * lanes + i] = _completion_margin(theta, sin_t, cos_t, r1[7], q_nd, q_trim, r1[10], r1[9])
+        margin = _completion_margin(theta, sin_t, cos_t, r1[7], q_nd, q_trim, r1[10], r1[9])
+        w[P_MARGIN * lanes + i] = margin
         w[P_SAT * lanes + i], w[P_H * lanes + i], w[P_X * lanes + i] = 1.0 if r1[11] else 0.0, s0[1], s0[0]
         w[P_VY * lanes + i], w[P_DELTA * lanes + i] = s0[3], s0[6]
+        finite = math.isfinite(theta) & math.isfinite(s0[6]) & math.isfinite(s0[1])
+        watch(w, i, w[STEP * lanes + i], theta, r1[7], r1[8], q_nd, r1[9], margin, r1[11], s0[1], s0[3], finite,
+              settings)
         # stages 2, 3, 4
         a = (s0[0] + half * r1[0], s0[1] + half * r1[1], s0[2] + half * r1[2], s0[3] + half * r1[3],
              s0[4] + half * r1[4], s0[5] + half * r1[5], s0[6] + half * r1[6])
@@ -148,10 +153,11 @@ def fused_step(ctl, law, aero, prop, alpha_e, dt, w, n):
 
 
 @njit(**JIT)
-def split_step(ctl, law, aero, prop, alpha_e, dt, w, n):
+def split_step(ctl, law, aero, prop, settings, w, n):
     """fused_step for a law solved per run: per stage, kinematics (vector loop), the law (scalar loop, each run
     to its own convergence), the rest (vector loop). The same arithmetic as fused_step."""
     lanes = LANES  # the compile-time constant (see LANES)
+    alpha_e, dt = settings[C_ALPHA_E], settings[C_DT]
     half, sixth = 0.5 * dt, dt / 6.0
     for stage in range(4):
         src = X if stage == 0 else S0
@@ -173,12 +179,16 @@ def split_step(ctl, law, aero, prop, alpha_e, dt, w, n):
                 w[P_THETA * lanes + i], w[P_THETA_DOT * lanes + i] = w[K_THETA * lanes + i], r[7]
                 w[P_ALPHA * lanes + i], w[P_Q * lanes + i] = r[8], w[K_Q * lanes + i]
                 w[P_NZ * lanes + i] = r[9]
-                w[P_MARGIN * lanes + i] = _completion_margin(w[K_THETA * lanes + i], w[K_SIN * lanes + i],
-                                                             w[K_COS * lanes + i], r[7], w[K_Q * lanes + i],
-                                                             w[Q_TRIM * lanes + i], r[10], r[9])
+                theta, q_nd, h = w[K_THETA * lanes + i], w[K_Q * lanes + i], w[H * lanes + i]
+                margin = _completion_margin(theta, w[K_SIN * lanes + i], w[K_COS * lanes + i], r[7], q_nd,
+                                            w[Q_TRIM * lanes + i], r[10], r[9])
+                w[P_MARGIN * lanes + i] = margin
                 w[P_SAT * lanes + i] = 1.0 if r[11] else 0.0
-                w[P_H * lanes + i], w[P_X * lanes + i] = w[H * lanes + i], w[X * lanes + i]
+                w[P_H * lanes + i], w[P_X * lanes + i] = h, w[X * lanes + i]
                 w[P_VY * lanes + i], w[P_DELTA * lanes + i] = w[VY * lanes + i], w[DELTA * lanes + i]
+                finite = math.isfinite(theta) & math.isfinite(w[DELTA * lanes + i]) & math.isfinite(h)
+                watch(w, i, w[STEP * lanes + i], theta, r[7], r[8], q_nd, r[9], margin, r[11], h, w[VY * lanes + i],
+                      finite, settings)
             rates = (r[0], r[1], r[2], r[3], r[4], r[5], r[6])
             for j in range(7):
                 rate = rates[j]
@@ -197,16 +207,16 @@ def split_step(ctl, law, aero, prop, alpha_e, dt, w, n):
                                                           + rate)
 
 
-def step(ctl, law, aero, prop, alpha_e, dt, w, n):
+def step(ctl, law, aero, prop, settings, w, n):
     """One RK4 step of lanes [0, n): ``split_step`` for a law solved per run, else ``fused_step``."""
 
 
 @overload(step, jit_options={"error_model": "numpy"}, inline="always")
-def _step(ctl, law, aero, prop, alpha_e, dt, w, n):
+def _step(ctl, law, aero, prop, settings, w, n):
     chosen = split_step if LAWS[law.instance_class].per_run else fused_step
 
-    def impl(ctl, law, aero, prop, alpha_e, dt, w, n):
-        chosen(ctl, law, aero, prop, alpha_e, dt, w, n)
+    def impl(ctl, law, aero, prop, settings, w, n):
+        chosen(ctl, law, aero, prop, settings, w, n)
     return impl
 
 
@@ -240,9 +250,10 @@ def _fmin(a, b):
 
 
 @njit(**INLINE)
-def observe(mon, lanes, i, k, w, settings, outcome):
+def observe(w, i, k, settings, outcome):
     """sim.monitor.FlyoutMonitor.observe for the run in lane i at step k (restated per run, rules in the same
-    order); returns whether the run goes on (``keep``). ``outcome`` is the lane's outcome code (array of 1)."""
+    order); returns whether the run goes on (``keep``). ``outcome[i]`` is the lane's outcome code."""
+    lanes = LANES
     dt = settings[C_DT]
     steps = int(settings[C_STEPS])
     t = k * dt
@@ -254,48 +265,49 @@ def observe(mon, lanes, i, k, w, settings, outcome):
     finite = math.isfinite(theta) and math.isfinite(w[P_DELTA * lanes + i]) and math.isfinite(h)
     theta_low, h_low, h_high = theta, h, h
     if k > 0:
-        p_theta, p_theta_dot = mon[M_PREV_THETA, i], mon[M_PREV_THETA_DOT, i]
-        p_h, p_vy, p_q, p_x = mon[M_PREV_H, i], mon[M_PREV_VY, i], mon[M_PREV_Q, i], mon[M_PREV_X, i]
+        p_theta, p_theta_dot = w[M_PREV_THETA * lanes + i], w[M_PREV_THETA_DOT * lanes + i]
+        p_h, p_vy = w[M_PREV_H * lanes + i], w[M_PREV_VY * lanes + i]
+        p_q, p_x = w[M_PREV_Q * lanes + i], w[M_PREV_X * lanes + i]
         if p_theta_dot < 0 and theta_dot >= 0:
             theta_low = hermite_min(p_theta, p_theta_dot, theta, theta_dot, dt)
         if p_vy < 0 and vy >= 0:
             h_low = hermite_min(p_h, p_vy, h, vy, dt)
         if p_vy > 0 and vy <= 0:
             h_high = -hermite_min(-p_h, -p_vy, -h, -vy, dt)
-        if q_nd >= qt and p_q < qt and mon[M_T_TRIM, i] != mon[M_T_TRIM, i]:
+        if q_nd >= qt and p_q < qt and w[M_T_TRIM * lanes + i] != w[M_T_TRIM * lanes + i]:
             frac = _clip((qt - p_q) / (q_nd - p_q), 0.0, 1.0)
-            mon[M_T_TRIM, i] = t - dt + frac * dt
-            mon[M_X_TRIM, i] = p_x + frac * (x - p_x)
+            w[M_T_TRIM * lanes + i] = t - dt + frac * dt
+            w[M_X_TRIM * lanes + i] = p_x + frac * (x - p_x)
     elif q_nd >= qt:  # launched at or above the trim speed
-        mon[M_T_TRIM, i], mon[M_X_TRIM, i] = 0.0, 0.0
-    mon[M_H_MAX, i] = _fmax(mon[M_H_MAX, i], h_high)
-    mon[M_MAX_ALPHA, i] = _fmax(mon[M_MAX_ALPHA, i], alpha)
-    mon[M_MAX_NZ, i] = _fmax(mon[M_MAX_NZ, i], nz)
-    mon[M_MIN_THETA, i] = _fmin(mon[M_MIN_THETA, i], _fmin(theta_low, theta))
-    mon[M_MAX_SINK, i] = _fmax(mon[M_MAX_SINK, i], mon[M_H_MAX, i] - h_low)
-    mon[M_DROP, i] = _fmax(mon[M_DROP, i], -h_low)
+        w[M_T_TRIM * lanes + i], w[M_X_TRIM * lanes + i] = 0.0, 0.0
+    w[M_H_MAX * lanes + i] = _fmax(w[M_H_MAX * lanes + i], h_high)
+    w[M_MAX_ALPHA * lanes + i] = _fmax(w[M_MAX_ALPHA * lanes + i], alpha)
+    w[M_MAX_NZ * lanes + i] = _fmax(w[M_MAX_NZ * lanes + i], nz)
+    w[M_MIN_THETA * lanes + i] = _fmin(w[M_MIN_THETA * lanes + i], _fmin(theta_low, theta))
+    w[M_MAX_SINK * lanes + i] = _fmax(w[M_MAX_SINK * lanes + i], w[M_H_MAX * lanes + i] - h_low)
+    w[M_DROP * lanes + i] = _fmax(w[M_DROP * lanes + i], -h_low)
     if dt_after > 0 and w[P_SAT * lanes + i] != 0.0:
-        mon[M_SATURATION, i] += dt_after
+        w[M_SATURATION * lanes + i] += dt_after
 
     impact = finite and h_low <= -settings[C_EXIT_HEIGHT]
     stalled = finite and not impact and alpha > settings[C_STALL]
-    if finite and mon[M_MAX_SINK, i] > settings[C_MAX_SINK]:
-        mon[M_SANK, i] = 1.0
+    if finite and w[M_MAX_SINK * lanes + i] > settings[C_MAX_SINK]:
+        w[M_SANK * lanes + i] = 1.0
     holding = finite and w[P_MARGIN * lanes + i] >= 0
     if holding:
-        if mon[M_OK_SINCE, i] != mon[M_OK_SINCE, i]:
-            mon[M_OK_SINCE, i] = t
+        if w[M_OK_SINCE * lanes + i] != w[M_OK_SINCE * lanes + i]:
+            w[M_OK_SINCE * lanes + i] = t
     else:
-        mon[M_OK_SINCE, i] = np.nan
-    done = holding and (t - mon[M_OK_SINCE, i] >= settings[C_HOLD] - 1e-9)
+        w[M_OK_SINCE * lanes + i] = np.nan
+    done = holding and (t - w[M_OK_SINCE * lanes + i] >= settings[C_HOLD] - 1e-9)
     stop = (not finite) or impact or stalled or done
-    ended = mon[M_ENDED, i] != 0.0
+    ended = w[M_ENDED * lanes + i] != 0.0
     stop_when_done = settings[C_STOP] != 0.0
     if not stop_when_done:
         stop = stop and not ended
     if stop:
         cause = _FLYAWAY if done else _TIMEOUT
-        if mon[M_SANK, i] != 0.0:
+        if w[M_SANK * lanes + i] != 0.0:
             cause = _SINK
         if not finite:
             cause = _DIVERGED
@@ -303,34 +315,77 @@ def observe(mon, lanes, i, k, w, settings, outcome):
             cause = _IMPACT
         elif stalled:
             cause = _STALL
-        outcome[0] = cause
-        mon[M_T_END, i] = t
-        mon[M_ENDED, i] = 1.0
+        outcome[i] = cause
+        w[M_T_END * lanes + i] = t
+        w[M_ENDED * lanes + i] = 1.0
         ended = True
-    mon[M_PREV_THETA, i], mon[M_PREV_THETA_DOT, i], mon[M_PREV_H, i] = theta, theta_dot, h
-    mon[M_PREV_VY, i], mon[M_PREV_Q, i], mon[M_PREV_X, i] = vy, q_nd, x
+    w[M_PREV_THETA * lanes + i], w[M_PREV_THETA_DOT * lanes + i], w[M_PREV_H * lanes + i] = theta, theta_dot, h
+    w[M_PREV_VY * lanes + i], w[M_PREV_Q * lanes + i], w[M_PREV_X * lanes + i] = vy, q_nd, x
     return (not ended) if stop_when_done else finite
 
 
+@njit(**INLINE)
+def watch(w, i, k, theta, theta_dot, alpha, q_nd, nz, margin, saturated, h, vy, finite, settings):
+    """The monitor of one sample without an event, in the vectorised loop: the rules of ``observe`` where
+    nothing can end and nothing is located inside the step (no turning point of theta, no trough or peak of
+    height, no trim crossing, the first and the last sample, not finite, at or below the surface, past the stall
+    or complete), written as selects. A sample with an event is marked (row EVENT) and left to ``observe``."""
+    lanes = LANES
+    dt = settings[C_DT]
+    t = k * dt
+    p_theta_dot, p_vy = w[M_PREV_THETA_DOT * lanes + i], w[M_PREV_VY * lanes + i]
+    p_q, qt = w[M_PREV_Q * lanes + i], w[Q_TRIM * lanes + i]
+    ok = w[M_OK_SINCE * lanes + i]
+    holding = finite & (margin >= 0)
+    ok_new = (t if ok != ok else ok) if holding else np.nan
+    done = holding & (t - ok_new >= settings[C_HOLD] - 1e-9)
+    event = ((k == 0.0) | (k >= settings[C_STEPS]) | ((p_theta_dot < 0) & (theta_dot >= 0)) | ((p_vy < 0) & (vy >= 0))
+             | ((p_vy > 0) & (vy <= 0)) | ((q_nd >= qt) & (p_q < qt)) | (not finite) | (h <= -settings[C_EXIT_HEIGHT])
+             | (alpha > settings[C_STALL]) | done)
+    h_max = _fmax(w[M_H_MAX * lanes + i], h)
+    sink = _fmax(w[M_MAX_SINK * lanes + i], h_max - h)
+    keep = 1.0 if event else 0.0
+    go = 1.0 - keep
+    w[EVENT * lanes + i] = keep
+    w[STEP * lanes + i] = k + go
+    w[M_H_MAX * lanes + i] = w[M_H_MAX * lanes + i] if event else h_max
+    w[M_MAX_SINK * lanes + i] = w[M_MAX_SINK * lanes + i] if event else sink
+    w[M_MAX_ALPHA * lanes + i] = w[M_MAX_ALPHA * lanes + i] if event else _fmax(w[M_MAX_ALPHA * lanes + i], alpha)
+    w[M_MAX_NZ * lanes + i] = w[M_MAX_NZ * lanes + i] if event else _fmax(w[M_MAX_NZ * lanes + i], nz)
+    w[M_MIN_THETA * lanes + i] = w[M_MIN_THETA * lanes + i] if event else _fmin(w[M_MIN_THETA * lanes + i], theta)
+    w[M_DROP * lanes + i] = w[M_DROP * lanes + i] if event else _fmax(w[M_DROP * lanes + i], -h)
+    w[M_SATURATION * lanes + i] += dt * go if saturated else 0.0
+    w[M_SANK * lanes + i] = 1.0 if (not event) & (sink > settings[C_MAX_SINK]) else w[M_SANK * lanes + i]
+    w[M_OK_SINCE * lanes + i] = ok if event else ok_new
+    w[M_PREV_THETA * lanes + i] = w[M_PREV_THETA * lanes + i] if event else theta
+    w[M_PREV_THETA_DOT * lanes + i] = p_theta_dot if event else theta_dot
+    w[M_PREV_H * lanes + i] = w[M_PREV_H * lanes + i] if event else h
+    w[M_PREV_VY * lanes + i] = p_vy if event else vy
+    w[M_PREV_Q * lanes + i] = p_q if event else q_nd
+    w[M_PREV_X * lanes + i] = w[M_PREV_X * lanes + i] if event else w[P_X * lanes + i]
+
+
 @njit(**JIT)
-def _load(w, mon, lanes, i, run, init, plant):
+def _load(w, i, run, init, plant):
     """Lane i takes run ``run``: its exit state and constants; its monitor and metrics as new."""
+    lanes = LANES
     for r in range(7):
         w[(X + r) * lanes + i] = init[r, run]
     for r in range(5):
         w[(RHO_S + r) * lanes + i] = plant[r, run]
-    mon[:, i] = 0.0
-    mon[M_OK_SINCE, i] = np.nan
-    mon[M_MIN_THETA, i] = np.inf
-    mon[M_MAX_ALPHA, i], mon[M_MAX_NZ, i] = -np.inf, -np.inf
-    mon[M_T_TRIM, i], mon[M_X_TRIM, i], mon[M_T_END, i] = np.nan, np.nan, np.nan
+    for r in range(M_FIRST, M_FIRST + N_MON):
+        w[r * lanes + i] = 0.0
+    w[M_OK_SINCE * lanes + i] = np.nan
+    w[M_MIN_THETA * lanes + i] = np.inf
+    w[M_MAX_ALPHA * lanes + i], w[M_MAX_NZ * lanes + i] = -np.inf, -np.inf
+    w[M_T_TRIM * lanes + i], w[M_X_TRIM * lanes + i], w[M_T_END * lanes + i] = np.nan, np.nan, np.nan
+    w[STEP * lanes + i] = 0.0
 
 
 @njit(**JIT)
-def _move(w, mon, lanes, rows, src, dst):
-    for r in range(rows):
-        w[r * lanes + dst] = w[r * lanes + src]
-    mon[:, dst] = mon[:, src]
+def _move(w, src, dst):
+    for r in range(N_ROWS):
+        w[r * LANES + dst] = w[r * LANES + src]
 
 
 @njit(**JIT)
@@ -338,50 +393,47 @@ def fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, fi
     """Fly runs [first, stop) to their outcomes, LANES at a time; write their metrics and outcomes."""
     lanes = LANES
     n_lanes = min(lanes, stop - first)
-    rows = N_ROWS
-    w = np.zeros(rows * lanes)
-    mon = np.zeros((N_MON, lanes))
+    w = np.zeros(N_ROWS * lanes)
     run = np.empty(lanes, dtype=np.int64)
-    at = np.zeros(lanes, dtype=np.int64)  # each lane's step
     code = np.empty(lanes, dtype=np.int8)
-    one = np.empty(1, dtype=np.int8)
     steps = int(settings[C_STEPS])
-    alpha_e, dt = settings[C_ALPHA_E], settings[C_DT]
     for i in range(n_lanes):
         run[i] = first + i
-        _load(w, mon, lanes, i, first + i, init, plant)
+        _load(w, i, first + i, init, plant)
         code[i] = _TIMEOUT
     nxt = first + n_lanes
     n = n_lanes
     while n > 0:
-        step(ctl, law, aero, prop, alpha_e, dt, w, n)
+        step(ctl, law, aero, prop, settings, w, n)
         i = 0
         while i < n:
-            one[0] = code[i]
-            keep = observe(mon, lanes, i, at[i], w, settings, one)
-            code[i] = one[0]
-            if keep and at[i] < steps:
-                at[i] += 1
+            if w[EVENT * lanes + i] == 0.0:  # watch() has done the monitor's work
+                i += 1
+                continue
+            k = int(w[STEP * lanes + i])
+            keep = observe(w, i, k, settings, code)
+            if keep and k < steps:
+                w[STEP * lanes + i] = k + 1
                 i += 1
                 continue
             r = run[i]  # the run leaves: its metrics (finish: those still flying time out, or sank)
-            if mon[M_ENDED, i] == 0.0:
-                mon[M_T_END, i] = steps * dt
-                if mon[M_SANK, i] != 0.0:
+            if w[M_ENDED * lanes + i] == 0.0:
+                w[M_T_END * lanes + i] = steps * settings[C_DT]
+                if w[M_SANK * lanes + i] != 0.0:
                     code[i] = _SINK
             for m in range(N_METRICS):
-                metrics[m, r] = mon[METRICS + m, i]
+                metrics[m, r] = w[(METRICS + m) * lanes + i]
             outcomes[r] = code[i]
             if nxt < stop:  # the lane takes the next run
-                run[i], at[i], code[i] = nxt, 0, _TIMEOUT
-                _load(w, mon, lanes, i, nxt, init, plant)
+                run[i], code[i] = nxt, _TIMEOUT
+                _load(w, i, nxt, init, plant)
                 nxt += 1
                 i += 1
             else:  # no run left: the last active lane moves here and the loop shortens
                 n -= 1
                 if i < n:
-                    _move(w, mon, lanes, rows, n, i)
-                    run[i], at[i], code[i] = run[n], at[n], code[n]
+                    _move(w, n, i)
+                    run[i], code[i] = run[n], code[n]
 
 
 @njit(**JIT)
