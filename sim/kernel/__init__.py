@@ -17,6 +17,7 @@ import hashlib
 import os
 from pathlib import Path
 
+import llvmlite.binding as llvm
 from numba import config
 from numba.core import caching
 
@@ -24,6 +25,23 @@ _HERE = Path(__file__).resolve().parent
 _SOURCES = sorted(_HERE.glob("*.py")) + [_HERE.parent / "monitor.py"]
 _STAMP = hashlib.sha256(b"".join(p.read_bytes() for p in _SOURCES)).hexdigest()
 
+
+
+
+def _wide_vectors():
+    """Let LLVM use 512-bit vectors where the CPU has AVX-512 (its default there is 256 bits): the kernel's loops
+    are bound by the latency of long chains of dependent operations, and eight lanes an instruction instead
+    of four halves it per run. Results do not change (the same IEEE operations lane by lane). numba reads
+    ``config.CPU_FEATURES`` when it first builds its code generator, so this acts only if the kernel is the
+    process's first numba code (the case in this project) and only where nobody has set NUMBA_CPU_FEATURES;
+    the cache keys compiled code by the features."""
+    if config.CPU_FEATURES is None:
+        features = llvm.get_host_cpu_features()
+        if features.get("avx512f", False):
+            config.CPU_FEATURES = features.flatten() + ",-prefer-256-bit"
+
+
+_wide_vectors()
 
 _InTree = getattr(caching, "InTreeCacheLocator", None) or caching._InTreeCacheLocator
 _Impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl

@@ -1,21 +1,26 @@
 """The compiled batch RK4 fly-out: blocks of runs in a flat work array, the time loop outside, the four RK4
-stages fused into one vectorised loop over the block per step, the monitor in a scalar loop over the block.
+stages fused into one vectorised loop over the block per step, the monitor's plain samples in that loop and its
+events in a scalar loop over the block.
 
 Layout: a group of runs (a contiguous range, one thread's unit of work) is flown ``lanes`` runs at a time. The
 work array ``w`` holds one row of ``lanes`` values per quantity, rows at constant offsets (row r of lane i is
 ``w[r * lanes + i]``): one array with fixed strides is what lets LLVM vectorise the loop (many separate arrays
-make it give up). A lane whose run ends takes the next run of the group (its own step count, so runs need not
-start together), so the vector lanes stay full until the group's runs run out; then the active lanes are
-packed to the front and the loop shortens. Threads fly disjoint groups (``fly_groups``, no interpreter lock).
+make it give up; every row index in a loop must be a constant where it is compiled). A lane whose run ends
+takes the next run of the group (its own step count, so runs need not start together), so the vector lanes
+stay full until the group's runs run out; then the active lanes are packed to the front and the loop
+shortens. Threads fly disjoint groups (``fly_groups``, no interpreter lock).
 
 A law solved per run (``models.LAWS[...].per_run``, the optimum-alpha law) splits each stage into a vectorised
-loop (kinematics), a scalar loop (the law's alpha, each run to its own convergence) and a vectorised loop
-(forces, controller, RK4 combination). A closed-form law is fused.
+loop (kinematics), the law over the block (``models.flown_alpha_rows``: vector loops in which each run
+iterates to its own convergence) and a vectorised loop (forces, controller, RK4 combination). A closed-form
+law is fused.
 
-The monitor (``observe``) restates ``sim.monitor.FlyoutMonitor.observe`` for one run of an engine with rates:
-the same rules in the same order, the completion margin (computed in the vectorised loop, with sin and cos of
-theta from the velocity) and the Hermite cubic compiled from sim.monitor's own functions; tests/test_kernel.py
-holds the two together (outcomes identical, metrics to 1e-10, theta_min to 1e-13 rad)."""
+The monitor restates ``sim.monitor.FlyoutMonitor.observe`` for one run of an engine with rates: ``watch``, in
+the vectorised loop, applies its rules to a sample where nothing is located inside the step and nothing can
+end (as selects) and marks the others, which ``observe`` takes in full, the same rules in the same order; the
+completion margin (computed in the vectorised loop, with sin and cos of theta from the velocity) and the
+Hermite cubic are compiled from sim.monitor's own functions; tests/test_kernel.py holds the two together
+(outcomes identical, metrics to 1e-10, theta_min to 1e-13 rad)."""
 
 import math
 
@@ -29,7 +34,18 @@ from aircraft.defaults import KERNEL_LANES
 from .. import monitor as _monitor
 from ..results import Outcome
 from .fastmath import atan2, sincos
-from .models import INLINE, JIT, LAWS, _clip, alpha_of, flown_alpha, pitch_rates, thrust_lb
+from .models import (
+    INLINE,
+    JIT,
+    LAWS,
+    OA_SCRATCH_ROWS,
+    _clip,
+    alpha_of,
+    flown_alpha,
+    flown_alpha_rows,
+    pitch_rates,
+    thrust_lb,
+)
 from .models import aero_coefficients as _coefficients
 
 _completion_margin = njit(**INLINE)(_monitor.completion_margin_of)
@@ -51,7 +67,8 @@ M_H_MAX, M_SANK, M_OK_SINCE, M_ENDED = range(55, 59)
 M_PREV_THETA, M_PREV_THETA_DOT, M_PREV_H, M_PREV_VY, M_PREV_Q, M_PREV_X = range(59, 65)
 M_MIN_THETA, M_MAX_SINK, M_DROP, M_MAX_ALPHA, M_MAX_NZ, M_T_TRIM, M_X_TRIM, M_T_END, M_SATURATION = range(65, 74)
 STEP, EVENT = 74, 75
-N_ROWS = 76
+LAW_SCRATCH = 76  # OA_SCRATCH_ROWS rows: the law's block solve (models.optimum_alpha_rows)
+N_ROWS = LAW_SCRATCH + OA_SCRATCH_ROWS
 M_FIRST, N_MON = M_H_MAX, 19
 METRICS = M_MIN_THETA  # the metric rows, in sim.results.Metrics field order after the outcome
 N_METRICS = 9
@@ -154,57 +171,73 @@ def fused_step(ctl, law, aero, prop, settings, w, n):
 
 @njit(**JIT)
 def split_step(ctl, law, aero, prop, settings, w, n):
-    """fused_step for a law solved per run: per stage, kinematics (vector loop), the law (scalar loop, each run
-    to its own convergence), the rest (vector loop). The same arithmetic as fused_step."""
+    """fused_step for a law solved per run: per stage, kinematics (vector loop), the law over the block
+    (``flown_alpha_rows``: vector loops, each run to its own convergence), the rest (vector loop). The same
+    arithmetic as fused_step. The stages are written out (constant rows: what lets each loop vectorise)."""
+    _split_stage(ctl, law, aero, prop, settings, w, n, 0, X)
+    _split_stage(ctl, law, aero, prop, settings, w, n, 1, S0)
+    _split_stage(ctl, law, aero, prop, settings, w, n, 2, S0)
+    _split_stage(ctl, law, aero, prop, settings, w, n, 3, S0)
+
+
+@njit(**INLINE)
+def _advance(w, i, stage, j, rate, half, dt, sixth):
+    """Stage ``stage``'s rate of state row j into the RK4 sums and the next stage's state."""
+    lanes = LANES
+    s = w[(X + j) * lanes + i]
+    if stage == 0:
+        w[(D1 + j) * lanes + i] = rate
+        w[(S0 + j) * lanes + i] = s + half * rate
+    elif stage == 1:
+        w[(D23 + j) * lanes + i] = rate
+        w[(S0 + j) * lanes + i] = s + half * rate
+    elif stage == 2:
+        w[(D23 + j) * lanes + i] = w[(D23 + j) * lanes + i] + rate
+        w[(S0 + j) * lanes + i] = s + dt * rate
+    else:
+        w[(X + j) * lanes + i] = s + sixth * (w[(D1 + j) * lanes + i] + 2.0 * w[(D23 + j) * lanes + i] + rate)
+
+
+@njit(**INLINE)
+def _split_stage(ctl, law, aero, prop, settings, w, n, stage, src):
+    """One RK4 stage of split_step from the state rows at ``src`` (both arguments constants where called)."""
     lanes = LANES  # the compile-time constant (see LANES)
     alpha_e, dt = settings[C_ALPHA_E], settings[C_DT]
     half, sixth = 0.5 * dt, dt / 6.0
-    for stage in range(4):
-        src = X if stage == 0 else S0
-        for i in range(n):
-            k = kinematics(prop, w[(src + 2) * lanes + i], w[(src + 3) * lanes + i], w[RHO_S * lanes + i],
-                           w[WEIGHT * lanes + i], w[THRUST * lanes + i])
-            for r in range(10):
-                w[(K_V2 + r) * lanes + i] = k[r]
-        for i in range(n):
-            w[K_LAW * lanes + i] = flown_alpha(law, aero, w[K_TAU * lanes + i], alpha_e, w[K_Q * lanes + i],
-                                               w[K_THETA * lanes + i], w[Q_TRIM * lanes + i])
-        for i in range(n):
-            r = dynamics(ctl, law, aero, alpha_e, w[K_LAW * lanes + i], w[(src + 2) * lanes + i],
-                         w[(src + 3) * lanes + i], w[(src + 4) * lanes + i], w[(src + 5) * lanes + i],
-                         w[(src + 6) * lanes + i], w[WEIGHT * lanes + i], w[MASS * lanes + i],
-                         w[K_V2 * lanes + i], w[K_INV_V * lanes + i], w[K_THETA * lanes + i], w[K_COS * lanes + i],
-                         w[K_SIN * lanes + i], w[K_QBAR_S * lanes + i], w[K_THRUST * lanes + i])
-            if stage == 0:
-                w[P_THETA * lanes + i], w[P_THETA_DOT * lanes + i] = w[K_THETA * lanes + i], r[7]
-                w[P_ALPHA * lanes + i], w[P_Q * lanes + i] = r[8], w[K_Q * lanes + i]
-                w[P_NZ * lanes + i] = r[9]
-                theta, q_nd, h = w[K_THETA * lanes + i], w[K_Q * lanes + i], w[H * lanes + i]
-                margin = _completion_margin(theta, w[K_SIN * lanes + i], w[K_COS * lanes + i], r[7], q_nd,
-                                            w[Q_TRIM * lanes + i], r[10], r[9])
-                w[P_MARGIN * lanes + i] = margin
-                w[P_SAT * lanes + i] = 1.0 if r[11] else 0.0
-                w[P_H * lanes + i], w[P_X * lanes + i] = h, w[X * lanes + i]
-                w[P_VY * lanes + i], w[P_DELTA * lanes + i] = w[VY * lanes + i], w[DELTA * lanes + i]
-                finite = math.isfinite(theta) & math.isfinite(w[DELTA * lanes + i]) & math.isfinite(h)
-                watch(w, i, w[STEP * lanes + i], theta, r[7], r[8], q_nd, r[9], margin, r[11], h, w[VY * lanes + i],
-                      finite, settings)
-            rates = (r[0], r[1], r[2], r[3], r[4], r[5], r[6])
-            for j in range(7):
-                rate = rates[j]
-                s = w[(X + j) * lanes + i]
-                if stage == 0:
-                    w[(D1 + j) * lanes + i] = rate
-                    w[(S0 + j) * lanes + i] = s + half * rate
-                elif stage == 1:
-                    w[(D23 + j) * lanes + i] = rate
-                    w[(S0 + j) * lanes + i] = s + half * rate
-                elif stage == 2:
-                    w[(D23 + j) * lanes + i] = w[(D23 + j) * lanes + i] + rate
-                    w[(S0 + j) * lanes + i] = s + dt * rate
-                else:
-                    w[(X + j) * lanes + i] = s + sixth * (w[(D1 + j) * lanes + i] + 2.0 * w[(D23 + j) * lanes + i]
-                                                          + rate)
+    for i in range(n):
+        k = kinematics(prop, w[(src + 2) * lanes + i], w[(src + 3) * lanes + i], w[RHO_S * lanes + i],
+                       w[WEIGHT * lanes + i], w[THRUST * lanes + i])
+        w[K_V2 * lanes + i], w[K_V * lanes + i], w[K_INV_V * lanes + i], w[K_THETA * lanes + i] = k[0], k[1], k[2], k[3]
+        w[K_COS * lanes + i], w[K_SIN * lanes + i], w[K_QBAR_S * lanes + i] = k[4], k[5], k[6]
+        w[K_Q * lanes + i], w[K_THRUST * lanes + i], w[K_TAU * lanes + i] = k[7], k[8], k[9]
+    flown_alpha_rows(law, aero, alpha_e, w, n, lanes, K_TAU, K_Q, K_THETA, Q_TRIM, K_LAW, LAW_SCRATCH)
+    for i in range(n):
+        r = dynamics(ctl, law, aero, alpha_e, w[K_LAW * lanes + i], w[(src + 2) * lanes + i],
+                     w[(src + 3) * lanes + i], w[(src + 4) * lanes + i], w[(src + 5) * lanes + i],
+                     w[(src + 6) * lanes + i], w[WEIGHT * lanes + i], w[MASS * lanes + i],
+                     w[K_V2 * lanes + i], w[K_INV_V * lanes + i], w[K_THETA * lanes + i], w[K_COS * lanes + i],
+                     w[K_SIN * lanes + i], w[K_QBAR_S * lanes + i], w[K_THRUST * lanes + i])
+        if stage == 0:
+            w[P_THETA * lanes + i], w[P_THETA_DOT * lanes + i] = w[K_THETA * lanes + i], r[7]
+            w[P_ALPHA * lanes + i], w[P_Q * lanes + i] = r[8], w[K_Q * lanes + i]
+            w[P_NZ * lanes + i] = r[9]
+            theta, q_nd, h = w[K_THETA * lanes + i], w[K_Q * lanes + i], w[H * lanes + i]
+            margin = _completion_margin(theta, w[K_SIN * lanes + i], w[K_COS * lanes + i], r[7], q_nd,
+                                        w[Q_TRIM * lanes + i], r[10], r[9])
+            w[P_MARGIN * lanes + i] = margin
+            w[P_SAT * lanes + i] = 1.0 if r[11] else 0.0
+            w[P_H * lanes + i], w[P_X * lanes + i] = h, w[X * lanes + i]
+            w[P_VY * lanes + i], w[P_DELTA * lanes + i] = w[VY * lanes + i], w[DELTA * lanes + i]
+            finite = math.isfinite(theta) & math.isfinite(w[DELTA * lanes + i]) & math.isfinite(h)
+            watch(w, i, w[STEP * lanes + i], theta, r[7], r[8], q_nd, r[9], margin, r[11], h, w[VY * lanes + i],
+                  finite, settings)
+        _advance(w, i, stage, 0, r[0], half, dt, sixth)
+        _advance(w, i, stage, 1, r[1], half, dt, sixth)
+        _advance(w, i, stage, 2, r[2], half, dt, sixth)
+        _advance(w, i, stage, 3, r[3], half, dt, sixth)
+        _advance(w, i, stage, 4, r[4], half, dt, sixth)
+        _advance(w, i, stage, 5, r[5], half, dt, sixth)
+        _advance(w, i, stage, 6, r[6], half, dt, sixth)
 
 
 def step(ctl, law, aero, prop, settings, w, n):
@@ -329,7 +362,8 @@ def watch(w, i, k, theta, theta_dot, alpha, q_nd, nz, margin, saturated, h, vy, 
     """The monitor of one sample without an event, in the vectorised loop: the rules of ``observe`` where
     nothing can end and nothing is located inside the step (no turning point of theta, no trough or peak of
     height, no trim crossing, the first and the last sample, not finite, at or below the surface, past the stall
-    or complete), written as selects. A sample with an event is marked (row EVENT) and left to ``observe``."""
+    or complete unless the run has ended already and flies on), written as selects. A sample with an event is
+    marked (row EVENT) and left to ``observe``."""
     lanes = LANES
     dt = settings[C_DT]
     t = k * dt
@@ -339,9 +373,10 @@ def watch(w, i, k, theta, theta_dot, alpha, q_nd, nz, margin, saturated, h, vy, 
     holding = finite & (margin >= 0)
     ok_new = (t if ok != ok else ok) if holding else np.nan
     done = holding & (t - ok_new >= settings[C_HOLD] - 1e-9)
+    ending = (h <= -settings[C_EXIT_HEIGHT]) | (alpha > settings[C_STALL]) | done
+    ended = w[M_ENDED * lanes + i] != 0.0  # flown on after its end (a fixed workload): it cannot end again
     event = ((k == 0.0) | (k >= settings[C_STEPS]) | ((p_theta_dot < 0) & (theta_dot >= 0)) | ((p_vy < 0) & (vy >= 0))
-             | ((p_vy > 0) & (vy <= 0)) | ((q_nd >= qt) & (p_q < qt)) | (not finite) | (h <= -settings[C_EXIT_HEIGHT])
-             | (alpha > settings[C_STALL]) | done)
+             | ((p_vy > 0) & (vy <= 0)) | ((q_nd >= qt) & (p_q < qt)) | (not finite) | (ending & (not ended)))
     h_max = _fmax(w[M_H_MAX * lanes + i], h)
     sink = _fmax(w[M_MAX_SINK * lanes + i], h_max - h)
     keep = 1.0 if event else 0.0
@@ -396,7 +431,8 @@ def fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, fi
     w = np.zeros(N_ROWS * lanes)
     run = np.empty(lanes, dtype=np.int64)
     code = np.empty(lanes, dtype=np.int8)
-    steps = int(settings[C_STEPS])
+    cfg = (settings[0], settings[1], settings[2], settings[3], settings[4], settings[5], settings[6], settings[7])
+    steps = int(cfg[C_STEPS])
     for i in range(n_lanes):
         run[i] = first + i
         _load(w, i, first + i, init, plant)
@@ -404,21 +440,21 @@ def fly_group(ctl, law, aero, prop, settings, init, plant, metrics, outcomes, fi
     nxt = first + n_lanes
     n = n_lanes
     while n > 0:
-        step(ctl, law, aero, prop, settings, w, n)
+        step(ctl, law, aero, prop, cfg, w, n)
         i = 0
         while i < n:
             if w[EVENT * lanes + i] == 0.0:  # watch() has done the monitor's work
                 i += 1
                 continue
             k = int(w[STEP * lanes + i])
-            keep = observe(w, i, k, settings, code)
+            keep = observe(w, i, k, cfg, code)
             if keep and k < steps:
                 w[STEP * lanes + i] = k + 1
                 i += 1
                 continue
             r = run[i]  # the run leaves: its metrics (finish: those still flying time out, or sank)
             if w[M_ENDED * lanes + i] == 0.0:
-                w[M_T_END * lanes + i] = steps * settings[C_DT]
+                w[M_T_END * lanes + i] = steps * cfg[C_DT]
                 if w[M_SANK * lanes + i] != 0.0:
                     code[i] = _SINK
             for m in range(N_METRICS):

@@ -294,8 +294,21 @@ class _OptimumAlpha:
         return law_alpha + theta, theta_dot
 
 
+def flown_alpha_rows(law, aero, alpha_e, w, n, lanes, tau_row, q_row, theta_row, q_trim_row, out_row, scratch):
+    """``flown_alpha`` for lanes [0, n) of a kernel work array (``optimum_alpha_rows`` says how)."""
+
+
+def _flown_alpha_each(law, aero, alpha_e, w, n, lanes, tau_row, q_row, theta_row, q_trim_row, out_row, scratch):
+    """flown_alpha_rows run by run."""
+    for i in range(n):
+        w[out_row * lanes + i] = flown_alpha(law, aero, w[tau_row * lanes + i], alpha_e, w[q_row * lanes + i],
+                                             w[theta_row * lanes + i], w[q_trim_row * lanes + i])
+
+
+_ConstantPitch.flown_alpha_rows = _flown_alpha_each  # _OptimumAlpha's: optimum_alpha_rows, below
+
 LAWS = {ConstantPitchModel: _ConstantPitch, OptimumAlphaModel: _OptimumAlpha}
-for _op in (flown_alpha, attitude_command):
+for _op in (flown_alpha, attitude_command, flown_alpha_rows):
     _dispatch(_op, LAWS)
 
 
@@ -493,14 +506,20 @@ def _parabola_vertex(x0, x1, x2, y0, y1, y2):
 @njit(**JIT)
 def _best_ratio_alpha(law, aero, tau, alpha_e, q, ct, st):
     """qdomain.optimum._best_ratio_alpha for one run (NaN where F <= 0 at every alpha)."""
-    grid = law.grid_rad
-    m = grid.size
-    amin, amax = law.alpha_min_rad, law.alpha_max_rad
     best, best_ratio = 0, _grid_ratio(law, tau, q, ct, st, 0)
-    for j in range(1, m):
+    for j in range(1, law.grid_rad.size):
         r = _grid_ratio(law, tau, q, ct, st, j)
         if r > best_ratio:
             best, best_ratio = j, r
+    return _best_ratio_from(law, aero, tau, alpha_e, q, ct, st, best, best_ratio)
+
+
+@njit(**JIT)
+def _best_ratio_from(law, aero, tau, alpha_e, q, ct, st, best, best_ratio):
+    """_best_ratio_alpha from the best grid sample on (index ``best``, N/F ``best_ratio``)."""
+    grid = law.grid_rad
+    m = grid.size
+    amin, amax = law.alpha_min_rad, law.alpha_max_rad
     if not math.isfinite(best_ratio):  # no sample has F > 0: F > 0 may hold on a narrower interval
         a_f = _golden_max(_ALONG, aero, tau, alpha_e, q, ct, st, amin, amax)
         if not _eval(_ALONG, aero, tau, alpha_e, q, a_f, ct, st)[0] > 0.0:
@@ -542,3 +561,134 @@ def optimum_alpha_1(law, aero, tau, alpha_e, q, theta):
         if _eval(_ALONG, aero, tau, alpha_e, q, a, ct, st)[0] > 0.0:
             return a
     return _best_ratio_alpha(law, aero, tau, alpha_e, q, ct, st)
+
+
+# ---- the optimum-alpha law over a block of runs (vector loops) ----------------------------------------------
+# optimum_alpha_1's algorithm for the lanes of a block, phase by phase, each phase a loop over the lanes that
+# vectorises: the common paths (trimmed; level flight by the safeguarded Newton on N, each lane frozen when it
+# has converged, the loop ending when none is left; N/F still rising into alpha_max at the best grid sample)
+# in vector loops, the rare rest (refining a maximum inside the grid, no sample with F > 0) per run with the
+# scalar functions above. Each lane does optimum_alpha_1's arithmetic in its order, so the results are its own.
+
+_OA_ST, _OA_CT, _OA_X, _OA_LO, _OA_HI, _OA_MODE, _OA_BEST, _OA_BEST_RATIO = range(8)
+OA_SCRATCH_ROWS = 8
+"""Rows of the work array the block solve uses from its ``scratch`` row on."""
+_TRIMMED, _NEWTON, _LEVEL_FOUND, _RATIO_SEARCH, _DONE = 0.0, 1.0, 2.0, 3.0, 4.0  # a lane's phase (row _OA_MODE)
+
+_path_v = njit(**INLINE)(_path.py_func)
+_sign_v = njit(**INLINE)(_sign.py_func)
+
+
+@njit(**INLINE)
+def _normal_v(aero, tau, alpha_e, q, a, ct, st):
+    """_eval(_NORMAL, ...), inlined."""
+    sn, cs = sincos(a + alpha_e)
+    cl, _ = aero_coefficients(aero, a)
+    return tau * sn + cl * q - ct, tau * cs + aero_slopes(aero, a)[0] * q
+
+
+def optimum_alpha_rows(law, aero, alpha_e, w, n, lanes, tau_row, q_row, theta_row, q_trim_row, out_row, scratch):
+    """``_OptimumAlpha.flown_alpha`` for lanes [0, n) of the work array w (row r of lane i is w[r * lanes + i]):
+    reads the rows tau_row, q_row, theta_row, q_trim_row, writes out_row, uses OA_SCRATCH_ROWS rows from
+    ``scratch`` on."""
+    st_r, ct_r, x_r, lo_r = (scratch + _OA_ST) * lanes, (scratch + _OA_CT) * lanes, (scratch + _OA_X) * lanes, \
+        (scratch + _OA_LO) * lanes
+    hi_r, mode_r = (scratch + _OA_HI) * lanes, (scratch + _OA_MODE) * lanes
+    best_r, ratio_r = (scratch + _OA_BEST) * lanes, (scratch + _OA_BEST_RATIO) * lanes
+    tau_o, q_o, th_o, qt_o, out_o = tau_row * lanes, q_row * lanes, theta_row * lanes, q_trim_row * lanes, \
+        out_row * lanes
+    amin, amax = law.alpha_min_rad, law.alpha_max_rad
+    sn_min, _ = sincos(amin + alpha_e)
+    cl_min = aero_coefficients(aero, amin)[0]
+    newton = 0
+    for i in range(n):  # trimmed, or level flight possible (Newton from alpha_max, or alpha_min), or N/F
+        tau, q, theta = w[tau_o + i], w[q_o + i], w[th_o + i]
+        st, ct = sincos(theta)
+        w[st_r + i], w[ct_r + i] = st, ct
+        n_hi = tau * law.max_sin + law.max_cl * q - ct
+        f_hi = tau * law.max_cos - law.max_cd * q - st
+        trimmed = q >= w[qt_o + i]
+        level = (n_hi >= 0.0) & (f_hi > 0.0)
+        at_min = (tau * sn_min + cl_min * q - ct) >= 0.0
+        use_newton = (not trimmed) & level & (not at_min)
+        mode = _TRIMMED if trimmed else (_NEWTON if use_newton else (_LEVEL_FOUND if level else _RATIO_SEARCH))
+        w[mode_r + i] = mode
+        w[x_r + i] = amax if use_newton else amin
+        w[lo_r + i], w[hi_r + i] = amin, amax
+        w[out_o + i] = law.alpha_trim_rad
+        newton += 1 if use_newton else 0
+    for _ in range(_NEWTON_ITERATIONS):  # _newton(_NORMAL, ..., amin, amax, amax, -1.0, _LEVEL_XTOL_RAD), lane by lane
+        if newton == 0:
+            break
+        newton = 0
+        for i in range(n):
+            active = w[mode_r + i] == _NEWTON
+            x, lo, hi = w[x_r + i], w[lo_r + i], w[hi_r + i]
+            value, slope = _normal_v(aero, w[tau_o + i], alpha_e, w[q_o + i], x, w[ct_r + i], w[st_r + i])
+            same = _sign_v(value) == -1.0
+            lo = x if same else lo
+            hi = hi if same else x
+            new = x - value / slope
+            new = new if (math.isfinite(new) & (new > lo) & (new < hi)) else 0.5 * (lo + hi)
+            new = x if value == 0.0 else new
+            done = abs(new - x) <= _LEVEL_XTOL_RAD
+            w[x_r + i] = new if active else x
+            w[lo_r + i] = lo if active else w[lo_r + i]
+            w[hi_r + i] = hi if active else w[hi_r + i]
+            w[mode_r + i] = (_LEVEL_FOUND if done else _NEWTON) if active else w[mode_r + i]
+            newton += 1 if (active & (not done)) else 0
+    search = 0
+    for i in range(n):  # the level alpha is the choice where F > 0 there
+        mode = w[mode_r + i]
+        found = (mode == _LEVEL_FOUND) | (mode == _NEWTON)  # converged, or out of iterations
+        f = _path_v(aero, w[tau_o + i], alpha_e, w[q_o + i], w[x_r + i], w[ct_r + i], w[st_r + i])[1]
+        ok = found & (f > 0.0)
+        w[out_o + i] = w[x_r + i] if ok else w[out_o + i]
+        mode = _DONE if ok else (_RATIO_SEARCH if found else mode)
+        w[mode_r + i] = mode
+        search += 1 if mode == _RATIO_SEARCH else 0
+    if search == 0:
+        return
+    g_sin, g_cos, g_cl, g_cd = law.grid_sin[0], law.grid_cos[0], law.grid_cl[0], law.grid_cd[0]
+    for i in range(n):  # the best N/F on the grid (the first of equal values)
+        tau, q = w[tau_o + i], w[q_o + i]
+        n_j = tau * g_sin + g_cl * q - w[ct_r + i]
+        f_j = tau * g_cos - g_cd * q - w[st_r + i]
+        w[best_r + i] = 0.0
+        w[ratio_r + i] = n_j / f_j if f_j > 0.0 else -np.inf
+    last = law.grid_rad.size - 1
+    while last > 0 and law.grid_rad[last - 1] == amax:  # best is at alpha_max if it is here or later (the grid
+        last -= 1  # ends at alpha_max, kinks clipped to it may repeat it, and equal samples give equal N/F)
+    for j in range(1, law.grid_rad.size):
+        g_sin, g_cos, g_cl, g_cd = law.grid_sin[j], law.grid_cos[j], law.grid_cl[j], law.grid_cd[j]
+        for i in range(n):  # _grid_ratio at sample j
+            tau, q = w[tau_o + i], w[q_o + i]
+            n_j = tau * g_sin + g_cl * q - w[ct_r + i]
+            f_j = tau * g_cos - g_cd * q - w[st_r + i]
+            r = n_j / f_j if f_j > 0.0 else -np.inf
+            better = r > w[ratio_r + i]
+            w[best_r + i] = float(j) if better else w[best_r + i]
+            w[ratio_r + i] = r if better else w[ratio_r + i]
+    rest = 0
+    for i in range(n):  # N/F still rising into alpha_max at the best sample: alpha_max exactly
+        tau, q, ct, st = w[tau_o + i], w[q_o + i], w[ct_r + i], w[st_r + i]
+        n_max = tau * law.max_sin + law.max_cl * q - ct
+        f_max = tau * law.max_cos - law.max_cd * q - st
+        dn = tau * law.max_cos + law.max_cl_slope * q
+        df = -tau * law.max_sin - law.max_cd_slope * q
+        at_max = (w[best_r + i] >= float(last)) & math.isfinite(w[ratio_r + i])
+        rising = at_max & (dn * f_max - n_max * df >= 0.0)
+        searching = w[mode_r + i] == _RATIO_SEARCH
+        w[out_o + i] = amax if (searching & rising) else w[out_o + i]
+        w[mode_r + i] = _DONE if (searching & rising) else w[mode_r + i]
+        rest += 1 if (searching & (not rising)) else 0
+    if rest == 0:
+        return
+    for i in range(n):  # the rest, run by run
+        if w[mode_r + i] == _RATIO_SEARCH:
+            a = _best_ratio_from(law, aero, w[tau_o + i], alpha_e, w[q_o + i], w[ct_r + i], w[st_r + i],
+                                 int(w[best_r + i]), w[ratio_r + i])
+            w[out_o + i] = amax if a != a else a
+
+
+_OptimumAlpha.flown_alpha_rows = optimum_alpha_rows
