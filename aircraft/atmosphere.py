@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import number as check_number
 from .constants import LAPSE_K_PER_FT, PRESSURE_EXPONENT, RHO_SL_SLUG_FT3, T_SL_K, TROPOPAUSE_FT
 from .errors import InputError
 
@@ -35,16 +36,12 @@ class Atmosphere:
     temp_offset_c: float = 0.0
 
     def __post_init__(self):
-        if not ALTITUDE_MIN_FT <= self.altitude_ft <= TROPOPAUSE_FT:
-            raise AtmosphereError(
-                f"altitude {self.altitude_ft:g} ft is outside the troposphere model: "
-                f"allowed {ALTITUDE_MIN_FT:g} to {TROPOPAUSE_FT:.0f} ft"
-            )
-        if abs(self.temp_offset_c) > TEMP_OFFSET_LIMIT_C:
-            raise AtmosphereError(
-                f"temperature offset {self.temp_offset_c:g} C is outside the allowed "
-                f"-{TEMP_OFFSET_LIMIT_C:g} to +{TEMP_OFFSET_LIMIT_C:g} C"
-            )
+        try:
+            check_number("altitude_ft", self.altitude_ft, ALTITUDE_MIN_FT, round(TROPOPAUSE_FT), unit="ft",
+                          how_to_ask="the troposphere model ends at the tropopause")
+            check_number("temp_offset_c", self.temp_offset_c, -TEMP_OFFSET_LIMIT_C, TEMP_OFFSET_LIMIT_C, unit="C")
+        except InputError as exc:
+            raise AtmosphereError(str(exc)) from None
         if self.temperature_k <= 150.0:
             raise AtmosphereError(f"temperature {self.temperature_k:.1f} K is not physical here")
 

@@ -69,3 +69,44 @@ SPEEDS_PER_ROUND = 8
 
 REPORT_WORKERS = 2
 """Local worker processes of the report (and the demo that writes it)."""
+
+# ---- ranges that keep the inputs physical and the work bounded -------------------------------------
+
+V_EXIT_MAX_KT = 1000.0
+"""Largest exit airspeed accepted, kt."""
+
+WEIGHT_MAX_LB = 2.0e6
+"""Largest weight accepted, lb."""
+
+MAX_SINK_LIMIT_FT = 1.0e4
+"""Largest allowed sink accepted, ft."""
+
+EXIT_HEIGHT_MAX_FT = 1.0e5
+"""Largest height of the ramp exit above the surface accepted, ft."""
+
+Q_EXIT_LIMIT_DEG_S = 100.0
+"""|pitch rate at the ramp exit| accepted, deg/s."""
+
+T_MAX_LIMIT_S = 600.0
+"""Longest end of time accepted, s."""
+
+DT_MIN_S = 1e-4
+"""Smallest RK4 step accepted, s."""
+
+MAX_STEPS = 2_000_000
+"""Most RK4 steps a fly-out may take (end of time / step); more: a larger step or an earlier end of time."""
+
+RUNS_MAX = 100_000_000
+"""Most runs one Monte Carlo study may fly; more: several studies with different seeds."""
+
+MARGIN_RUNS_MAX = 1_000_000
+"""Most runs one margin study may search (each is a launch-speed search)."""
+
+FAMILY_MAX = 10_000
+"""Most members a Q-domain family may have."""
+
+WORKERS_PER_CORE_MAX = 4
+"""Local worker processes allowed per core of the machine."""
+
+RHO_RANGE_SLUG_FT3 = (1e-5, 0.01)
+"""Air densities accepted, slug/ft^3 (the troposphere model gives 7.1e-4 to 2.5e-3)."""

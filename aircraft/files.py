@@ -2,15 +2,22 @@
 
 Every file the project writes goes through :func:`write_atomic` (or :class:`AtomicFile` when it is
 streamed): the content goes to a temporary file of a unique name in the target's folder, which is
-renamed over the target only when complete.
+renamed over the target only when complete. A folder written as one thing (the report) is an
+:class:`AtomicFolder`: written beside the target and swapped in whole. A command's outputs are one
+:class:`OutputSet`, committed together at its end.
 """
 
+import contextlib
 import math
 import os
+import shutil
+import signal
 import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from .errors import InputError, RuntimeFailure
 
 
 def _umask() -> int:
@@ -21,21 +28,172 @@ def _umask() -> int:
 
 class AtomicFile:
     """A temporary file beside ``path`` (unique name, from mkstemp) that becomes ``path`` on
-    :meth:`commit` and disappears on :meth:`abort`; ``tmp`` is where to write meanwhile."""
+    :meth:`commit` and disappears on :meth:`abort`; ``tmp`` is where to write meanwhile.
 
-    def __init__(self, path):
-        self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".part", dir=self.path.parent)
+    The path is checked when the file is made, before any work: an empty path, a folder, a path under a
+    file or one that cannot be written is an InputError naming ``parameter``. A symbolic link is written
+    through (its target is replaced, the link stays). Two writers of the same path each have their own
+    temporary: the last to commit wins, whole."""
+
+    def __init__(self, path, parameter: str = "path"):
+        if str(path).strip() == "":
+            raise InputError(f"`{parameter}` '' is not allowed: give the path of a file")
+        given = Path(path)
+        target = given.resolve() if given.is_symlink() else given
+        self.path, self.parameter = target, parameter
+        if target.is_dir():
+            raise InputError(f"`{parameter}` '{given}' is a folder: give the path of a file")
+        _checked_parent(given, target, parameter)
+        try:
+            fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
+        except OSError as exc:
+            raise InputError(f"`{parameter}` '{given}' cannot be written ({exc.strerror})") from None
         os.close(fd)
         self.tmp = Path(tmp)
 
     def commit(self) -> None:
-        os.chmod(self.tmp, 0o666 & ~_umask())  # mkstemp makes it private; give it the usual mode of a new file
-        os.replace(self.tmp, self.path)
+        try:
+            os.chmod(self.tmp, 0o666 & ~_umask())  # mkstemp makes it private; give it the usual mode of a new file
+            os.replace(self.tmp, self.path)
+        except FileNotFoundError:
+            raise RuntimeFailure(f"the temporary file {self.tmp} disappeared before it could be renamed over "
+                                 f"{self.path}: {self.path} was not written") from None
 
     def abort(self) -> None:
         self.tmp.unlink(missing_ok=True)
+
+
+def _checked_parent(given: Path, target: Path, parameter: str) -> None:
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except (FileExistsError, NotADirectoryError):
+        raise InputError(f"`{parameter}` '{given}' is under a file, not a folder") from None
+    except OSError as exc:
+        raise InputError(f"`{parameter}` '{given}': its folder cannot be made ({exc.strerror})") from None
+
+
+class AtomicFolder:
+    """A folder written as one thing: filled in a temporary folder beside ``path`` (``tmp``) and swapped in
+    whole on :meth:`commit` (the previous one stays whole until then); :meth:`abort` removes the temporary.
+
+    The folder it replaces must be empty or one that an AtomicFolder wrote: it lists its files in
+    ``.skijump-files``, and a folder holding anything else is refused (an InputError naming ``parameter``),
+    so that no file of the user's is ever removed. A symbolic link is written through."""
+
+    MANIFEST = ".skijump-files"
+
+    def __init__(self, path, parameter: str = "path", earlier=None):
+        """``earlier``: a test ``folder -> bool`` for a folder an earlier version wrote without a list of its
+        files (also replaced)."""
+        self.earlier = earlier
+        if str(path).strip() == "":
+            raise InputError(f"`{parameter}` '' is not allowed: give the path of a folder")
+        given = Path(path)
+        target = given.resolve() if given.is_symlink() else given
+        self.path, self.parameter = target, parameter
+        if target.exists() and not target.is_dir():
+            raise InputError(f"`{parameter}` '{given}' is a file: give the path of a folder")
+        if target.is_dir():
+            self._check_replaceable(given)
+        _checked_parent(given, target, parameter)
+        try:
+            self.tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent))
+        except OSError as exc:
+            raise InputError(f"`{parameter}` '{given}' cannot be written ({exc.strerror})") from None
+
+    def _check_replaceable(self, given: Path) -> None:
+        names = {p.name for p in self.path.iterdir()}
+        if not names or (self.earlier is not None and self.earlier(self.path)):
+            return
+        manifest = self.path / self.MANIFEST
+        listed = set(manifest.read_text(encoding="utf-8").split("\n")) if manifest.is_file() else set()
+        others = sorted(names - listed - {self.MANIFEST})
+        if not manifest.is_file() or others:
+            shown = ", ".join(others[:3]) + (", ..." if len(others) > 3 else "")
+            raise InputError(f"`{self.parameter}` '{given}' holds files skijump did not write ({shown}): give a new "
+                             "or empty folder, or one skijump wrote (it is replaced whole)")
+
+    def commit(self) -> None:
+        if not self.tmp.is_dir():
+            raise RuntimeFailure(f"the temporary folder {self.tmp} disappeared before it could be renamed to "
+                                 f"{self.path}: {self.path} was not written")
+        names = sorted(p.name for p in self.tmp.iterdir())
+        (self.tmp / self.MANIFEST).write_text("\n".join(names) + "\n", encoding="utf-8")
+        os.chmod(self.tmp, 0o777 & ~_umask())  # mkdtemp makes it private
+        old = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".old", dir=self.path.parent))
+        try:
+            for attempt in range(100):  # another writer may put its folder in place between our two renames
+                if self.path.exists():
+                    os.rename(self.path, old / f"previous{attempt}")
+                try:
+                    os.rename(self.tmp, self.path)
+                    return
+                except OSError:
+                    if not self.path.exists():
+                        raise
+            raise RuntimeFailure(f"{self.path} kept being replaced by another writer: it was not written")
+        finally:
+            shutil.rmtree(old, ignore_errors=True)
+
+    def abort(self) -> None:
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+
+class OutputSet:
+    """Every file one command writes, committed together. ``reserve`` checks a path and makes its temporary
+    (before the work: a bad path fails before anything is computed); the command writes into ``.tmp``;
+    ``commit`` renames them all into place at the end. On any failure (``abort``, or leaving the ``with``
+    block by an exception, an interrupt included) no file is written and no temporary is left."""
+
+    def __init__(self):
+        self.files: list[AtomicFile | AtomicFolder] = []
+
+    def reserve(self, path, parameter: str = "path") -> AtomicFile:
+        f = AtomicFile(path, parameter)
+        self.files.append(f)
+        return f
+
+    def reserve_folder(self, path, parameter: str = "path", earlier=None) -> AtomicFolder:
+        f = AtomicFolder(path, parameter, earlier)
+        self.files.append(f)
+        return f
+
+    def commit(self) -> None:
+        # the renames are not interrupted half-way: SIGINT and SIGTERM wait until they are done
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+        try:
+            while self.files:
+                self.files[0].commit()
+                self.files.pop(0)
+        except BaseException:
+            self.abort()
+            raise
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
+
+    def abort(self) -> None:
+        for f in self.files:
+            f.abort()
+        self.files = []
+
+    def __enter__(self) -> "OutputSet":
+        return self
+
+    def __exit__(self, kind, value, traceback) -> None:
+        if kind is None:
+            self.commit()
+        else:
+            self.abort()
+
+
+@contextlib.contextmanager
+def output_set(outputs: "OutputSet | None" = None):
+    """The caller's OutputSet (the caller commits it), or a new one committed when the block ends."""
+    if outputs is not None:
+        yield outputs
+        return
+    with OutputSet() as own:
+        yield own
 
 
 def write_atomic(path, write) -> None:

@@ -14,7 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from .aero import INTERPOLATIONS, AnalyticAero, LinearPitch, TabulatedAero, TabulatedPitch
-from .constants import DEG
+from .constants import DEG, G0_FT_S2
+from .defaults import TW_MAX, WEIGHT_MAX_LB
 from .errors import InputError
 from .model import Aircraft, PitchData, PitchEffector, ThrustTable
 
@@ -54,21 +55,29 @@ POSITIVE = _Num(0.0, low_open=True)
 NONNEG = _Num(0.0)
 ANGLE = _Num(-90.0, 90.0)
 
+# Physical ranges, wide enough for any fixed-wing aircraft this tool flies, narrow enough that a typo (a
+# weight of 1e300 lb, an inertia of 1e-300) is caught here rather than ending as inf in a table.
 _SECTIONS: dict[str, dict[str, _Num]] = {
-    "mass": {"weight_lb": POSITIVE, "iyy_slug_ft2": _Num(0.0, low_open=True, required=False)},
-    "geometry": {"wing_area_ft2": POSITIVE, "mean_chord_ft": POSITIVE},
-    "propulsion": {"thrust_lb": POSITIVE, "thrust_angle_deg": _Num(-45.0, 45.0),
-                   "nominal_tw": _Num(0.0, low_open=True, required=False)},
+    "mass": {"weight_lb": _Num(0.0, WEIGHT_MAX_LB, low_open=True),
+             "iyy_slug_ft2": _Num(0.0, 1e9, low_open=True, required=False)},
+    "geometry": {"wing_area_ft2": _Num(0.0, 1e5, low_open=True), "mean_chord_ft": _Num(0.0, 1e3, low_open=True)},
+    "propulsion": {"thrust_lb": _Num(0.0, 1e7, low_open=True), "thrust_angle_deg": _Num(-45.0, 45.0),
+                   "nominal_tw": _Num(0.0, TW_MAX, low_open=True, required=False)},
     "limits": {"alpha_stall_deg": _Num(0.0, 90.0, low_open=True)},
 }
 _ANALYTIC = {
-    "cl_alpha_per_deg": POSITIVE, "alpha_zero_lift_deg": ANGLE, "cd0": NONNEG, "k_induced": NONNEG,
-    "alpha_min_deg": ANGLE, "alpha_max_deg": ANGLE,
+    "cl_alpha_per_deg": _Num(0.0, 1.0, low_open=True), "alpha_zero_lift_deg": ANGLE, "cd0": _Num(0.0, 1.0),
+    "k_induced": _Num(0.0, 10.0), "alpha_min_deg": ANGLE, "alpha_max_deg": ANGLE,
 }
-_LINEAR_PITCH = {"cm0": _Num(), "cm_alpha_per_deg": _Num(), "cm_delta_per_deg": _Num(high=0.0, high_open=True),
-                 "cmq_per_rad": _Num(high=0.0)}
+_LINEAR_PITCH = {"cm0": _Num(-1.0, 1.0), "cm_alpha_per_deg": _Num(-1.0, 1.0),
+                 "cm_delta_per_deg": _Num(-1.0, 0.0, high_open=True), "cmq_per_rad": _Num(-1000.0, 0.0)}
 _EFFECTOR = {"delta_min_deg": _Num(-90.0, 0.0), "delta_max_deg": _Num(0.0, 90.0),
-             "delta_rate_deg_s": POSITIVE}
+             "delta_rate_deg_s": _Num(0.0, 1000.0, low_open=True)}
+GYRATION_CHORDS = (0.05, 10.0)
+"""The pitch radius of gyration sqrt(Iyy g / W) allowed, in mean chords (fighters: about 0.5)."""
+TABLE_LIMITS = {"cl": (-10.0, 10.0), "cd": (0.0, 10.0), "cm": (-10.0, 10.0), "thrust_ratio": (0.0, 10.0)}
+"""Ranges of the tabulated coefficients (C_D and the thrust ratio must be positive: see the readers)."""
+TEXT_LIMITS = {"name": 80, "description": 500}
 _TOP_KEYS = {"schema", "name", "description", "mass", "geometry", "propulsion", "limits", "aero", "pitch"}
 
 
@@ -154,7 +163,23 @@ class _Reader:
             self.fail(field, f"'{path.name}' needs at least 2 rows of {len(columns)} numbers")
         if not np.all(np.isfinite(data)):
             self.fail(field, f"'{path.name}' has a value that is not finite")
-        return {c: data[:, i] for i, c in enumerate(columns)}
+        out = {c: data[:, i] for i, c in enumerate(columns)}
+        for c, (lo, hi) in TABLE_LIMITS.items():
+            if c in out and not np.all((out[c] >= lo) & (out[c] <= hi)):
+                bad = out[c][~((out[c] >= lo) & (out[c] <= hi))][0]
+                self.fail(field, f"'{path.name}': {c} {bad:g} is out of range: allowed {lo:g} to {hi:g}")
+        return out
+
+    def text(self, key: str, required: bool) -> str:
+        """A one-line name or description: printable characters only (no line breaks), and not too long."""
+        value = self.doc.get(key, None if required else "")
+        if not isinstance(value, str) or (required and not value.strip()):
+            self.fail(key, "must be a non-empty string" if required else "must be a string")
+        if any(not ch.isprintable() for ch in value.strip()):
+            self.fail(key, "must be one line of printable characters (no line breaks or control characters)")
+        if len(value.strip()) > TEXT_LIMITS[key]:
+            self.fail(key, f"is {len(value.strip())} characters long: at most {TEXT_LIMITS[key]} allowed")
+        return value.strip()
 
 
 def _read_aero(r: _Reader):
@@ -228,12 +253,8 @@ def load_aircraft_file(path: str | Path) -> Aircraft:
     r.unknown("(top level)", doc, _TOP_KEYS)
     if doc.get("schema") != SCHEMA_VERSION:
         r.fail("schema", f"must be {SCHEMA_VERSION}, got {doc.get('schema')!r}")
-    name = doc.get("name")
-    if not isinstance(name, str) or not name.strip():
-        r.fail("name", "must be a non-empty string")
-    description = doc.get("description", "")
-    if not isinstance(description, str):
-        r.fail("description", "must be a string")
+    name = r.text("name", required=True)
+    description = r.text("description", required=False)
     values = {}
     for section, rules in _SECTIONS.items():
         sec = r.table(section)
@@ -249,8 +270,14 @@ def load_aircraft_file(path: str | Path) -> Aircraft:
     pitch = _read_pitch(r)
     if pitch is not None and values["iyy_slug_ft2"] is None:
         r.fail("mass.iyy_slug_ft2", "required when a [pitch] section is given")
+    if values["iyy_slug_ft2"] is not None:
+        k_chords = math.sqrt(values["iyy_slug_ft2"] * G0_FT_S2 / values["weight_lb"]) / values["mean_chord_ft"]
+        lo, hi = GYRATION_CHORDS
+        if not lo <= k_chords <= hi:
+            r.fail("mass.iyy_slug_ft2", f"gives a pitch radius of gyration of {k_chords:.3g} mean chords: allowed "
+                   f"{lo:g} to {hi:g} (sqrt(iyy g / weight) / mean_chord_ft; fighters have about 0.5)")
     return Aircraft(
-        name=name.strip(), description=description.strip(), weight_lb=values["weight_lb"],
+        name=name, description=description, weight_lb=values["weight_lb"],
         thrust_lb=values["thrust_lb"], nominal_tw=nominal_tw, thrust_angle_rad=values["thrust_angle_deg"] * DEG,
         wing_area_ft2=values["wing_area_ft2"], mean_chord_ft=values["mean_chord_ft"],
         alpha_stall_rad=values["alpha_stall_deg"] * DEG, aero=aero, iyy_slug_ft2=values["iyy_slug_ft2"],

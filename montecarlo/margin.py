@@ -13,11 +13,11 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from aircraft import InfeasibleError, InputError
-from aircraft.defaults import MARGIN_CHUNK_RUNS, MARGIN_SEARCH_REL_TOL
+from aircraft import InfeasibleError, InputError, checks
+from aircraft.defaults import MARGIN_CHUNK_RUNS, MARGIN_RUNS_MAX, MARGIN_SEARCH_REL_TOL
 from sim import launch_speeds
 
-from .execute import connect, default_workers, run_dask, run_local
+from .execute import check_chunk, check_scheduler, check_workers, connect, run_dask, run_local
 from .runner import chunk_ranges
 from .stats import CI_METHOD, min_runs_to_show, wilson_interval
 from .study import Study, draw
@@ -102,9 +102,13 @@ def margin_study(study: Study, p_fail: float, workers: int | None = None, schedu
         ``margin_kt`` (kt above V_q), ``curve`` (margin_kt, p_fail, ci_low, ci_high), ``table`` (per run: its
         inputs and critical margin, kt), ``summary``.
     """
-    if not 0 < p_fail < 1:
-        raise InputError(f"`p_fail` {p_fail:g} is not allowed: it must be between 0 and 1")
-    workers = default_workers() if workers is None else workers
+    checks.number("p_fail", p_fail, 0.0, 1.0, low_open=True, high_open=True)
+    checks.integer("runs", study.runs, 1, MARGIN_RUNS_MAX, how_to_ask="each run of a margin study is a launch-speed "
+                   "search")
+    check_chunk(chunk_runs, MARGIN_CHUNK_RUNS * 64)
+    workers = check_workers(workers)
+    if scheduler is not None:
+        check_scheduler(scheduler)
     ranges = chunk_ranges(study.runs, chunk_runs)
     fun = _Margins(study)
     t0 = time.perf_counter()

@@ -9,12 +9,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from aircraft import AtomicFile, InputError
+from aircraft import AtomicFile, InputError, OutputSet
 from aircraft.constants import DEG, deg_out
-from aircraft.defaults import STUDY_CHUNK_RUNS
+from aircraft.defaults import ENGINE_CHUNK_RUNS, STUDY_CHUNK_RUNS
 from sim import OUTCOMES, Outcome, fly_rk4
 
-from .execute import connect, default_workers, run_dask, run_local
+from .execute import check_chunk, check_scheduler, check_workers, connect, run_dask, run_local
 from .stats import CI_METHOD, percentiles, sensitivity, wilson_interval
 from .study import ERROR_NAMES, Study, draw, runs_of
 
@@ -78,14 +78,18 @@ class Progress:
 
 
 class _Writer:
-    """Per-run rows streamed to Parquet or CSV in a temporary file of a unique name beside the target,
-    renamed over it when complete (aircraft.files.AtomicFile)."""
+    """Per-run rows streamed to Parquet or CSV in a temporary file of a unique name beside the target
+    (aircraft.files.AtomicFile), renamed over it when complete: by ``commit`` here, or, when the caller
+    reserved it in its own OutputSet, with the caller's other outputs."""
 
-    def __init__(self, path: Path | None):
+    def __init__(self, path: Path | None, outputs: OutputSet | None = None):
         self.path = None if path is None else Path(path)
         if self.path is not None and self.path.suffix not in (".parquet", ".csv"):
-            raise InputError(f"`out` {self.path}: the file must end in .parquet or .csv")
-        self.target = None if self.path is None else AtomicFile(self.path)
+            raise InputError(f"`out` '{self.path}' is not allowed: the file must end in .parquet or .csv")
+        self.own = outputs is None
+        self.target = None
+        if self.path is not None:
+            self.target = AtomicFile(self.path, "out") if self.own else outputs.reserve(self.path, "out")
         self.parquet = None
         self.wrote_header = False
 
@@ -107,13 +111,13 @@ class _Writer:
     def commit(self):
         if self.parquet is not None:
             self.parquet.close()
-        if self.target is not None:
+        if self.target is not None and self.own:
             self.target.commit()
 
     def abort(self):
         if self.parquet is not None:
             self.parquet.close()
-        if self.target is not None:
+        if self.target is not None and self.own:
             self.target.abort()
 
 
@@ -126,7 +130,7 @@ class StudyResult:
 
 def run_study(study: Study, chunk_runs: int = STUDY_CHUNK_RUNS, workers: int | None = None,
               scheduler: str | None = None, out: Path | None = None, progress: bool = False, keep_table: bool = False,
-              q_launch_kt: float | None = None) -> StudyResult:
+              q_launch_kt: float | None = None, outputs: OutputSet | None = None) -> StudyResult:
     """Fly every run of ``study`` and summarise. Identical runs whatever chunk_runs, workers or
     scheduler (each run's inputs depend only on the seed and its index).
 
@@ -141,6 +145,8 @@ def run_study(study: Study, chunk_runs: int = STUDY_CHUNK_RUNS, workers: int | N
         A Dask scheduler address (``tcp://host:8786``).
     out : Path, optional
         Stream every run (inputs and outcomes) to this .parquet or .csv file.
+    outputs : OutputSet, optional
+        Reserve ``out`` in the caller's set (committed with its other outputs) instead of committing it here.
     keep_table : bool
         Keep every column of every run in memory (default: the columns the summary needs).
     q_launch_kt : float, optional
@@ -152,19 +158,19 @@ def run_study(study: Study, chunk_runs: int = STUDY_CHUNK_RUNS, workers: int | N
         ``summary``: failure probability with its Wilson 95 % interval, outcomes, percentiles (units in the
         names), sensitivity; ``table``: one row per run.
     """
-    if not (isinstance(chunk_runs, int) and chunk_runs > 0):
-        raise InputError(f"`chunk_runs` {chunk_runs} is not allowed: it must be > 0")
-    workers = default_workers() if workers is None else workers
-    if workers < 1:
-        raise InputError(f"`workers` {workers} is not allowed: it must be >= 1")
+    check_chunk(chunk_runs, ENGINE_CHUNK_RUNS * 64)
+    workers = check_workers(workers)
+    if scheduler is not None:
+        check_scheduler(scheduler)
     ranges = chunk_ranges(study.runs, chunk_runs)
     fun = _Fly(study)
-    client = connect(scheduler) if scheduler else None
-    writer = _Writer(out)
+    writer = _Writer(out, outputs)  # the output path is checked before anything is flown
+    client = None
     bar = Progress(study.runs, progress)
     parts = []
     t0 = time.perf_counter()
     try:
+        client = connect(scheduler) if scheduler else None
         results = run_dask(fun, ranges, client) if client is not None else run_local(fun, ranges, workers)
         for frame in results:
             writer.write(frame)

@@ -7,20 +7,21 @@ inputs depend only on the seed and i, never on how runs are chunked, on how many
 them or on which scheduler.
 """
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
 
-from aircraft import SEA_LEVEL, Atmosphere, InfeasibleError, InputError
+from aircraft import SEA_LEVEL, Atmosphere, InfeasibleError, InputError, checks
 from aircraft.atmosphere import density_slug_ft3
 from aircraft.constants import kt_to_fps
-from aircraft.defaults import DT_S
+from aircraft.defaults import DT_S, RUNS_MAX, TW_MAX, V_EXIT_MAX_KT, WEIGHT_MAX_LB
 from qdomain import QCase, solve
 from sim import Flyout, Runs
+from sim.engine import check_step
 
 SEED_BLOCK = 4096
+SPEED_SIGMAS_TO_ZERO = 8.0  # the nominal exit speed must be this many speed sigmas above zero
 ERROR_NAMES = ("thrust_error", "weight_error", "speed_error_kt", "temp_error_c")
 
 
@@ -34,12 +35,10 @@ class ErrorModel:
     temp_sigma_c: float = 0.0
 
     def __post_init__(self):
-        for name, value in (("thrust_sigma", self.thrust_sigma), ("weight_sigma", self.weight_sigma),
-                            ("speed_sigma_kt", self.speed_sigma_kt), ("temp_sigma_c", self.temp_sigma_c)):
-            if not (math.isfinite(value) and value >= 0):
-                raise InputError(f"`{name}` {value:g} is not allowed: a 1-sigma error must be >= 0")
-        if self.thrust_sigma > 0.3 or self.weight_sigma > 0.3:
-            raise InputError("`thrust_sigma` and `weight_sigma` are fractions of nominal and must be <= 0.3")
+        checks.number("thrust_sigma", self.thrust_sigma, 0.0, 0.3, how_to_ask="a fraction of the nominal thrust")
+        checks.number("weight_sigma", self.weight_sigma, 0.0, 0.3, how_to_ask="a fraction of the nominal weight")
+        checks.number("speed_sigma_kt", self.speed_sigma_kt, 0.0, 50.0, unit="kt")
+        checks.number("temp_sigma_c", self.temp_sigma_c, 0.0, 20.0, unit="C")
 
     @property
     def sigmas(self) -> np.ndarray:
@@ -61,14 +60,17 @@ class Study:
     dt_s: float = DT_S
 
     def __post_init__(self):
-        if not (isinstance(self.runs, int) and self.runs > 0):
-            raise InputError(f"`runs` {self.runs} is not allowed: the number of runs must be > 0")
-        if not (isinstance(self.seed, int) and self.seed >= 0):
-            raise InputError(f"`seed` {self.seed} is not allowed: the seed must be an integer >= 0")
-        if not (self.v_exit_kt > 0 and math.isfinite(self.v_exit_kt)):
-            raise InputError(f"nominal exit speed {self.v_exit_kt:g} kt is not allowed: it must be > 0")
-        if not (self.tw > 0 and self.weight_lb > 0):
-            raise InputError("nominal T/W and weight must be > 0")
+        checks.integer("runs", self.runs, 1, RUNS_MAX, how_to_ask="for more, run several studies with different "
+                       "seeds")
+        checks.integer("seed", self.seed, 0, 2**63 - 1)
+        checks.number("v_exit_kt", self.v_exit_kt, 0.0, V_EXIT_MAX_KT, low_open=True, unit="kt")
+        checks.number("tw", self.tw, 0.0, TW_MAX, low_open=True)
+        checks.number("weight_lb", self.weight_lb, 0.0, WEIGHT_MAX_LB, low_open=True, unit="lb")
+        check_step(self.dt_s, self.flyout.t_max_s)
+        if self.errors.speed_sigma_kt > self.v_exit_kt / SPEED_SIGMAS_TO_ZERO:
+            raise InputError(f"`speed_sigma_kt` {self.errors.speed_sigma_kt:g} kt is not allowed with a nominal exit "
+                             f"speed of {self.v_exit_kt:g} kt: it must be at most 1/{SPEED_SIGMAS_TO_ZERO:g} of it, so "
+                             "that no drawn exit speed is at or below zero")
 
 
 def nominal_study(flyout: Flyout, tw: float, errors: ErrorModel, runs: int, seed: int, *,
@@ -98,12 +100,17 @@ def nominal_study(flyout: Flyout, tw: float, errors: ErrorModel, runs: int, seed
     """
     if margin_kt is not None and v_exit_kt is not None:
         raise InputError("give `margin_kt` or `v_exit_kt`, not both")
-    if v_exit_kt is not None and not v_exit_kt > 0:
-        raise InputError(f"`v_exit_kt` {v_exit_kt:g} is not allowed: the exit speed must be > 0 kt")
+    if v_exit_kt is not None:
+        checks.number("v_exit_kt", v_exit_kt, 0.0, V_EXIT_MAX_KT, low_open=True, unit="kt")
+    if margin_kt is not None:
+        checks.number("margin_kt", margin_kt, -V_EXIT_MAX_KT, V_EXIT_MAX_KT, unit="kt")
     q = solve(QCase(flyout.aircraft, tw, flyout.ramp_rad, flyout.law, atmosphere, weight_lb))
     if not q.feasible:
         raise InfeasibleError(f"the nominal case is infeasible: {q.reason}")
     v = v_exit_kt if v_exit_kt is not None else q.v_launch_kt + (margin_kt or 0.0)
+    if margin_kt is not None and not 0.0 < v <= V_EXIT_MAX_KT:
+        raise InputError(f"`margin_kt` {margin_kt:g} kt is not allowed: V_q + margin must be in (0, "
+                         f"{V_EXIT_MAX_KT:g}] kt, and V_q is {q.v_launch_kt:.2f} kt")
     return Study(flyout, tw, q.case.weight, atmosphere, v, errors, runs, seed, dt_s), q.v_launch_kt
 
 

@@ -74,8 +74,11 @@ def solve_family(base: QCase, vary: str, values: Sequence[float], **solve_kwargs
     if vary not in VARIES:
         raise InputError(f"`vary` {vary!r} is not allowed: one of {', '.join(VARIES)}")
     values = tuple(float(v) for v in values)
-    sols = (tw_family(base, values, **solve_kwargs) if vary == "tw"
-            else ramp_family(base, [v * DEG for v in values], **solve_kwargs))
+    try:
+        sols = (tw_family(base, values, **solve_kwargs) if vary == "tw"
+                else ramp_family(base, [v * DEG for v in values], **solve_kwargs))
+    except InputError as exc:  # a member out of range: say it came from the list of values
+        raise InputError(f"`values`: {exc}") from None
     return Family(base, vary, values, tuple(sols))
 
 

@@ -9,14 +9,13 @@ Batches: ``stack(laws, ramps)`` makes one law whose parameters are arrays (one e
 member, the ramp angle resolved), and ``take(idx)`` selects members, as the aerodynamic models do.
 """
 
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import ClassVar, Protocol
 
 import numpy as np
 
-from aircraft import Aircraft, InputError
+from aircraft import Aircraft, InputError, checks
 from aircraft.constants import DEG, deg_out
 from aircraft.defaults import ALPHA_MAX_DEG
 
@@ -87,11 +86,9 @@ class ConstantPitch:
 
     def check(self, aircraft: Aircraft, ramp_rad: float) -> None:
         aero = aircraft.aero
-        lo, hi = aero.alpha_min_rad / DEG, aero.alpha_max_rad / DEG
-        psi = self.psi(ramp_rad) / DEG
-        if not lo <= psi <= hi:
-            raise InputError(f"pitch attitude psi {psi:g} deg is outside {aircraft.name}'s aerodynamic data: "
-                             f"allowed {lo:g} to {hi:g} deg")
+        unset = " (psi unset flies psi = `ramp_rad`)" if self.psi_rad is None else ""
+        checks.angle("psi_rad", self.psi(ramp_rad), aero.alpha_min_rad / DEG, aero.alpha_max_rad / DEG,
+                     how_to_ask=f"the pitch attitude must lie inside {aircraft.name}'s aerodynamic data{unset}")
 
     def trim_alpha(self, ramp_rad: float) -> float:
         return self.psi(ramp_rad)
@@ -146,15 +143,12 @@ class OptimumAlpha:
     def check(self, aircraft: Aircraft, ramp_rad: float) -> None:
         aero = aircraft.aero
         lo, hi = aero.alpha_min_rad / DEG, aero.alpha_max_rad / DEG
-        amax, atrim = self.alpha_max_rad / DEG, self.trim_alpha() / DEG
-        if not lo < amax <= hi:
-            raise InputError(f"alpha_max {amax:g} deg is outside {aircraft.name}'s aerodynamic data: "
-                             f"allowed above {lo:g} and up to {hi:g} deg")
+        data = f"alpha must lie inside {aircraft.name}'s aerodynamic data"
+        checks.angle("alpha_max_rad", self.alpha_max_rad, lo, hi, low_open=True, how_to_ask=data)
+        checks.angle("alpha_trim_rad", self.trim_alpha(), lo, hi, how_to_ask=data)
         if self.trim_alpha() > self.alpha_max_rad:
-            raise InputError(f"alpha_trim {atrim:g} deg is above alpha_max {amax:g} deg: "
-                             "alpha_trim must be <= alpha_max")
-        if atrim < lo:
-            raise InputError(f"alpha_trim {atrim:g} deg is below {aircraft.name}'s aerodynamic data (from {lo:g} deg)")
+            raise InputError(f"`alpha_trim_rad` {self.trim_alpha() / DEG:g} deg is above `alpha_max_rad` "
+                             f"{self.alpha_max_rad / DEG:g} deg: alpha_trim must be <= alpha_max")
 
     def trim_alpha(self, ramp_rad: float = 0.0) -> float:
         return self.alpha_max_rad if self.alpha_trim_rad is None else self.alpha_trim_rad
@@ -223,7 +217,4 @@ def make_law(name: str, **options) -> Law:
         verb = "belongs" if len(foreign) == 1 else "belong"
         where = f"`law` {' or '.join(owners)}" if owners else "no law"
         raise InputError(f"{names} {verb} to {where}, not to `law` {name}")
-    for k, v in given.items():
-        if not math.isfinite(v):
-            raise InputError(f"`{k}` {v:g} is not allowed: it must be a finite angle in degrees")
-    return law.from_options(**given)
+    return law.from_options(**given)  # its numbers are checked, against the aircraft, by ``check``

@@ -24,9 +24,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import pandas as pd
 
-from aircraft import SEA_LEVEL, Aircraft, Atmosphere, InputError
+from aircraft import SEA_LEVEL, Aircraft, Atmosphere, InputError, checks
 from aircraft.constants import DEG, deg_out, fps_to_kt
-from aircraft.defaults import RAMP_MAX_DEG, TW_MAX
+from aircraft.defaults import RAMP_MAX_DEG, TW_MAX, WEIGHT_MAX_LB
 
 from .batch_ivp import REACHED_END, SINGULAR, TERMINAL_EVENT, DenseSegments, Event, solve_batch_ivp
 from .equations import airspeed_from_q, distance_scale_ft, dtheta_dq, path_accels_g, time_scale_s, trim_q
@@ -71,13 +71,10 @@ class QCase:
     weight_lb: float | None = None
 
     def __post_init__(self):
-        if not (math.isfinite(self.tw) and 0.0 < self.tw <= TW_MAX):
-            raise InputError(f"T/W {self.tw:g} is not allowed: T/W must be > 0 and <= {TW_MAX:g}")
-        if not (math.isfinite(self.ramp_rad) and 0.0 < self.ramp_rad < RAMP_MAX_DEG * DEG):
-            raise InputError(f"ramp angle {self.ramp_rad / DEG:g} deg is not allowed: it must be in (0, "
-                             f"{RAMP_MAX_DEG:g}) deg")
-        if self.weight_lb is not None and not (math.isfinite(self.weight_lb) and self.weight_lb > 0):
-            raise InputError(f"weight {self.weight_lb:g} lb is not allowed: it must be > 0")
+        checks.number("tw", self.tw, 0.0, TW_MAX, low_open=True)
+        checks.angle("ramp_rad", self.ramp_rad, 0.0, RAMP_MAX_DEG, low_open=True, high_open=True)
+        if self.weight_lb is not None:
+            checks.number("weight_lb", self.weight_lb, 0.0, WEIGHT_MAX_LB, low_open=True, unit="lb")
         self.law.check(self.aircraft, self.ramp_rad)
 
     @property

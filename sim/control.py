@@ -13,7 +13,7 @@ from typing import ClassVar, Protocol
 
 import numpy as np
 
-from aircraft import InputError
+from aircraft import InputError, checks
 
 PSI, QRATE, DELTA = 4, 5, 6
 
@@ -73,8 +73,9 @@ class PitchController:
     exact: ClassVar[bool] = False
 
     def __post_init__(self):
-        if not (self.omega_rad_s > 0 and self.zeta > 0 and self.actuator_tau_s > 0):
-            raise InputError("controller omega, zeta and actuator time constant must be > 0")
+        checks.number("omega_rad_s", self.omega_rad_s, 0.0, 100.0, low_open=True, unit="rad/s")
+        checks.number("zeta", self.zeta, 0.0, 10.0, low_open=True)
+        checks.number("actuator_tau_s", self.actuator_tau_s, 0.0, 10.0, low_open=True, unit="s")
 
     def check(self, aircraft) -> None:
         if aircraft.pitch is None or aircraft.iyy_slug_ft2 is None:

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from aircraft import InputError
+from aircraft import InputError, checks
 from aircraft.constants import fps_to_kt
-from aircraft.defaults import DT_S, ENGINE_CHUNK_RUNS
+from aircraft.defaults import DT_MAX_S, DT_MIN_S, DT_S, ENGINE_CHUNK_RUNS, MAX_STEPS
 
 from .dynamics import DELTA, VY, H, Plant, X, history_rows, initial_state, rates
 from .monitor import Criteria, FlyoutMonitor, Sample
@@ -47,6 +47,15 @@ def sample_of(state: np.ndarray, point) -> Sample:
                   finite, point.theta_dot, state[VY], point.along_g)
 
 
+def check_step(dt: float, t_max_s: float) -> float:
+    """The RK4 step, in its range and with a bounded number of steps to the end of time."""
+    checks.number("dt_s", dt, DT_MIN_S, DT_MAX_S, unit="s")
+    if t_max_s / dt > MAX_STEPS:
+        raise InputError(f"`dt_s` {dt:g} s over `t_max_s` {t_max_s:g} s is {t_max_s / dt:.3g} steps: at most "
+                         f"{MAX_STEPS:,} are allowed; take a larger step or an earlier end of time")
+    return dt
+
+
 def fly_rk4(flyout: Flyout, runs: Runs, dt: float = DT_S, record=(), stop_when_done: bool = True,
             chunk: int = ENGINE_CHUNK_RUNS) -> FlyoutResult:
     """Fly every run from the ramp exit to its outcome (or to t_max) with classical RK4 at step dt.
@@ -54,8 +63,7 @@ def fly_rk4(flyout: Flyout, runs: Runs, dt: float = DT_S, record=(), stop_when_d
     ``record``: run indices whose time histories to keep. ``stop_when_done=False`` integrates
     every run to t_max (the benchmark's fixed workload); outcomes are still those of the first end.
     """
-    if not (dt > 0 and math.isfinite(dt)):
-        raise InputError("dt must be > 0")
+    check_step(dt, flyout.t_max_s)
     n = len(runs)
     met = Metrics.empty(n)
     histories = {}

@@ -13,12 +13,12 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from aircraft import SEA_LEVEL, Atmosphere, InputError
+from aircraft import SEA_LEVEL, Atmosphere, InputError, checks
 from aircraft.constants import kt_to_fps
-from aircraft.defaults import DT_S, SEARCH_REL_TOL, SPEEDS_PER_ROUND, V_SEARCH_KT
+from aircraft.defaults import DT_S, MAX_SINK_LIMIT_FT, SEARCH_REL_TOL, SPEEDS_PER_ROUND, V_SEARCH_KT
 from qdomain import Bracketing, QCase, lowest_passing, q_from_airspeed, solve_batch
 
-from .engine import fly_rk4
+from .engine import check_step, fly_rk4
 from .monitor import pass_margin
 from .reference import fly_dop853
 from .setup import Flyout, Runs
@@ -74,8 +74,10 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
     list of LaunchSpeed
         One per case, speeds in kt.
     """
-    if not (max_sink_ft >= 0 and math.isfinite(max_sink_ft)):
-        raise InputError(f"max sink {max_sink_ft:g} ft is not allowed: it must be a number >= 0")
+    checks.number("max_sink_ft", max_sink_ft, 0.0, MAX_SINK_LIMIT_FT, unit="ft")
+    checks.number("rel_tol", rel_tol, 1e-14, 0.1)
+    if method == "rk4":
+        check_step(dt, flyout.t_max_s)
     if method not in METHODS:
         raise InputError(f"method {method!r}: allowed {', '.join(METHODS)}")
     ac = flyout.aircraft

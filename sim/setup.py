@@ -9,14 +9,26 @@ report's by default (``max_sink_ft = 0``: theta never below zero after the exit)
 ``exit_height_ft`` above the surface, and a fly-out that comes down to it is an impact.
 """
 
-import math
 from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from aircraft import SEA_LEVEL, Aircraft, Atmosphere, ConstantThrust, InputError, Propulsion
+from aircraft import SEA_LEVEL, Aircraft, Atmosphere, ConstantThrust, Propulsion, checks
 from aircraft.constants import DEG, G0_FT_S2, kt_to_fps
-from aircraft.defaults import ALPHA_EXIT_LIMIT_DEG, EXIT_HEIGHT_FT, RAMP_MAX_DEG, T_MAX_S
+from aircraft.defaults import (
+    ALPHA_EXIT_LIMIT_DEG,
+    EXIT_HEIGHT_FT,
+    EXIT_HEIGHT_MAX_FT,
+    MAX_SINK_LIMIT_FT,
+    Q_EXIT_LIMIT_DEG_S,
+    RAMP_MAX_DEG,
+    RHO_RANGE_SLUG_FT3,
+    T_MAX_LIMIT_S,
+    T_MAX_S,
+    TW_MAX,
+    V_EXIT_MAX_KT,
+    WEIGHT_MAX_LB,
+)
 from qdomain import ConstantPitch, Law
 
 from .control import Controller, PitchController
@@ -39,19 +51,16 @@ class Flyout:
 
     def __post_init__(self):
         ac = self.aircraft
-        if not (math.isfinite(self.ramp_rad) and 0.0 < self.ramp_rad < RAMP_MAX_DEG * DEG):
-            raise InputError(f"ramp angle {self.ramp_rad / DEG:g} deg is not allowed: it must be in (0, "
-                             f"{RAMP_MAX_DEG:g}) deg")
+        checks.angle("ramp_rad", self.ramp_rad, 0.0, RAMP_MAX_DEG, low_open=True, high_open=True)
         self.controller.check(ac)
-        if not (self.t_max_s > 0 and math.isfinite(self.t_max_s)):
-            raise InputError("t_max must be a positive number of seconds")
-        if not self.max_sink_ft >= 0:
-            raise InputError(f"max sink {self.max_sink_ft:g} ft is not allowed: it must be >= 0")
-        if not (self.exit_height_ft > 0 and math.isfinite(self.exit_height_ft)):
-            raise InputError(f"exit height {self.exit_height_ft:g} ft is not allowed: it must be > 0 (the ramp exit "
-                             "above the surface)")
-        if not abs(self.alpha_exit_rad) < ALPHA_EXIT_LIMIT_DEG * DEG:
-            raise InputError(f"alpha at exit must be within +-{ALPHA_EXIT_LIMIT_DEG:g} deg")
+        checks.number("t_max_s", self.t_max_s, 0.0, T_MAX_LIMIT_S, low_open=True, unit="s")
+        checks.number("max_sink_ft", self.max_sink_ft, 0.0, MAX_SINK_LIMIT_FT, unit="ft")
+        checks.number("exit_height_ft", self.exit_height_ft, 0.0, EXIT_HEIGHT_MAX_FT, low_open=True, unit="ft",
+                      how_to_ask="the height of the ramp exit above the surface")
+        checks.angle("alpha_exit_rad", self.alpha_exit_rad, -ALPHA_EXIT_LIMIT_DEG, ALPHA_EXIT_LIMIT_DEG,
+                     low_open=True, high_open=True)
+        checks.number("q_exit_rad_s", self.q_exit_rad_s, -Q_EXIT_LIMIT_DEG_S, Q_EXIT_LIMIT_DEG_S, unit="deg/s",
+                      scale=1.0 / DEG)
         self.law.check(ac, self.ramp_rad)
 
     @property
@@ -75,21 +84,17 @@ class Runs:
         for f in fields(self):
             arr = np.broadcast_to(np.asarray(getattr(self, f.name), dtype=float), (n,)).copy()
             object.__setattr__(self, f.name, arr)
-        if not np.all(self.v_exit_fps > 0):
-            raise InputError("exit speed must be > 0 kt")
-        if not np.all(self.tw > 0):
-            raise InputError("T/W must be > 0")
-        if not np.all(self.weight_lb > 0):
-            raise InputError("weight must be > 0 lb")
-        if not np.all(self.rho > 0):
-            raise InputError("air density must be > 0")
+        checks.numbers("v_exit_kt", self.v_exit_fps, 0.0, V_EXIT_MAX_KT, low_open=True, unit="kt",
+                       scale=1.0 / kt_to_fps(1.0))
+        checks.numbers("tw", self.tw, 0.0, TW_MAX, low_open=True)
+        checks.numbers("weight_lb", self.weight_lb, 0.0, WEIGHT_MAX_LB, low_open=True, unit="lb")
+        checks.numbers("density_slug_ft3", self.rho, *RHO_RANGE_SLUG_FT3, unit="slug/ft^3")
 
     @classmethod
     def nominal(cls, flyout: Flyout, v_exit_kt, tw=None, weight_lb=None, atmosphere: Atmosphere = SEA_LEVEL):
         ac = flyout.aircraft
         v = np.atleast_1d(np.asarray(v_exit_kt, dtype=float))
-        if not np.all(v > 0):
-            raise InputError(f"exit speed {float(np.min(v)):g} kt is not allowed: it must be > 0 kt")
+        checks.numbers("v_exit_kt", v, 0.0, V_EXIT_MAX_KT, low_open=True, unit="kt")
         return cls(kt_to_fps(v), ac.nominal_tw if tw is None else tw, ac.weight_lb if weight_lb is None else weight_lb,
                    atmosphere.density_slug_ft3)
 

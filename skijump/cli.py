@@ -1,7 +1,10 @@
 """The ``skijump`` command: parse, call one function, print.
 
 Angles are degrees on the command line and in every file written; the code inside uses radians.
-Exit status: 0 done, 2 usage error (bad input), 3 infeasible case, 1 unexpected failure.
+Exit status: 0 done, 2 bad input (paths included), 3 an infeasible case, 1 an internal failure,
+130 interrupted (SIGINT), 143 terminated (SIGTERM); a closed pipe (``| head``) ends quietly.
+Every output path is checked before anything is computed, and a command's outputs are written together
+at the end, or not at all.
 """
 
 import argparse
@@ -9,6 +12,7 @@ import json
 import math
 import os
 import re
+import signal
 import sys
 from pathlib import Path
 
@@ -17,6 +21,7 @@ from aircraft import (
     Atmosphere,
     InfeasibleError,
     InputError,
+    OutputSet,
     RuntimeFailure,
     load_aircraft,
     make_propulsion,
@@ -24,22 +29,28 @@ from aircraft import (
 from aircraft import defaults as D
 from aircraft.propulsion import THRUST_MODELS
 from montecarlo import ErrorModel, margin_study, nominal_study, run_study
+from montecarlo.execute import check_workers
 from qdomain import LAWS, QCase, headline_cases, make_law, solve, solve_batch, solve_family
 from sim import CONTROLLERS, METHODS, Flyout, Runs, fly, launch_speed
 
 from . import __version__, output
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INFEASIBLE = 0, 1, 2, 3
+EXIT_INTERRUPTED, EXIT_TERMINATED, EXIT_BROKEN_PIPE = 130, 143, 141  # 128 + SIGINT, SIGTERM, SIGPIPE
 DEFAULT_CONTROLLER = "default"
 """The controller of every command that flies, unless --controller says otherwise."""
 
 FLAGS = {
     "law": "--law", "psi_deg": "--psi", "alpha_max_deg": "--alpha-max", "alpha_trim_deg": "--alpha-trim",
+    "psi_rad": "--psi", "alpha_max_rad": "--alpha-max", "alpha_trim_rad": "--alpha-trim", "tw": "--tw",
+    "ramp_rad": "--ramp", "weight_lb": "--weight-lb", "altitude_ft": "--altitude-ft",
+    "temp_offset_c": "--temp-offset-c", "t_max_s": "--t-max", "dt_s": "--dt", "max_sink_ft": "--max-sink-ft",
+    "exit_height_ft": "--exit-height-ft", "alpha_exit_rad": "--alpha-exit", "q_exit_rad_s": "--q-exit",
     "runs": "--runs", "seed": "--seed", "workers": "--workers", "scheduler": "--scheduler", "out": "--out",
-    "chunk_runs": "--chunk-runs", "p_fail": "--p-fail", "v_exit_kt": "--v-exit-kt", "margin_kt": "--margin-kt",
-    "thrust_sigma": "--thrust-error-sigma", "weight_sigma": "--weight-error-sigma",
+    "csv": "--csv", "plot": "--plot", "chunk_runs": "--chunk-runs", "p_fail": "--p-fail", "v_exit_kt": "--v-exit-kt",
+    "margin_kt": "--margin-kt", "thrust_sigma": "--thrust-error-sigma", "weight_sigma": "--weight-error-sigma",
     "speed_sigma_kt": "--speed-error-sigma-kt", "temp_sigma_c": "--temp-offset-sigma-c", "stock": "--stock",
-    "vary": "--vary",
+    "vary": "--vary", "values": "--values",
 }
 """Library parameter -> command-line flag: an input error names `parameter`; the command line shows its flag."""
 
@@ -49,11 +60,15 @@ def flag_message(message: str) -> str:
     return re.sub(r"`([A-Za-z_][A-Za-z0-9_]*)`", lambda m: FLAGS.get(m.group(1), m.group(1)), message)
 
 
+class _UsageError(Exception):
+    """argparse refused the command line; main reports it like any other bad input."""
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (no usage dump) and a JSON error object under --json."""
+    """argparse with one-line errors (no usage dump); main adds the JSON error object under --json."""
 
     def error(self, message):
-        _fail(f"{self.prog}: error: {message} (see {self.prog} --help)", EXIT_USAGE, "--json" in sys.argv)
+        raise _UsageError(f"{self.prog}: error: {message} (see {self.prog} --help)")
 
 
 def _fail(message: str, code: int, as_json: bool):
@@ -64,20 +79,26 @@ def _fail(message: str, code: int, as_json: bool):
 
 
 def _values(text_list):
-    """Numbers, or ranges START:STOP:STEP (inclusive of STOP)."""
+    """Numbers, or ranges START:STOP:STEP (inclusive of STOP); at most FAMILY_MAX in all, counted before any
+    list is made."""
     out = []
     for text in text_list:
         if ":" in text:
             parts = text.split(":")
             if len(parts) != 3:
-                raise InputError(f"range '{text}' must be START:STOP:STEP")
+                raise InputError(f"--values: range '{text}' must be START:STOP:STEP")
             start, stop, step = (_number(p, "--values") for p in parts)
             if step <= 0 or stop < start:
-                raise InputError(f"range '{text}' needs STEP > 0 and STOP >= START")
+                raise InputError(f"--values: range '{text}' needs STEP > 0 and STOP >= START")
             count = int(math.floor((stop - start) / step + 1e-9)) + 1
+            if len(out) + count > D.FAMILY_MAX:
+                raise InputError(f"--values: '{text}' makes {count:,} members: at most {D.FAMILY_MAX:,} in a family; "
+                                 "take a larger STEP")
             out += [round(start + i * step, 12) for i in range(count)]
         else:
             out.append(_number(text, "--values"))
+    if len(out) > D.FAMILY_MAX:
+        raise InputError(f"--values: {len(out):,} members: at most {D.FAMILY_MAX:,} in a family")
     return out
 
 
@@ -91,19 +112,45 @@ def _number(text, option):
     return value
 
 
+def finite(text: str) -> float:
+    """argparse type: a finite number (nan and inf are refused here, before any range check)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"'{text}' is not a finite number")
+    return value
+
+
+def whole(text: str) -> int:
+    """argparse type: a whole number written as one (1000, not 1e3)."""
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+
+
+def path(text: str) -> Path:
+    """argparse type: a path, not empty (whether it can be written is checked before the work)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("'' is not a path")
+    return Path(text)
+
+
 def _add_condition(p):
-    p.add_argument("--weight-lb", type=float, help="aircraft weight, lb (default: the aircraft file's)")
-    p.add_argument("--altitude-ft", type=float, default=0.0, help="pressure altitude, ft (default 0)")
-    p.add_argument("--temp-offset-c", type=float, default=0.0, help="ISA temperature offset, deg C (default 0)")
+    p.add_argument("--weight-lb", type=finite, help="aircraft weight, lb (default: the aircraft file's)")
+    p.add_argument("--altitude-ft", type=finite, default=0.0, help="pressure altitude, ft (default 0)")
+    p.add_argument("--temp-offset-c", type=finite, default=0.0, help="ISA temperature offset, deg C (default 0)")
 
 
 def _add_law(p, required=True):
     p.add_argument("--law", choices=list(LAWS), required=required, help="angle-of-attack law")
-    p.add_argument("--psi", type=float, metavar="DEG",
+    p.add_argument("--psi", type=finite, metavar="DEG",
                    help="constant-psi: pitch attitude, deg (default: the ramp angle)")
-    p.add_argument("--alpha-max", type=float, metavar="DEG",
+    p.add_argument("--alpha-max", type=finite, metavar="DEG",
                    help=f"optimum-alpha: alpha limit, deg (default {D.ALPHA_MAX_DEG:g})")
-    p.add_argument("--alpha-trim", type=float, metavar="DEG",
+    p.add_argument("--alpha-trim", type=finite, metavar="DEG",
                    help="optimum-alpha: trim alpha, deg (default: alpha-max)")
 
 
@@ -118,69 +165,86 @@ def _case(args, tw=None, ramp_deg=None) -> QCase:
     return QCase(aircraft, tw, ramp_deg * DEG, _law(args), atmosphere, args.weight_lb)
 
 
-def cmd_qsolve(args):
+def _csv(frame, target) -> None:
+    frame.to_csv(target.tmp, index=False, float_format="%.10g")
+
+
+def cmd_qsolve(args, outputs: OutputSet):
+    csv = outputs.reserve(args.csv, "csv") if args.csv else None
     case = _case(args, args.tw, args.ramp)
     sol = solve(case)
     if not sol.feasible:
         raise InfeasibleError(sol.reason)
-    if args.csv:
-        output.write_csv_atomic(sol.path_frame(), args.csv)
+    if csv:
+        _csv(sol.path_frame(), csv)
     print(json.dumps(output.jsonable(sol.summary()), indent=2) if args.json else output.qsolve_text(sol))
 
 
-def cmd_qfamily(args):
+def cmd_qfamily(args, outputs: OutputSet):
+    csv = outputs.reserve(args.csv, "csv") if args.csv else None
     values = _values(args.values)
-    if args.vary == "tw":
-        if args.tw is not None:
-            raise InputError("--vary tw takes its T/W values from --values; give --ramp, not --tw")
-        base = _case(args, values[0], D.RAMP_DEG if args.ramp is None else args.ramp)
-    else:
-        if args.ramp is not None:
-            raise InputError("--vary ramp takes its ramp angles from --values; give --tw, not --ramp")
-        base = _case(args, args.tw, values[0])
+    if args.vary == "tw" and args.tw is not None:
+        raise InputError("--vary tw takes its T/W values from --values; give --ramp, not --tw")
+    if args.vary == "ramp" and args.ramp is not None:
+        raise InputError("--vary ramp takes its ramp angles from --values; give --tw, not --ramp")
+    # the varied quantity at its default in the base case: solve_family replaces it (and names --values)
+    base = (_case(args, None, D.RAMP_DEG if args.ramp is None else args.ramp) if args.vary == "tw"
+            else _case(args, args.tw, D.RAMP_DEG))
     family = solve_family(base, args.vary, values)
     frame = family.to_frame()
-    if args.csv:
-        output.write_csv_atomic(frame, args.csv)
+    if csv:
+        _csv(frame, csv)
     if args.json:
         print(json.dumps(output.jsonable(frame.to_dict(orient="records")), indent=2))
     else:
         print(output.family_text(family))
 
 
+TIME_DOMAIN = {"controller": None, "alpha_exit": 0.0, "q_exit": 0.0, "thrust_model": "constant", "t_max": D.T_MAX_S,
+               "integrator": "rk4", "dt": D.DT_S, "exit_height_ft": D.EXIT_HEIGHT_FT}
+"""The time-domain options and their defaults (their flags default to None, so that a command can tell
+whether one was given)."""
+
+
+def _time(args, name):
+    value = getattr(args, name)
+    return TIME_DOMAIN[name] if value is None else value
+
+
 def _flyout(args) -> Flyout:
-    if not 0 < args.dt <= D.DT_MAX_S:
-        raise InputError(f"--dt {args.dt:g} is not allowed: the RK4 step must be > 0 and <= {D.DT_MAX_S:g} s")
     aircraft = load_aircraft(args.aircraft)
-    controller = CONTROLLERS[args.controller or DEFAULT_CONTROLLER]()
-    return Flyout(aircraft, args.ramp * DEG, _law(args), controller, args.alpha_exit * DEG, args.q_exit * DEG,
-                  make_propulsion(args.thrust_model, aircraft), args.t_max, args.max_sink_ft, args.exit_height_ft)
+    controller = CONTROLLERS[_time(args, "controller") or DEFAULT_CONTROLLER]()
+    return Flyout(aircraft, args.ramp * DEG, _law(args), controller, _time(args, "alpha_exit") * DEG,
+                  _time(args, "q_exit") * DEG, make_propulsion(_time(args, "thrust_model"), aircraft),
+                  _time(args, "t_max"), args.max_sink_ft, _time(args, "exit_height_ft"))
 
 
-def cmd_simulate(args):
-    if not args.v_exit_kt > 0:
-        raise InputError(f"--v-exit-kt {args.v_exit_kt:g} is not allowed: the exit speed must be > 0 kt")
+def cmd_simulate(args, outputs: OutputSet):
+    csv = outputs.reserve(args.csv, "csv") if args.csv else None
+    plot = outputs.reserve(args.plot, "plot") if args.plot else None
     flyout = _flyout(args)
     atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
     runs = Runs.nominal(flyout, [args.v_exit_kt], args.tw, args.weight_lb, atmosphere)
-    result = fly(flyout, runs, method=args.integrator, dt=args.dt, record=[0])
+    result = fly(flyout, runs, method=_time(args, "integrator"), dt=_time(args, "dt"), record=[0])
     history = result.histories[0]
-    if args.csv:
-        output.write_csv_atomic(history.frame, args.csv)
-    if args.plot:
+    if csv:
+        _csv(history.frame, csv)
+    if plot:
         from .plots import flyout_figure, save_figure
-        save_figure(flyout_figure(history, output.simulate_title(result)), args.plot)
+        save_figure(flyout_figure(history, output.simulate_title(result)), plot.tmp)
     summary = output.simulate_summary(result)
     print(json.dumps(output.jsonable(summary), indent=2) if args.json else output.simulate_text(result, summary))
 
 
-def cmd_launch_speed(args):
+def cmd_launch_speed(args, outputs: OutputSet):
     if args.method == "q":
         if args.max_sink_ft != 0:
             raise InputError("--method q gives the no-sink launch speed; use --method time with --max-sink-ft")
-        if args.controller is not None:
-            raise InputError("--method q is the law flown exactly (the ideal controller's answer); --controller "
-                             "belongs to --method time")
+        given = [name for name in TIME_DOMAIN if getattr(args, name) is not None]
+        if given:
+            flags = ", ".join("--" + n.replace("_", "-") for n in given)
+            raise InputError(f"--method q is the law flown exactly (the ideal controller's answer): {flags} "
+                             f"{'belongs' if len(given) == 1 else 'belong'} to --method time")
         sol = solve(_case(args, args.tw, args.ramp))
         if not sol.feasible:
             raise InfeasibleError(sol.reason)
@@ -189,7 +253,7 @@ def cmd_launch_speed(args):
         flyout = _flyout(args)
         atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
         found = launch_speed(flyout, args.tw, weight_lb=args.weight_lb, atmosphere=atmosphere,
-                             max_sink_ft=args.max_sink_ft, method=args.integrator, dt=args.dt)
+                             max_sink_ft=args.max_sink_ft, method=_time(args, "integrator"), dt=_time(args, "dt"))
         if not found.found:
             raise InfeasibleError(found.reason)
         summary = {**found.summary(), "ramp_deg": args.ramp, "weight_lb": found.weight_lb,
@@ -203,32 +267,35 @@ def _study(args, **nominal):
                         args.temp_offset_sigma_c)
     return nominal_study(_flyout(args), args.tw, errors, args.runs, args.seed,
                          weight_lb=args.weight_lb, atmosphere=Atmosphere(args.altitude_ft, args.temp_offset_c),
-                         dt_s=args.dt, **nominal)
+                         dt_s=_time(args, "dt"), **nominal)
 
 
-def cmd_montecarlo(args):
+def cmd_montecarlo(args, outputs: OutputSet):
+    plot = outputs.reserve(args.plot, "plot") if args.plot else None
     study, v_q = _study(args, margin_kt=args.margin_kt, v_exit_kt=args.v_exit_kt)
     result = run_study(study, chunk_runs=args.chunk_runs, workers=args.workers, scheduler=args.scheduler,
-                       out=args.out, progress=not (args.quiet or args.json), q_launch_kt=v_q)
-    if args.plot:
+                       out=args.out, progress=not (args.quiet or args.json), q_launch_kt=v_q, outputs=outputs)
+    if plot:
         from .plots import montecarlo_figure, save_figure
-        save_figure(montecarlo_figure(result), args.plot)
+        save_figure(montecarlo_figure(result), plot.tmp)
     summary = {**result.summary, "out": None if args.out is None else str(args.out)}
     print(json.dumps(output.jsonable(summary), indent=2) if args.json else output.montecarlo_text(summary))
 
 
-def cmd_margin(args):
+def cmd_margin(args, outputs: OutputSet):
+    csv = outputs.reserve(args.csv, "csv") if args.csv else None
+    plot = outputs.reserve(args.plot, "plot") if args.plot else None
     study, _ = _study(args)
     result = margin_study(study, args.p_fail, workers=args.workers, scheduler=args.scheduler)
-    if args.csv:
-        output.write_csv_atomic(result.curve, args.csv)
-    if args.plot:
+    if csv:
+        _csv(result.curve, csv)
+    if plot:
         from .plots import margin_figure, save_figure
-        save_figure(margin_figure(result), args.plot)
+        save_figure(margin_figure(result), plot.tmp)
     print(json.dumps(output.jsonable(result.summary), indent=2) if args.json else output.margin_text(result.summary))
 
 
-def cmd_figures(args):
+def cmd_figures(args, outputs: OutputSet):
     from validation.report.figures import make_figures
     bad = sorted(set(args.numbers or ()) - set(range(1, 34)))
     if bad:
@@ -238,8 +305,9 @@ def cmd_figures(args):
           "from the Q-domain solver)" if args.numbers is None else "\n".join(str(p) for p in paths))
 
 
-def cmd_crosscheck(args):
+def cmd_crosscheck(args, outputs: OutputSet):
     from validation.jsbsim.compare import crosscheck
+    plot = outputs.reserve(args.plot, "plot") if args.plot else None
     if args.stock and load_aircraft(args.aircraft).name != "F-16":
         raise InputError("--stock flies JSBSim's shipped f16: use --aircraft F-16")
     case = _case(args, args.tw, args.ramp)  # the inputs' own checks (exit 2), before JSBSim starts
@@ -248,61 +316,69 @@ def cmd_crosscheck(args):
         if not sol.feasible:
             raise InfeasibleError(sol.reason)
     result = crosscheck(args.aircraft, args.tw, args.ramp, case.law, stock=args.stock, verbose=args.verbose)
-    if args.plot:
+    if plot:
         from validation.jsbsim.compare import crosscheck_figure
 
         from .plots import save_figure
-        save_figure(crosscheck_figure(result), args.plot)
+        save_figure(crosscheck_figure(result), plot.tmp)
     print(json.dumps(output.jsonable(dict(result)), indent=2) if args.json else output.crosscheck_text(result))
 
 
-def cmd_report(args):
+def cmd_report(args, outputs: OutputSet):
     from validation.report.page import build_report
-    result = build_report(args.out, quick=args.quick, workers=args.workers)
+    result = build_report(args.out, quick=args.quick, workers=args.workers, outputs=outputs)
     print(output.report_text(result))
 
 
-def cmd_demo(args):
+def cmd_demo(args, outputs: OutputSet):
+    folder = None
+    if not args.no_report:  # its folder and workers are checked before anything is printed
+        from validation.report.page import reserve_report_folder
+        check_workers(args.workers)
+        folder = reserve_report_folder(outputs, args.out)
     print(output.headline_text(solve_batch(headline_cases(D.RAMP_DEG * DEG))))
-    if not args.no_report:
-        from validation.report.page import build_report
+    if folder is not None:
+        from validation.report.page import compute_report, write_report_into
         print("\nwriting the cross-validation report (time domain, JSBSim, Monte Carlo, figures) ...", flush=True)
-        print(output.report_text(build_report(args.out, workers=args.workers)))
+        print(output.report_text(write_report_into(compute_report(workers=args.workers), folder)))
 
 
 def _add_flight(p):
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
-    p.add_argument("--tw", type=float, required=True, help="thrust/weight")
-    p.add_argument("--ramp", type=float, required=True, metavar="DEG", help="ramp exit angle, deg")
+    p.add_argument("--tw", type=finite, required=True, help="thrust/weight")
+    p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
     _add_law(p)
     p.add_argument("--controller", choices=list(CONTROLLERS), default=None,
                    help=f"pitch control: {DEFAULT_CONTROLLER} (the dynamic-inversion pitch controller with the "
                         f"aircraft's effector limits; the default of every command that flies) or ideal (the law "
                         "followed exactly, the Q domain's assumption)")
-    p.add_argument("--exit-height-ft", type=float, default=D.EXIT_HEIGHT_FT, metavar="FT",
+    p.add_argument("--exit-height-ft", type=finite, default=None, metavar="FT",
                    help=f"height of the ramp exit above the surface, ft: coming down to it is an impact (default "
                         f"{D.EXIT_HEIGHT_FT:g}, about a carrier deck above the sea)")
-    p.add_argument("--alpha-exit", type=float, default=0.0, metavar="DEG", help="alpha at the ramp exit, deg")
-    p.add_argument("--q-exit", type=float, default=0.0, metavar="DEG/S", help="pitch rate at the ramp exit, deg/s")
-    p.add_argument("--thrust-model", choices=list(THRUST_MODELS), default="constant",
-                   help="constant thrust (the report) or the aircraft file's thrust table against airspeed")
-    p.add_argument("--t-max", type=float, default=D.T_MAX_S, metavar="S",
-                   help=f"end of time, s (default {D.T_MAX_S:g})")
-    p.add_argument("--integrator", choices=METHODS, default="rk4", help="batch RK4 or the DOP853 reference")
-    p.add_argument("--dt", type=float, default=D.DT_S, metavar="S", help=f"RK4 step, s (default {D.DT_S:g})")
+    p.add_argument("--alpha-exit", type=finite, default=None, metavar="DEG",
+                   help="alpha at the ramp exit, deg (default 0)")
+    p.add_argument("--q-exit", type=finite, default=None, metavar="DEG/S",
+                   help="pitch rate at the ramp exit, deg/s (default 0)")
+    p.add_argument("--thrust-model", choices=list(THRUST_MODELS), default=None,
+                   help="constant thrust (the report; the default) or the aircraft file's thrust table against "
+                        "airspeed")
+    p.add_argument("--t-max", type=finite, default=None, metavar="S", help=f"end of time, s (default {D.T_MAX_S:g})")
+    p.add_argument("--integrator", choices=METHODS, default=None,
+                   help="batch RK4 (the default) or the DOP853 reference")
+    p.add_argument("--dt", type=finite, default=None, metavar="S", help=f"RK4 step, s (default {D.DT_S:g})")
     _add_condition(p)
 
 
 def _add_errors(p, runs_default=None):
-    p.add_argument("--runs", type=int, required=runs_default is None, default=runs_default, help="number of runs")
-    p.add_argument("--seed", type=int, default=0 if runs_default else None, required=runs_default is None)
-    p.add_argument("--thrust-error-sigma", type=float, default=0.0, help="1-sigma thrust error, fraction")
-    p.add_argument("--weight-error-sigma", type=float, default=0.0, help="1-sigma weight error, fraction")
-    p.add_argument("--speed-error-sigma-kt", type=float, default=0.0, help="1-sigma exit-speed error, kt")
-    p.add_argument("--temp-offset-sigma-c", type=float, default=0.0, help="1-sigma temperature error, deg C")
-    p.add_argument("--max-sink-ft", type=float, default=0.0,
+    p.add_argument("--runs", type=whole, required=runs_default is None, default=runs_default, help="number of runs")
+    p.add_argument("--seed", type=whole, default=0 if runs_default else None, required=runs_default is None)
+    p.add_argument("--thrust-error-sigma", type=finite, default=0.0, help="1-sigma thrust error, fraction")
+    p.add_argument("--weight-error-sigma", type=finite, default=0.0, help="1-sigma weight error, fraction")
+    p.add_argument("--speed-error-sigma-kt", type=finite, default=0.0, help="1-sigma exit-speed error, kt")
+    p.add_argument("--temp-offset-sigma-c", type=finite, default=0.0, help="1-sigma temperature error, deg C")
+    p.add_argument("--max-sink-ft", type=finite, default=0.0,
                    help="a run fails if it loses more height than this, ft (default 0: theta never below zero)")
-    p.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
+    p.add_argument("--workers", type=whole, help="local worker processes (default: one per core)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (tcp://host:8786) instead of local")
 
 
@@ -313,12 +389,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("qsolve", help="exact Q-domain solution of one case")
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
-    p.add_argument("--tw", type=float, required=True, help="thrust/weight")
-    p.add_argument("--ramp", type=float, required=True, metavar="DEG", help="ramp exit angle, deg")
+    p.add_argument("--tw", type=finite, required=True, help="thrust/weight")
+    p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
     _add_law(p)
     _add_condition(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--csv", type=Path, metavar="PATH", help="write the whole path to this CSV file")
+    p.add_argument("--csv", type=path, metavar="PATH", help="write the whole path to this CSV file")
     p.set_defaults(func=cmd_qsolve)
 
     p = sub.add_parser("qfamily", help="a family of Q-domain solutions over T/W or ramp angle")
@@ -327,98 +403,112 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--vary", choices=["tw", "ramp"], required=True)
     p.add_argument("--values", nargs="+", required=True, metavar="V",
                    help="values of T/W or ramp (deg): numbers or START:STOP:STEP")
-    p.add_argument("--tw", type=float, help="fixed T/W for --vary ramp (default: the aircraft's nominal)")
-    p.add_argument("--ramp", type=float, metavar="DEG", help="fixed ramp angle for --vary tw (default 15)")
+    p.add_argument("--tw", type=finite, help="fixed T/W for --vary ramp (default: the aircraft's nominal)")
+    p.add_argument("--ramp", type=finite, metavar="DEG", help="fixed ramp angle for --vary tw (default 15)")
     _add_condition(p)
-    p.add_argument("--csv", type=Path, metavar="PATH", help="write the family table to this CSV file")
+    p.add_argument("--csv", type=path, metavar="PATH", help="write the family table to this CSV file")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_qfamily)
 
     p = sub.add_parser("simulate", help="a time-domain fly-out from the ramp exit")
     _add_flight(p)
-    p.add_argument("--v-exit-kt", type=float, required=True, help="airspeed at the ramp exit, kt")
-    p.add_argument("--max-sink-ft", type=float, default=0.0,
+    p.add_argument("--v-exit-kt", type=finite, required=True, help="airspeed at the ramp exit, kt")
+    p.add_argument("--max-sink-ft", type=finite, default=0.0,
                    help="allowed height loss, ft: more is the outcome sink (default 0: theta never below zero, "
                         "the report's criterion)")
     p.add_argument("--json", action="store_true")
-    p.add_argument("--csv", type=Path, metavar="PATH", help="write the time history to this CSV file")
-    p.add_argument("--plot", type=Path, metavar="PATH.png", help="write the time history as a figure")
+    p.add_argument("--csv", type=path, metavar="PATH", help="write the time history to this CSV file")
+    p.add_argument("--plot", type=path, metavar="PATH.png", help="write the time history as a figure")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("launch-speed", help="the smallest exit speed that flies away (Q domain or time domain)")
     _add_flight(p)
     p.add_argument("--method", choices=["q", "time"], required=True)
-    p.add_argument("--max-sink-ft", type=float, default=0.0, help="allowed sink, ft (default 0: theta never < 0)")
+    p.add_argument("--max-sink-ft", type=finite, default=0.0, help="allowed sink, ft (default 0: theta never < 0)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_launch_speed)
 
     p = sub.add_parser("montecarlo", help="thrust, weight, speed and temperature errors around a fly-out")
     _add_flight(p)
     nominal = p.add_mutually_exclusive_group(required=True)
-    nominal.add_argument("--v-exit-kt", type=float, help="nominal exit speed, kt")
-    nominal.add_argument("--margin-kt", type=float, help="nominal exit speed = Q-domain launch speed + this, kt")
+    nominal.add_argument("--v-exit-kt", type=finite, help="nominal exit speed, kt")
+    nominal.add_argument("--margin-kt", type=finite, help="nominal exit speed = Q-domain launch speed + this, kt")
     _add_errors(p)
-    p.add_argument("--chunk-runs", type=int, default=D.STUDY_CHUNK_RUNS,
+    p.add_argument("--chunk-runs", type=whole, default=D.STUDY_CHUNK_RUNS,
                    help=f"runs per chunk (does not change the results; default {D.STUDY_CHUNK_RUNS})")
-    p.add_argument("--out", type=Path, metavar="runs.parquet|runs.csv", help="write every run to this file")
-    p.add_argument("--plot", type=Path, metavar="PATH.png")
+    p.add_argument("--out", type=path, metavar="runs.parquet|runs.csv", help="write every run to this file")
+    p.add_argument("--plot", type=path, metavar="PATH.png")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_montecarlo)
 
     p = sub.add_parser("margin", help="the margin above the Q-domain launch speed for a failure probability")
     _add_flight(p)
-    p.add_argument("--p-fail", type=float, required=True, help="allowed failure probability (95 %% upper bound)")
+    p.add_argument("--p-fail", type=finite, required=True, help="allowed failure probability (95 %% upper bound)")
     _add_errors(p, runs_default=D.MARGIN_RUNS)
-    p.add_argument("--csv", type=Path, metavar="PATH", help="write the curve p_fail(margin) to this CSV")
-    p.add_argument("--plot", type=Path, metavar="PATH.png", help="write the curve as a figure")
+    p.add_argument("--csv", type=path, metavar="PATH", help="write the curve p_fail(margin) to this CSV")
+    p.add_argument("--plot", type=path, metavar="PATH.png", help="write the curve as a figure")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_margin)
 
     p = sub.add_parser("figures", help="the report's figures 1-33, regenerated from the Q-domain solver")
-    p.add_argument("--out", type=Path, required=True, help="folder for fig01.png ... fig33.png")
-    p.add_argument("--numbers", type=int, nargs="+", metavar="N", help="only these figures (1-33)")
+    p.add_argument("--out", type=path, required=True, help="folder for fig01.png ... fig33.png")
+    p.add_argument("--numbers", type=whole, nargs="+", metavar="N", help="only these figures (1-33)")
     p.set_defaults(func=cmd_figures)
 
     p = sub.add_parser("crosscheck", help="cross-checks against an independent reference")
     refs = p.add_subparsers(dest="reference", required=True, parser_class=_Parser)
     p = refs.add_parser("jsbsim", help="the same fly-out in JSBSim (a generated model, or the stock f16)")
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
-    p.add_argument("--tw", type=float, required=True, help="thrust/weight")
-    p.add_argument("--ramp", type=float, required=True, metavar="DEG", help="ramp exit angle, deg")
+    p.add_argument("--tw", type=finite, required=True, help="thrust/weight")
+    p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
     p.add_argument("--law", choices=list(LAWS), required=True)
-    p.add_argument("--alpha-max", type=float, metavar="DEG",
+    p.add_argument("--alpha-max", type=finite, metavar="DEG",
                    help=f"optimum-alpha: alpha limit, deg (default {D.ALPHA_MAX_DEG:g})")
     p.add_argument("--stock", action="store_true", help="JSBSim's shipped f16 (at 35,000 lb) instead of a model "
                    "generated from the aircraft file")
     p.add_argument("--verbose", action="store_true", help="let JSBSim print its messages")
     p.add_argument("--json", action="store_true")
-    p.add_argument("--plot", type=Path, metavar="PATH.png", help="the two fly-outs against time")
+    p.add_argument("--plot", type=path, metavar="PATH.png", help="the two fly-outs against time")
     p.set_defaults(func=cmd_crosscheck, psi=None, alpha_trim=None, weight_lb=None, altitude_ft=0.0,
                    temp_offset_c=0.0)
 
     p = sub.add_parser("report", help="the cross-validation report: one HTML page and its tables as CSV")
-    p.add_argument("--out", type=Path, required=True, help="folder for index.html and the CSV files")
+    p.add_argument("--out", type=path, required=True, help="folder for index.html and the CSV files")
     p.add_argument("--quick", action="store_true", help="a reduced grid (about a minute)")
-    p.add_argument("--workers", type=int, default=D.REPORT_WORKERS,
+    p.add_argument("--workers", type=whole, default=D.REPORT_WORKERS,
                    help=f"local worker processes (default {D.REPORT_WORKERS})")
     p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("demo", help="the headline analysis: launch and trim speeds of the four aircraft")
-    p.add_argument("--out", type=Path, default=Path("out"), help="output folder for the report (default out/)")
-    p.add_argument("--workers", type=int, default=D.REPORT_WORKERS,
+    p.add_argument("--out", type=path, default=Path("out"), help="output folder for the report (default out/)")
+    p.add_argument("--workers", type=whole, default=D.REPORT_WORKERS,
                    help=f"local worker processes (default {D.REPORT_WORKERS})")
     p.add_argument("--no-report", action="store_true", help="the table only, without the report")
     p.set_defaults(func=cmd_demo)
     return parser
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised where the program is so that every clean-up on the way out runs (as for SIGINT)."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     as_json = "--json" in argv
-    args = build_parser().parse_args(argv)
     try:
-        args.func(args)
+        args = build_parser().parse_args(argv)
+    except _UsageError as exc:
+        _fail(str(exc), EXIT_USAGE, as_json)
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        with OutputSet() as outputs:  # committed together at the end, or not at all
+            args.func(args, outputs)
+        sys.stdout.flush()
     except InputError as exc:  # bad input: what is wrong and what is allowed, in the flags' names
         _fail(flag_message(str(exc)), EXIT_USAGE, as_json)
     except InfeasibleError as exc:
@@ -426,12 +516,19 @@ def main(argv=None) -> int:
     except RuntimeFailure as exc:  # e.g. JSBSim failed to load or to fly: the message names the model and the step
         _fail(str(exc), EXIT_FAILURE, as_json)
     except KeyboardInterrupt:
-        _fail("interrupted", EXIT_FAILURE, as_json)
+        _fail("interrupted", EXIT_INTERRUPTED, as_json)
+    except Terminated:
+        _fail("terminated", EXIT_TERMINATED, as_json)
+    except BrokenPipeError:  # the reader went away (| head): stop quietly, without a message
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        raise SystemExit(EXIT_BROKEN_PIPE) from None
     except Exception as exc:  # an internal failure: one line, the traceback only on request
         if os.environ.get("SKIJUMP_DEBUG"):
             raise
         _fail(f"internal error: {type(exc).__name__}: {exc} (set SKIJUMP_DEBUG=1 for the traceback)",
               EXIT_FAILURE, as_json)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     return EXIT_OK
 
 

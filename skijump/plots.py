@@ -7,11 +7,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .output import write_atomic  # noqa: E402
-
 
 def save_figure(fig, path: Path) -> None:
-    write_atomic(Path(path), lambda tmp: fig.savefig(tmp, format="png", dpi=110))
+    """The figure as PNG into ``path`` (the command's reserved temporary: it is renamed into place with the
+    command's other outputs)."""
+    fig.savefig(Path(path), format="png", dpi=110)
     plt.close(fig)
 
 

@@ -1,6 +1,7 @@
 """Aircraft files, the loader's messages, aerodynamic models and the atmosphere."""
 
 import math
+import re
 import shutil
 
 import numpy as np
@@ -124,8 +125,10 @@ def test_standard_atmosphere():
     assert Atmosphere(10000.0).density_ratio == pytest.approx(0.7385, abs=2e-4)
     hot = Atmosphere(0.0, 15.0)
     assert hot.density_ratio == pytest.approx(288.15 / 303.15, rel=1e-12)
-    with pytest.raises(AtmosphereError, match="altitude 50000 ft is outside"):
+    with pytest.raises(AtmosphereError, match=re.escape("`altitude_ft` 50000 ft is not allowed: it must be in "
+                                                        "[-1000, 36089] ft")):
         Atmosphere(50000.0)
-    with pytest.raises(AtmosphereError, match="temperature offset 80 C"):
+    with pytest.raises(AtmosphereError, match=re.escape("`temp_offset_c` 80 C is not allowed: it must be in [-60, 60] "
+                                                        "C")):
         Atmosphere(0.0, 80.0)
     assert math.isfinite(Atmosphere(-1000.0, -40).density_slug_ft3)

@@ -89,19 +89,19 @@ BASE = ["qsolve", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi"]
     (["qsolve", "--aircraft", "F-22", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi"], 2,
      "unknown aircraft 'F-22'"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0", "--ramp", "15", "--law", "constant-psi"], 2,
-     "T/W 0 is not allowed: T/W must be > 0"),
+     "--tw 0 is not allowed: it must be in (0, 10]"),
     (["qsolve", "--aircraft", "F-15", "--tw", "-0.5", "--ramp", "15", "--law", "constant-psi"], 2,
-     "T/W -0.5 is not allowed"),
+     "--tw -0.5 is not allowed"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "60", "--law", "constant-psi"], 2,
-     "ramp angle 60 deg is not allowed: it must be in (0, 60) deg"),
+     "--ramp 60 deg is not allowed: it must be in (0, 60) deg"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "0", "--law", "constant-psi"], 2,
-     "ramp angle 0 deg is not allowed"),
+     "--ramp 0 deg is not allowed"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "optimum-alpha", "--alpha-trim",
-      "18"], 2, "alpha_trim 18 deg is above alpha_max 15 deg"),
+      "18"], 2, "--alpha-trim 18 deg is above --alpha-max 15 deg"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.2", "--ramp", "15", "--law", "constant-psi"], 3,
      "(thrust below drag): the aircraft cannot accelerate to trim"),
     (["qsolve", "--aircraft", "F-15", "--tw", "abc", "--ramp", "15", "--law", "constant-psi"], 2,
-     "argument --tw: invalid float value: 'abc'"),
+     "argument --tw: 'abc' is not a number"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "fast"], 2,
      "argument --law: invalid choice: 'fast'"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi", "--alpha-max", "20"],
@@ -181,10 +181,10 @@ def no_pitch_file(tmp_path):
 
 
 @pytest.mark.parametrize("extra, message", [
-    (["--v-exit-kt", "0"], "the exit speed must be > 0 kt"),
-    (["--v-exit-kt", "-20"], "the exit speed must be > 0 kt"),
+    (["--v-exit-kt", "0"], "--v-exit-kt 0 kt is not allowed: it must be in (0, 1000] kt"),
+    (["--v-exit-kt", "-20"], "--v-exit-kt -20 kt is not allowed"),
     (["--v-exit-kt", "100", "--controller", "pid"], "argument --controller: invalid choice: 'pid'"),
-    (["--v-exit-kt", "100", "--dt", "0.5"], "the RK4 step must be > 0 and <= 0.1 s"),
+    (["--v-exit-kt", "100", "--dt", "0.5"], "--dt 0.5 s is not allowed: it must be in [0.0001, 0.1] s"),
     (["--v-exit-kt", "100", "--thrust-model", "table"], "has no propulsion.thrust_table"),
 ])
 def test_simulate_bad_input(extra, message):
@@ -208,7 +208,7 @@ def test_launch_speed_bad_combinations():
     r = run(*base, "--method", "q", "--max-sink-ft", "3")
     assert r.returncode == 2 and "use --method time" in r.stderr
     r = run(*base, "--method", "time", "--max-sink-ft", "-1")
-    assert r.returncode == 2 and "max sink -1 ft is not allowed" in r.stderr
+    assert r.returncode == 2 and "--max-sink-ft -1 ft is not allowed: it must be in [0, 10000] ft" in r.stderr
 
 
 def test_figures_command(tmp_path):

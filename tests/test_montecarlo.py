@@ -135,10 +135,10 @@ def test_montecarlo_cli_json_and_out(tmp_path):
 
 
 @pytest.mark.parametrize("extra, status, message", [
-    (["--v-exit-kt", "110", "--runs", "0", "--seed", "1"], 2, "the number of runs must be > 0"),
+    (["--v-exit-kt", "110", "--runs", "0", "--seed", "1"], 2, "--runs 0 is not allowed: it must be in [1, 100000000]"),
     (["--v-exit-kt", "110", "--runs", "10", "--seed", "1", "--thrust-error-sigma", "-0.1"], 2,
-     "a 1-sigma error must be >= 0"),
-    (["--v-exit-kt", "-5", "--runs", "10", "--seed", "1"], 2, "the exit speed must be > 0 kt"),
+     "--thrust-error-sigma -0.1 is not allowed: it must be in [0, 0.3]"),
+    (["--v-exit-kt", "-5", "--runs", "10", "--seed", "1"], 2, "--v-exit-kt -5 kt is not allowed"),
     (["--v-exit-kt", "110", "--runs", "10", "--seed", "1", "--scheduler", "tcp://127.0.0.1:9"], 2,
      "cannot reach the Dask scheduler"),
 ])

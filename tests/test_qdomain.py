@@ -1,6 +1,7 @@
 """The Q-domain solver against closed forms, its own equations, a second integrator and itself."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -168,15 +169,15 @@ def test_time_and_distance_quadratures_are_consistent(fleet):
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"tw": 0.0}, "T/W 0 is not allowed"),
-    ({"tw": -1.0}, "T/W -1 is not allowed"),
-    ({"ramp_rad": 0.0}, "ramp angle 0 deg"),
-    ({"ramp_rad": 60 * DEG}, "ramp angle 60 deg"),
-    ({"law": OptimumAlpha(15 * DEG, 20 * DEG)}, "alpha_trim 20 deg is above alpha_max 15 deg"),
-    ({"law": OptimumAlpha(45 * DEG)}, "alpha_max 45 deg is outside"),
-    ({"weight_lb": 0.0}, "weight 0 lb"),
+    ({"tw": 0.0}, "`tw` 0 is not allowed: it must be in (0, 10]"),
+    ({"tw": -1.0}, "`tw` -1 is not allowed"),
+    ({"ramp_rad": 0.0}, "`ramp_rad` 0 deg is not allowed: it must be in (0, 60) deg"),
+    ({"ramp_rad": 60 * DEG}, "`ramp_rad` 60 deg is not allowed"),
+    ({"law": OptimumAlpha(15 * DEG, 20 * DEG)}, "`alpha_trim_rad` 20 deg is above `alpha_max_rad` 15 deg"),
+    ({"law": OptimumAlpha(45 * DEG)}, "`alpha_max_rad` 45 deg is not allowed: it must be in (-10, 30] deg"),
+    ({"weight_lb": 0.0}, "`weight_lb` 0 lb is not allowed"),
 ])
 def test_case_validation(fleet, kwargs, message):
     base = {"aircraft": fleet["F-15"], "tw": 0.71, "ramp_rad": 15 * DEG}
-    with pytest.raises(InputError, match=message):
+    with pytest.raises(InputError, match=re.escape(message)):
         QCase(**{**base, **kwargs})

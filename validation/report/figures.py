@@ -26,7 +26,7 @@ from matplotlib.cm import viridis
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from aircraft import DEG, InputError, load_aircraft, write_atomic
+from aircraft import DEG, InputError, OutputSet, load_aircraft
 from qdomain import (
     ConstantPitch,
     Law,
@@ -631,9 +631,6 @@ def figure(n: int) -> Figure:
     return render(spec, solve_runs(spec.runs))
 
 
-def _write_png(fig: Figure, path: Path) -> None:
-    """Write through a temporary file in the same folder, renamed into place when complete."""
-    write_atomic(path, lambda tmp: fig.savefig(tmp, format="png", dpi=DPI))
 
 
 def make_figures(out_dir, numbers: Iterable[int] | None = None) -> list[Path]:
@@ -644,13 +641,12 @@ def make_figures(out_dir, numbers: Iterable[int] | None = None) -> list[Path]:
     if unknown:
         raise InputError(f"no figure {unknown}: the report has figures 1 to 33")
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    sols = solve_runs(r for n in wanted for r in FIGURES[n].runs)
-    paths = []
-    for n in wanted:
-        path = out / f"fig{n:02d}.png"
-        _write_png(render(FIGURES[n], sols), path)
-        paths.append(path)
+    paths = [out / f"fig{n:02d}.png" for n in wanted]
+    with OutputSet() as outputs:  # every path checked first; all renamed into place together at the end
+        files = [outputs.reserve(p, "out") for p in paths]
+        sols = solve_runs(r for n in wanted for r in FIGURES[n].runs)
+        for n, f in zip(wanted, files, strict=True):
+            render(FIGURES[n], sols).savefig(f.tmp, format="png", dpi=DPI)
     return paths
 
 

@@ -18,8 +18,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from aircraft import DEG, SEA_LEVEL, load_aircraft, shipped_aircraft_names, write_csv_atomic, write_text_atomic
+from aircraft import DEG, SEA_LEVEL, AtomicFolder, OutputSet, load_aircraft, output_set, shipped_aircraft_names
 from aircraft.defaults import RAMP_DEG
+from montecarlo.execute import check_workers
 from qdomain import ConstantPitch, QCase, headline_cases, solve, solve_batch
 
 from . import time_domain
@@ -286,6 +287,7 @@ def versions() -> dict:
             "machine": f"{platform.machine()}, {platform.system()}"}
 
 
+TITLE = "skijump cross-validation report"
 CSS = """
 body{font-family:system-ui,-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;margin:0 auto;max-width:1180px;
 padding:0 24px 48px;color:#1b1f24;line-height:1.45}
@@ -350,7 +352,7 @@ def render(data: ReportData, tolerances: Mapping) -> str:
     parts = [
         "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
         "<meta name='viewport' content='width=device-width, initial-scale=1'>",
-        f"<title>skijump cross-validation report</title><style>{CSS}</style></head><body>",
+        f"<title>{TITLE}</title><style>{CSS}</style></head><body>",
         "<h1>skijump: cross-validation report</h1>",
         f"<p class='sub'>{html.escape(meta['generated'])} &middot; {'quick grid' if meta['quick'] else 'full grid'}"
         f" &middot; computed in {meta['elapsed_s']:.0f} s &middot; {badge}</p>",
@@ -394,25 +396,47 @@ def compute_report(quick: bool = False, workers: int = 2, with_jsbsim: bool = Tr
     return ReportData(tuple(sections), tuple(checks), meta, tolerances)
 
 
-def write_report(data: ReportData, out_dir, tolerances: Mapping | None = None) -> ReportResult:
-    """index.html and the CSV tables (checks.csv among them) into ``out_dir``; ``tolerances``: ranges that
-    replace the report's own (key -> (low, high))."""
+def write_report(data: ReportData, out_dir, tolerances: Mapping | None = None,
+                 outputs: OutputSet | None = None) -> ReportResult:
+    """index.html and the CSV tables (checks.csv among them) as the folder ``out_dir``: written beside it and
+    swapped in whole (the previous report stays whole until then; a folder of other files is refused);
+    ``tolerances``: ranges that replace the report's own (key -> (low, high)); ``outputs``: the caller's set,
+    committed by the caller."""
+    with output_set(outputs) as outputs:
+        return write_report_into(data, reserve_report_folder(outputs, out_dir), tolerances)
+
+
+def _earlier_report(folder: Path) -> bool:
+    """A report an earlier version wrote (no list of its files): its index.html and CSV tables only."""
+    page = folder / "index.html"
+    return (page.is_file() and f"<title>{TITLE}</title>" in page.read_text(encoding="utf-8", errors="replace")
+            and all(p.is_file() and p.suffix in (".csv", ".html") for p in folder.iterdir()))
+
+
+def reserve_report_folder(outputs: OutputSet, out_dir) -> AtomicFolder:
+    """The report's folder, checked and reserved in ``outputs`` (new, empty, or a report skijump wrote)."""
+    return outputs.reserve_folder(out_dir, "out", earlier=_earlier_report)
+
+
+def write_report_into(data: ReportData, folder: AtomicFolder, tolerances: Mapping | None = None) -> ReportResult:
+    """The report's files into ``folder.tmp`` (a folder reserved before the computing); the paths returned are
+    where they will be once the folder is committed."""
     tol = {**data.tolerances, **(tolerances or {})}
-    out = Path(out_dir)
-    csv_paths = []
+    names = [name for s in data.sections for _, _, name in s.tables]
     for s in data.sections:
         for _, frame, name in s.tables:
-            write_csv_atomic(frame, out / name)
-            csv_paths.append(out / name)
+            frame.to_csv(folder.tmp / name, index=False, float_format="%.10g")
     rows = tuple(c.row(tol) for c in data.checks)
-    write_csv_atomic(pd.DataFrame(list(rows)), out / "checks.csv")
-    csv_paths.append(out / "checks.csv")
-    page = render(data, tol)
-    write_text_atomic(out / "index.html", page)
-    return ReportResult(out / "index.html", tuple(csv_paths), rows)
+    pd.DataFrame(list(rows)).to_csv(folder.tmp / "checks.csv", index=False, float_format="%.10g")
+    (folder.tmp / "index.html").write_text(render(data, tol), encoding="utf-8")
+    return ReportResult(folder.path / "index.html", tuple(folder.path / n for n in [*names, "checks.csv"]), rows)
 
 
 def build_report(out_dir, quick: bool = False, tolerances: Mapping | None = None, workers: int = 2,
-                 with_jsbsim: bool = True) -> ReportResult:
-    """Compute every section and write the page and its CSV tables."""
-    return write_report(compute_report(quick, workers, with_jsbsim), out_dir, tolerances)
+                 with_jsbsim: bool = True, outputs: OutputSet | None = None) -> ReportResult:
+    """Compute every section and write the page and its CSV tables as the folder ``out_dir`` (see
+    :func:`write_report`). The folder and ``workers`` are checked before anything is computed."""
+    check_workers(workers)
+    with output_set(outputs) as outputs:
+        folder = reserve_report_folder(outputs, out_dir)
+        return write_report_into(compute_report(quick, workers, with_jsbsim), folder, tolerances)

@@ -1,0 +1,98 @@
+"""The input layer: every number the library accepts is checked once, at the dataclass that owns it, finite
+first and then in its stated range, with one message that names it and says what is allowed.
+
+A message names the parameter between backquotes (```tw` 0 is not allowed: it must be > 0 and <= 10``);
+the command line shows its flag there instead. Angles held in radians are shown in degrees.
+"""
+
+import math
+
+import numpy as np
+
+from .constants import DEG
+from .errors import InputError
+
+
+def _bound(x: float) -> str:
+    """A bound as written: whole numbers in full (1000000, not 1e+06), others shortest."""
+    return str(int(x)) if float(x).is_integer() and abs(x) < 1e16 else f"{x:g}"
+
+
+def rule_text(low=None, high=None, low_open=False, high_open=False, unit="") -> str:
+    """'it must be > 0 and <= 10 ft', 'it must be in (0, 60) deg', 'it must be a finite number'."""
+    u = f" {unit}" if unit else ""
+    if low is not None and high is not None:
+        lb, hb = "(" if low_open else "[", ")" if high_open else "]"
+        return f"it must be in {lb}{_bound(low)}, {_bound(high)}{hb}{u}"
+    if low is not None:
+        return f"it must be {'>' if low_open else '>='} {_bound(low)}{u}"
+    if high is not None:
+        return f"it must be {'<' if high_open else '<='} {_bound(high)}{u}"
+    return "it must be a finite number"
+
+
+def _in_shown_unit(x, scale):
+    """``x * scale`` rounded to about 12 significant digits when a conversion was made, so that 60 deg held as
+    60 * DEG is 60 deg again at an open bound of 60 (its round trip through radians is 59.99999999999999)."""
+    if scale == 1.0:
+        return x
+    y = np.asarray(x * scale, dtype=float)
+    mantissa, exponent = np.frexp(y)  # rounded in binary, 40 bits (1e-12): no overflow at any magnitude
+    rounded = np.ldexp(np.round(mantissa * 2.0**40) / 2.0**40, exponent)
+    return np.where(np.isfinite(y), rounded, y)
+
+
+def _inside(x, low, high, low_open, high_open) -> bool:
+    if low is not None and not (x > low if low_open else x >= low):
+        return False
+    return high is None or (x < high if high_open else x <= high)
+
+
+def number(name: str, value, low=None, high=None, *, low_open=False, high_open=False, unit="", scale=1.0,
+           how_to_ask: str = "") -> float:
+    """``value`` as a float, finite and within [low, high] (open ends as asked), else an InputError naming
+    ``name``. ``scale`` converts the stored value to the unit shown (1 / DEG for angles held in radians); the
+    bounds are in the unit shown. ``how_to_ask``: added to the message (how to get more, where a bound
+    keeps the work finite)."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"`{name}` {value!r} is not allowed: it must be a number") from None
+    shown = float(_in_shown_unit(np.float64(x), scale))
+    u = f" {unit}" if unit else ""
+    if not math.isfinite(x):
+        raise InputError(f"`{name}` {shown:g} is not allowed: {rule_text(unit=unit)}")
+    if not _inside(shown, low, high, low_open, high_open):
+        extra = f"; {how_to_ask}" if how_to_ask else ""
+        raise InputError(f"`{name}` {shown:g}{u} is not allowed: {rule_text(low, high, low_open, high_open, unit)}"
+                         f"{extra}")
+    return x
+
+
+def angle(name: str, value_rad, low_deg=None, high_deg=None, **kwargs) -> float:
+    """``number`` for an angle held in radians, bounds and message in degrees."""
+    return number(name, value_rad, low_deg, high_deg, unit="deg", scale=1.0 / DEG, **kwargs)
+
+
+def integer(name: str, value, low=None, high=None, how_to_ask: str = "") -> int:
+    """An int (not a bool), within [low, high]."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise InputError(f"`{name}` {value!r} is not allowed: it must be a whole number")
+    n = int(value)
+    if not _inside(n, low, high, False, False):
+        extra = f"; {how_to_ask}" if how_to_ask else ""
+        raise InputError(f"`{name}` {n} is not allowed: {rule_text(low, high)}{extra}")
+    return n
+
+
+def numbers(name: str, values, low=None, high=None, *, low_open=False, high_open=False, unit="", scale=1.0) -> None:
+    """``number`` for every element of an array: the message shows the first one that is not allowed."""
+    arr = _in_shown_unit(np.asarray(values, dtype=float), scale)
+    bad = ~np.isfinite(arr)
+    if low is not None:
+        bad |= ~(arr > low) if low_open else ~(arr >= low)
+    if high is not None:
+        bad |= ~(arr < high) if high_open else ~(arr <= high)
+    if bad.any():
+        number(name, arr.ravel()[np.argmax(bad.ravel())], low, high, low_open=low_open, high_open=high_open,
+               unit=unit)

@@ -1,0 +1,444 @@
+"""Nothing lost, nothing half-true: bad input, unbounded work, signals, output paths and concurrent writers
+(the issue's list, each a named test), and a fuzz test that throws nan, inf, huge, negative and empty values
+at every numeric flag of every command."""
+
+import argparse
+import contextlib
+import io
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from aircraft import AtomicFile, AtomicFolder, InputError, OutputSet, RuntimeFailure, shipped_aircraft_files
+from skijump.cli import build_parser, finite, main, whole
+
+
+def run(*args, **kwargs):
+    return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=600,
+                          **kwargs)
+
+
+def run_here(argv):
+    """The command in this process: (exit status, stdout, stderr)."""
+    out, err = io.StringIO(), io.StringIO()
+    code = 0
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = main(argv) or 0
+        except SystemExit as exc:
+            code = exc.code
+    return code, out.getvalue(), err.getvalue()
+
+
+A = ["--aircraft", "F-15", "--tw", "0.71", "--ramp", "15"]
+MC = ["montecarlo", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi", "--margin-kt", "5",
+      "--seed", "3", "--quiet"]
+
+
+def one_line_error(code, err, status=2, text=""):
+    lines = err.strip().splitlines()
+    assert code == status and len(lines) == 1 and "Traceback" not in err, (code, err)
+    assert text in lines[0], (text, lines[0])
+
+
+# ---- 1. silent corruption ---------------------------------------------------------------------------
+
+@pytest.mark.slow
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_two_writers_of_one_file_never_mix(tmp_path, suffix):
+    """Two studies writing the same file at once: each writes its own temporary and renames it whole; the
+    file is one of the two, complete (60,000 rows), never a mix; no temporary is left."""
+    target = tmp_path / f"same{suffix}"
+    cmd = [sys.executable, "-m", "skijump.cli", *MC, "--runs", "60000", "--workers", "1", "--out", str(target)]
+    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    for p in procs:
+        p.wait(timeout=600)
+        assert p.returncode == 0, p.stderr.read()
+    table = pd.read_csv(target) if suffix == ".csv" else pd.read_parquet(target)
+    assert len(table) == 60000 and list(table["run"]) == list(range(60000))
+    if suffix == ".csv":
+        assert len(target.read_text().splitlines()) == 60001
+    assert [p.name for p in tmp_path.iterdir()] == [target.name]
+
+
+def test_a_commit_whose_temporary_vanished_fails_loudly(tmp_path):
+    f = AtomicFile(tmp_path / "x.csv", "csv")
+    f.tmp.write_text("a\n")
+    f.tmp.unlink()
+    with pytest.raises(RuntimeFailure, match="disappeared before it could be renamed"):
+        f.commit()
+    assert not (tmp_path / "x.csv").exists()
+
+
+# ---- 2. NaN and inf --------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("argv, flag", [
+    (["qsolve", *A, "--law", "constant-psi", "--temp-offset-c", "nan"], "--temp-offset-c"),
+    (["qfamily", "--aircraft", "F-15", "--law", "constant-psi", "--vary", "tw", "--values", "0.6", "--temp-offset-c",
+      "nan"], "--temp-offset-c"),
+    (["launch-speed", *A, "--law", "constant-psi", "--method", "q", "--temp-offset-c", "nan"], "--temp-offset-c"),
+    (["qsolve", *A, "--law", "optimum-alpha", "--alpha-trim", "nan"], "--alpha-trim"),
+    (["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100", "--q-exit", "nan"], "--q-exit"),
+    (["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100", "--q-exit", "inf"], "--q-exit"),
+    (["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "inf"], "--v-exit-kt"),
+    (["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "1e308"], "--v-exit-kt"),
+    (["simulate", "--aircraft", "F-15", "--tw", "inf", "--ramp", "15", "--law", "constant-psi", "--v-exit-kt", "100"],
+     "--tw"),
+    (["simulate", "--aircraft", "F-15", "--tw", "100", "--ramp", "15", "--law", "constant-psi", "--v-exit-kt", "100"],
+     "--tw"),
+    (["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100", "--weight-lb", "inf"], "--weight-lb"),
+    ([*MC[:9], "--v-exit-kt", "1e308", "--runs", "10", "--seed", "3"], "--v-exit-kt"),
+    (["margin", *A, "--law", "constant-psi", "--p-fail", "0.1", "--runs", "40", "--q-exit", "nan"], "--q-exit"),
+])
+def test_nan_inf_and_huge_numbers_are_refused_naming_the_flag(argv, flag, tmp_path):
+    code, out, err = run_here(argv)
+    one_line_error(code, err, 2, flag)
+    assert "nan" not in out.lower()
+
+
+# ---- 3. unbounded work -----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("argv, text", [
+    (["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100", "--dt", "1e-300"], "--dt"),
+    (["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100", "--dt", "0.0001", "--t-max", "600"],
+     "steps: at most"),
+    (["qfamily", "--aircraft", "F-15", "--law", "constant-psi", "--vary", "tw", "--values", "0.4:1.2:1e-12"],
+     "at most 10,000 in a family"),
+    ([*MC, "--runs", "100", "--workers", "1000"], "--workers 1000 is not allowed"),
+    ([*MC, "--runs", "1000000000000"], "--runs 1000000000000 is not allowed"),
+    ([*MC, "--runs", "1e12"], "'1e12' is not a whole number"),
+    (["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100", "--t-max", "1e308"], "--t-max"),
+])
+def test_unbounded_work_is_refused_with_how_to_ask_for_more(argv, text):
+    code, _, err = run_here(argv)
+    one_line_error(code, err, 2, text)
+
+
+# ---- 4. signals ------------------------------------------------------------------------------------
+
+def _start_study(tmp_path, runs=2_000_000):
+    proc = subprocess.Popen([sys.executable, "-m", "skijump.cli", *MC, "--runs", str(runs), "--workers", "2",
+                             "--out", str(tmp_path / "runs.csv")], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    for _ in range(600):  # wait for its two workers
+        kids = _children(proc.pid)
+        if len(kids) >= 2:
+            return proc, kids
+        time.sleep(0.1)
+    raise AssertionError("the workers did not start")
+
+
+def _children(pid):
+    """Every descendant of ``pid`` (Linux /proc; the workers are children of the pool's process)."""
+    found, todo = [], [pid]
+    while todo:
+        parent = todo.pop()
+        for task in Path(f"/proc/{parent}/task").glob("*"):
+            try:
+                kids = [int(k) for k in (task / "children").read_text().split()]
+            except OSError:
+                continue
+            found += kids
+            todo += kids
+    return found
+
+
+def _alive(pid):
+    try:  # the state is the field after the command's closing parenthesis; Z: a zombie, as good as gone
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def _gone(pids, within_s=10.0):
+    end = time.monotonic() + within_s
+    while time.monotonic() < end:
+        if not any(_alive(p) for p in pids):
+            return True
+        time.sleep(0.1)
+    return False
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig, status, word", [(signal.SIGTERM, 143, "terminated"), (signal.SIGINT, 130,
+                                                                                       "interrupted")])
+def test_a_signal_stops_the_workers_and_removes_temporaries(tmp_path, sig, status, word):
+    proc, kids = _start_study(tmp_path)
+    time.sleep(1.0)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == status and err.strip() == f"skijump: error: {word}", err
+    assert _gone(kids) and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.slow
+def test_workers_die_with_their_parent_even_on_sigkill(tmp_path):
+    proc, kids = _start_study(tmp_path)
+    proc.kill()
+    proc.wait(timeout=30)
+    assert _gone(kids), "a worker outlived its killed parent"
+    assert all(p.suffix == ".part" for p in tmp_path.iterdir())  # nothing that looks complete
+
+
+# ---- 5. output paths -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("bad", ["/proc/x.csv", "{dir}", "{file}/x.csv"])
+def test_unwritable_outputs_fail_before_computing(tmp_path, bad):
+    (tmp_path / "f").write_text("a file\n")
+    target = bad.format(dir=tmp_path, file=tmp_path / "f")
+    # the report writes a folder: an existing folder is fine there, an existing file is the bad case
+    folder = str(tmp_path / "f") if bad == "{dir}" else target
+    for argv in (["qsolve", *A, "--law", "constant-psi", "--csv", target],
+                 ["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100", "--plot", target],
+                 [*MC, "--runs", "100", "--out", target],
+                 ["report", "--quick", "--out", folder]):
+        code, _, err = run_here(argv)
+        one_line_error(code, err, 2, "--")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
+
+
+def test_empty_output_path_is_refused():
+    code, _, err = run_here(["qsolve", *A, "--law", "constant-psi", "--csv", ""])
+    one_line_error(code, err, 2, "is not a path")
+
+
+def test_a_failed_command_leaves_none_of_its_outputs(tmp_path):
+    ok = tmp_path / "ok.csv"
+    code, _, err = run_here(["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100", "--csv", str(ok), "--plot",
+                             "/proc/x.png"])
+    one_line_error(code, err, 2, "--plot")
+    assert not ok.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_outputs_are_committed_together_or_not_at_all(tmp_path):
+    old = tmp_path / "a.csv"
+    old.write_text("previous\n")
+    with pytest.raises(RuntimeError, match="the second failed"), OutputSet() as outputs:
+        outputs.reserve(old).tmp.write_text("new\n")
+        outputs.reserve(tmp_path / "b.csv").tmp.write_text("new\n")
+        raise RuntimeError("the second failed")
+    assert old.read_text() == "previous\n" and sorted(p.name for p in tmp_path.iterdir()) == ["a.csv"]
+
+
+def test_a_symlink_is_written_through(tmp_path):
+    real = tmp_path / "real.csv"
+    real.write_text("old\n")
+    link = tmp_path / "link.csv"
+    link.symlink_to(real)
+    code, _, err = run_here(["qsolve", *A, "--law", "constant-psi", "--csv", str(link)])
+    assert code == 0, err
+    assert link.is_symlink() and link.resolve() == real and "theta_deg" in real.read_text()
+
+
+def _folder_names(path):
+    return sorted(p.name for p in path.iterdir())
+
+
+def test_a_folder_is_swapped_in_whole(tmp_path):
+    """A folder (the report) is written beside its target and swapped in: a failed write leaves the previous one
+    whole, a new one replaces it entirely (files it no longer writes go), and nothing is left beside it."""
+    target = tmp_path / "rep"
+    with OutputSet() as outputs:
+        (outputs.reserve_folder(target).tmp / "a.csv").write_text("1\n")
+    assert _folder_names(target) == [".skijump-files", "a.csv"]
+    with pytest.raises(RuntimeError, match="failed"), OutputSet() as outputs:
+        (outputs.reserve_folder(target).tmp / "a.csv").write_text("2\n")
+        raise RuntimeError("failed")
+    assert (target / "a.csv").read_text() == "1\n" and _folder_names(tmp_path) == ["rep"]
+    with OutputSet() as outputs:
+        (outputs.reserve_folder(target).tmp / "b.csv").write_text("3\n")
+    assert _folder_names(target) == [".skijump-files", "b.csv"] and _folder_names(tmp_path) == ["rep"]
+
+
+def test_a_folder_of_other_files_is_never_replaced(tmp_path):
+    (tmp_path / "mine.txt").write_text("the user's\n")
+    with pytest.raises(InputError, match=r"holds files skijump did not write \(mine.txt\)"):
+        AtomicFolder(tmp_path, "out")
+    ours = tmp_path / "rep"
+    with OutputSet() as outputs:
+        (outputs.reserve_folder(ours).tmp / "a.csv").write_text("1\n")
+    (ours / "notes.txt").write_text("added by the user\n")
+    with pytest.raises(InputError, match=r"\(notes.txt\)"):
+        AtomicFolder(ours, "out")
+    code, _, err = run_here(["report", "--quick", "--out", str(tmp_path)])
+    one_line_error(code, err, 2, "--out")
+    assert (tmp_path / "mine.txt").read_text() == "the user's\n"
+
+
+WRITER = """
+import sys
+from aircraft import OutputSet
+for _ in range(30):
+    with OutputSet() as outputs:
+        folder = outputs.reserve_folder(sys.argv[1])
+        for i in range(40):
+            (folder.tmp / f"{i}.txt").write_text(sys.argv[2])
+"""
+
+
+def test_two_writers_of_one_folder_never_mix(tmp_path):
+    target = tmp_path / "rep"
+    procs = [subprocess.Popen([sys.executable, "-c", WRITER, str(target), who], stderr=subprocess.PIPE, text=True)
+             for who in "AB"]
+    for p in procs:
+        assert p.wait(timeout=120) == 0, p.stderr.read()
+    texts = {(target / f"{i}.txt").read_text() for i in range(40)}
+    assert len(texts) == 1 and len(list(target.iterdir())) == 41 and _folder_names(tmp_path) == ["rep"]
+
+
+# ---- 6. codes and messages -------------------------------------------------------------------------
+
+def test_scheduler_address_is_checked_before_connecting():
+    code, _, err = run_here([*MC, "--runs", "100", "--scheduler", "not a url"])
+    one_line_error(code, err, 2, "--scheduler 'not a url' is not allowed")
+
+
+def test_a_closed_pipe_ends_quietly():
+    r = subprocess.run(f"{sys.executable} -m skijump.cli qfamily --aircraft F-15 --law constant-psi --vary tw --values "
+                       "0.4:2.0:0.002 | head -1; exit ${PIPESTATUS[0]}", shell=True, executable="/bin/bash",
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 141 and r.stderr == "" and r.stdout.startswith("F-15")
+
+
+def test_margin_refuses_zero_workers_and_q_refuses_time_flags():
+    code, _, err = run_here(["margin", *A, "--law", "constant-psi", "--p-fail", "0.1", "--runs", "40", "--workers",
+                             "0"])
+    one_line_error(code, err, 2, "--workers 0 is not allowed")
+    for flag, value in (("--dt", "0.01"), ("--integrator", "dop853"), ("--t-max", "10"), ("--q-exit", "3"),
+                        ("--thrust-model", "constant"), ("--exit-height-ft", "20")):
+        code, _, err = run_here(["launch-speed", *A, "--law", "constant-psi", "--method", "q", flag, value])
+        one_line_error(code, err, 2, f"{flag} belongs to --method time")
+
+
+def test_commands_that_succeed_print_nothing_on_stderr():
+    for argv in (["qsolve", *A, "--law", "optimum-alpha"], ["simulate", *A, "--law", "optimum-alpha", "--v-exit-kt",
+                                                             "80"],
+                 ["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "60"],
+                 ["launch-speed", *A, "--law", "constant-psi", "--method", "q", "--json"]):
+        r = run(*argv)
+        assert r.returncode == 0 and r.stderr == "", (argv, r.stderr)
+
+
+# ---- 7. aircraft files at the extremes -------------------------------------------------------------
+
+def _variant(tmp_path, old, new, extra=None):
+    text = shipped_aircraft_files()["f16"].read_text()
+    assert old in text
+    path = tmp_path / "jet.toml"
+    path.write_text(text.replace(old, new))
+    for name, body in (extra or {}).items():
+        (tmp_path / name).write_text(body)
+    return str(path)
+
+
+@pytest.mark.parametrize("old, new, extra, message", [
+    ("iyy_slug_ft2 = { value = 55814,", "iyy_slug_ft2 = { value = 1e-300,", None, "pitch radius of gyration"),
+    ('model = "analytic"', 'model = "table"\ntable = { file = "aero.csv", source = "test" }',
+     {"aero.csv": "alpha_deg,cl,cd\n-10,-0.4,0.05\n0,0.4,-0.01\n30,2.7,0.9\n"}, "cd -0.01 is out of range"),
+    ('thrust_angle_deg = {', 'thrust_table = { file = "t.csv", source = "test" }\nthrust_angle_deg = {',
+     {"t.csv": "airspeed_kt,thrust_ratio\n0,1\n400,1e300\n"}, "thrust_ratio 1e+300 is out of range"),
+    ('name = "F-16"', 'name = "F-16\\nbad: line"', None, "one line of printable characters"),
+])
+def test_aircraft_files_at_the_extremes(tmp_path, old, new, extra, message):
+    path = _variant(tmp_path, old, new, extra)
+    if "aero.csv" in (extra or {}):  # the analytic fields go with the analytic model
+        text = Path(path).read_text()
+        keep = [ln for ln in text.splitlines() if not any(k in ln for k in (
+            "cl_alpha_per_deg", "alpha_zero_lift_deg", "cd0 =", "k_induced", "alpha_min_deg", "alpha_max_deg"))]
+        Path(path).write_text("\n".join(keep) + "\n")
+    code, out, err = run_here(["qsolve", "--aircraft", path, "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"])
+    one_line_error(code, err, 2, message)
+
+
+# ---- the fuzz test ---------------------------------------------------------------------------------
+
+BAD_FLOATS = ["nan", "inf", "-inf", "1e308", "-1e308", "", "abc"]
+BAD_INTS = ["-1", "1000000000000000", "1.5", "", "abc"]
+COMMANDS = {  # a good command line of every command; the fuzz puts bad values into each of its numeric flags
+    "qsolve": ["qsolve", *A, "--law", "constant-psi"],
+    "qfamily": ["qfamily", "--aircraft", "F-15", "--law", "constant-psi", "--vary", "tw", "--values", "0.6", "1.0"],
+    "simulate": ["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100"],
+    "launch-speed": ["launch-speed", *A, "--law", "constant-psi", "--method", "time"],
+    "montecarlo": [*MC, "--runs", "20"],
+    "margin": ["margin", *A, "--law", "optimum-alpha", "--p-fail", "0.1", "--runs", "40"],
+    "crosscheck jsbsim": ["crosscheck", "jsbsim", *A, "--law", "optimum-alpha"],
+    "figures": ["figures", "--numbers", "3"],
+    "report": ["report", "--quick"],
+    "demo": ["demo"],
+}
+OUTPUTS = {"qsolve": ["--csv", "o.csv"], "qfamily": ["--csv", "o.csv"], "simulate": ["--csv", "o.csv"],
+           "montecarlo": ["--out", "o.csv"], "margin": ["--csv", "o.csv"], "crosscheck jsbsim": ["--plot", "o.png"],
+           "figures": ["--out", "o"], "report": ["--out", "o"], "demo": ["--out", "o"], "launch-speed": []}
+
+
+def _commands(parser, prefix=""):
+    """(command name, its parser) for every command, nested ones (crosscheck jsbsim) included."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                yield from _commands(sub, f"{prefix}{name} ")
+    if prefix:
+        yield prefix.strip(), parser
+
+
+def numeric_flags():
+    """Every flag of every command that takes a number, read from the parser itself (so a new flag is fuzzed
+    without being listed here): {command: [(flag, "float" | "int"), ...]}."""
+    found = {}
+    for name, parser in _commands(build_parser()):
+        for action in parser._actions:
+            kind = {finite: "float", whole: "int"}.get(action.type, "float" if action.dest == "values" else None)
+            if kind and action.option_strings:
+                found.setdefault(name, []).append((action.option_strings[0], kind))
+    return found
+
+
+def _cases():
+    for cmd, flags in numeric_flags().items():
+        for flag, kind in flags:
+            for value in BAD_FLOATS if kind == "float" else BAD_INTS:
+                if flag == "--seed" and value == BAD_INTS[1]:
+                    value = str(2**64)  # any 63-bit seed is allowed
+                yield cmd, flag, value
+
+
+def _with(argv, flag, value):
+    if flag in argv:
+        i = argv.index(flag)
+        j = i + 2
+        while flag == "--values" and j < len(argv) and not argv[j].startswith("--"):
+            j += 1  # the whole list of values is replaced
+        return [*argv[:i + 1], value, *argv[j:]]
+    return [*argv, flag, value]
+
+
+def test_fuzz_every_flag_of_every_command(tmp_path, monkeypatch):
+    """nan, inf, huge, negative, empty and non-numbers at every numeric flag of every command: exit 2 with one
+    line naming the flag, no traceback, no NaN, inf or null on stdout (under --json only the error object), and
+    no file left (each command also asked for its outputs, in a scratch folder)."""
+    assert set(numeric_flags()) == set(COMMANDS), "a command without a good command line to fuzz"
+    monkeypatch.chdir(tmp_path)
+    with_json = {name for name, p in _commands(build_parser()) if any("--json" in a.option_strings
+                                                                         for a in p._actions)}
+    seen = 0
+    for cmd, flag, value in _cases():
+        has_json = cmd in with_json
+        argv = _with([*COMMANDS[cmd], *OUTPUTS[cmd], *(["--json"] if has_json else [])], flag, value)
+        code, out, err = run_here(argv)
+        one_line_error(code, err, 2)
+        assert flag in err or "--values" in err, (argv, err)
+        if has_json:
+            data = json.loads(out)
+            assert set(data) == {"error"} and data["error"]
+        else:
+            assert out == "", (argv, out)
+        assert not any(w in out for w in ("NaN", "Infinity", "null", "nan ")), (argv, out)
+        assert list(tmp_path.iterdir()) == [], (argv, list(tmp_path.iterdir()))
+        seen += 1
+    assert seen > 400
