@@ -15,11 +15,18 @@ locator (``_Locator``) stamps every function of these files with a hash of all o
 
 import hashlib
 import os
+import warnings
 from pathlib import Path
 
 import llvmlite.binding as llvm
 from numba import config
 from numba.core import caching
+from numba.core.errors import NumbaIRAssumptionWarning
+
+# numba's own inlining of the kernel's nested inline functions trips one of its internal checks ("variable ...
+# is not in scope"), a warning about its bookkeeping, printed at the first compile; the compiled results are
+# what tests/test_kernel.py holds to the numpy engine.
+warnings.filterwarnings("ignore", message=r"variable .* is not in scope", category=NumbaIRAssumptionWarning)
 
 _HERE = Path(__file__).resolve().parent
 _SOURCES = sorted(_HERE.glob("*.py")) + [_HERE.parent / "monitor.py"]
