@@ -31,7 +31,8 @@ from numba.extending import overload
 from aircraft.constants import G0_FT_S2
 from aircraft.defaults import KERNEL_LANES
 
-from .. import monitor as _monitor
+from ..monitor import _cubic as _monitor_cubic
+from ..monitor import completion_margin_of
 from ..results import Outcome
 from .fastmath import atan2, sincos
 from .models import (
@@ -48,8 +49,8 @@ from .models import (
 )
 from .models import aero_coefficients as _coefficients
 
-_completion_margin = njit(**INLINE)(_monitor.completion_margin_of)
-_cubic = njit(**JIT)(_monitor._cubic)
+_completion_margin = njit(**INLINE)(completion_margin_of)
+_cubic = njit(**JIT)(_monitor_cubic)
 _FLYAWAY, _SINK, _STALL, _TIMEOUT, _DIVERGED, _IMPACT = (int(o) for o in (
     Outcome.FLYAWAY, Outcome.SINK, Outcome.STALL, Outcome.TIMEOUT, Outcome.DIVERGED, Outcome.IMPACT))
 
