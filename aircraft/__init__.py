@@ -19,6 +19,7 @@ from .files import (
     output_set,
     write_atomic,
     write_csv_atomic,
+    write_frame_csv,
     write_text_atomic,
 )
 from .loader import (
@@ -39,5 +40,5 @@ __all__ = [
     "TabulatedAero", "TabulatedPitch", "TabulatedThrust", "THRUST_MODELS", "ThrustTable", "UnknownAircraftError",
     "checks", "defaults", "fps_to_kt", "jsonable", "kt_to_fps", "load_aircraft", "load_aircraft_file",
     "make_propulsion", "output_set", "shipped_aircraft_files", "shipped_aircraft_names", "write_atomic",
-    "write_csv_atomic", "write_text_atomic",
+    "write_csv_atomic", "write_frame_csv", "write_text_atomic",
 ]

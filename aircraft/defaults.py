@@ -49,7 +49,7 @@ ENGINE_CHUNK_RUNS = 16384
 STUDY_CHUNK_RUNS = 8192
 """Runs per chunk of a Monte Carlo study (a unit of work for a worker; results do not depend on it)."""
 
-MARGIN_CHUNK_RUNS = 2048
+MARGIN_CHUNK_RUNS = 512
 """Runs per chunk of a margin study (each run is a launch-speed search)."""
 
 MARGIN_SEARCH_REL_TOL = 1e-5
@@ -110,3 +110,9 @@ WORKERS_PER_CORE_MAX = 4
 
 RHO_RANGE_SLUG_FT3 = (1e-5, 0.01)
 """Air densities accepted, slug/ft^3 (the troposphere model gives 7.1e-4 to 2.5e-3)."""
+
+PROGRESS_LINE_EVERY_S = 5.0
+"""Away from a terminal (a log, CI) progress is one line at most this often, s."""
+
+FULL_REPORT_MINUTES = 6
+"""About how long the full report takes the first time on 2 cores (said by `skijump demo`), min."""

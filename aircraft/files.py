@@ -212,17 +212,32 @@ def write_text_atomic(path, text: str) -> None:
     write_atomic(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
+CSV_FLOAT_FORMAT = "%.10g"
+"""Every CSV the project writes: ten significant digits."""
+
+
+def write_frame_csv(frame, path, append: bool = False) -> None:
+    """A pandas table as CSV into ``path`` (a temporary reserved by the caller): ten significant digits, no
+    negative zero (-0.0 + 0.0 is 0.0), a header unless ``append``."""
+    floats = frame.select_dtypes("float").columns
+    if len(floats):
+        frame = frame.assign(**{c: frame[c] + 0.0 for c in floats})
+    frame.to_csv(path, mode="a" if append else "w", header=not append, index=False, float_format=CSV_FLOAT_FORMAT)
+
+
 def write_csv_atomic(frame, path) -> None:
-    """A pandas table as CSV (10 significant digits), atomically."""
-    write_atomic(path, lambda tmp: frame.to_csv(tmp, index=False, float_format="%.10g"))
+    """A pandas table as CSV (see ``write_frame_csv``), atomically."""
+    write_atomic(path, lambda tmp: write_frame_csv(frame, tmp))
 
 
 def jsonable(obj):
-    """numpy scalars to Python, NaN and inf to None (JSON has neither), through dicts and lists."""
+    """numpy scalars to Python, NaN and inf to None (JSON has neither), -0.0 to 0.0, through dicts and lists."""
     if isinstance(obj, dict):
         return {k: jsonable(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
         return [jsonable(v) for v in obj]
     if isinstance(obj, np.generic):
         obj = obj.item()
-    return None if isinstance(obj, float) and not math.isfinite(obj) else obj
+    if isinstance(obj, float):
+        return obj + 0.0 if math.isfinite(obj) else None
+    return obj

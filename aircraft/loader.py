@@ -138,10 +138,16 @@ class _Reader:
         name = f"{section}.{key}"
         entry = sec.get(key)
         if not isinstance(entry, dict) or set(entry) != {"file", "source"}:
-            self.fail(name, "must be { file = \"<csv next to this file>\", source = \"...\" }")
+            self.fail(name, "must be { file = \"<csv next to this file, or shipped:NAME>\", source = \"...\" }")
         if not isinstance(entry["source"], str) or not entry["source"].strip():
             self.fail(name, "source must be a non-empty string")
-        target = (self.path.parent / str(entry["file"])).resolve()
+        file = str(entry["file"])
+        # "shipped:NAME" is one of the project's own data files, so that a copy of a shipped aircraft file
+        # (edited elsewhere) still finds its tables; any other name is read beside the aircraft file.
+        if file.startswith(SHIPPED_PREFIX):
+            target = Path(str(resources.files("aircraft") / "data" / file[len(SHIPPED_PREFIX):]))
+        else:
+            target = (self.path.parent / file).resolve()
         if not target.is_file():
             self.fail(name, f"data file '{target}' not found")
         self.sources[name] = entry["source"]
@@ -283,6 +289,9 @@ def load_aircraft_file(path: str | Path) -> Aircraft:
         alpha_stall_rad=values["alpha_stall_deg"] * DEG, aero=aero, iyy_slug_ft2=values["iyy_slug_ft2"],
         pitch=pitch, thrust_table=thrust_table, sources=dict(r.sources), path=path,
     )
+
+
+SHIPPED_PREFIX = "shipped:"
 
 
 def _key(name: str) -> str:

@@ -14,7 +14,9 @@ import numpy as np
 import pandas as pd
 
 from aircraft import InfeasibleError, InputError, checks
+from aircraft.constants import deg_out
 from aircraft.defaults import MARGIN_CHUNK_RUNS, MARGIN_RUNS_MAX, MARGIN_SEARCH_REL_TOL
+from aircraft.progress import bar as progress_bar
 from sim import launch_speeds
 
 from .execute import check_chunk, check_scheduler, check_workers, connect, run_dask, run_local
@@ -84,7 +86,7 @@ def required_margin(critical: np.ndarray, p_fail: float) -> float:
 
 
 def margin_study(study: Study, p_fail: float, workers: int | None = None, scheduler: str | None = None,
-                 chunk_runs: int = MARGIN_CHUNK_RUNS) -> MarginResult:
+                 chunk_runs: int = MARGIN_CHUNK_RUNS, progress: bool = False) -> MarginResult:
     """The margin of safety for a failure probability, and the whole curve p_fail(margin).
 
     Parameters
@@ -93,8 +95,8 @@ def margin_study(study: Study, p_fail: float, workers: int | None = None, schedu
         Its ``v_exit_kt`` must be the Q-domain launch speed V_q (margin zero): see ``nominal_study``.
     p_fail : float
         Allowed failure probability, in (0, 1), met by the Wilson 95 % upper bound.
-    workers, scheduler, chunk_runs
-        As ``run_study``.
+    workers, scheduler, chunk_runs, progress
+        As ``run_study`` (progress counts launch-speed searches, one a run).
 
     Returns
     -------
@@ -114,7 +116,11 @@ def margin_study(study: Study, p_fail: float, workers: int | None = None, schedu
     t0 = time.perf_counter()
     client = connect(scheduler) if scheduler else None
     try:
-        parts = list(run_dask(fun, ranges, client) if client is not None else run_local(fun, ranges, workers))
+        parts = []
+        with progress_bar(study.runs, "margin: launch-speed searches", "runs", progress) as bar:
+            for part in run_dask(fun, ranges, client) if client is not None else run_local(fun, ranges, workers):
+                parts.append(part)
+                bar.update(len(part))
     finally:
         if client is not None:
             client.close()
@@ -128,7 +134,10 @@ def margin_study(study: Study, p_fail: float, workers: int | None = None, schedu
     at = failure_curve(crit, np.array([m_req])).iloc[0]
     summary = {
         "aircraft": study.flyout.aircraft.name, "law": study.flyout.law.name,
-        "controller": study.flyout.controller.name, "tw": study.tw, "v_q_launch_kt": study.v_exit_kt,
+        "controller": study.flyout.controller.name, "tw": study.tw, "ramp_deg": deg_out(study.flyout.ramp_rad),
+        "weight_lb": study.weight_lb, "altitude_ft": study.atmosphere.altitude_ft,
+        "temp_offset_c": study.atmosphere.temp_offset_c, "max_sink_ft": study.flyout.max_sink_ft,
+        "errors_1sigma": study.errors.sigmas(), "v_launch_kt_q": study.v_exit_kt,
         "p_fail_target": p_fail, "margin_kt": m_req, "v_exit_kt": study.v_exit_kt + m_req,
         "p_fail_at_margin": float(at["p_fail"]), "ci_low": float(at["ci_low"]), "ci_high": float(at["ci_high"]),
         "ci_method": CI_METHOD, "runs": int(table.shape[0]), "seed": study.seed,

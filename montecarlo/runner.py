@@ -2,16 +2,16 @@
 summarise it: failure probability with its interval, outcomes, percentiles, sensitivity."""
 
 import math
-import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 
-from aircraft import AtomicFile, InputError, OutputSet
+from aircraft import AtomicFile, InputError, OutputSet, write_frame_csv
 from aircraft.constants import DEG, deg_out
 from aircraft.defaults import ENGINE_CHUNK_RUNS, STUDY_CHUNK_RUNS
+from aircraft.progress import bar as progress_bar
 from sim import OUTCOMES, Outcome, fly_rk4
 
 from .execute import check_chunk, check_scheduler, check_workers, connect, run_dask, run_local
@@ -54,29 +54,6 @@ class _Fly:
         return fly_range(self.study, bounds)
 
 
-class Progress:
-    """A one-line progress bar with time remaining on stderr (only when it is a terminal)."""
-
-    def __init__(self, total: int, enabled: bool):
-        self.total, self.done, self.t0 = total, 0, time.perf_counter()
-        self.enabled = enabled and sys.stderr.isatty()
-
-    def update(self, n: int):
-        self.done += n
-        if not self.enabled:
-            return
-        elapsed = time.perf_counter() - self.t0
-        left = elapsed * (self.total - self.done) / max(self.done, 1)
-        width = 30
-        bar = "#" * int(width * self.done / self.total)
-        sys.stderr.write(f"\r[{bar:<{width}}] {self.done:,}/{self.total:,} runs, {elapsed:.0f} s, {left:.0f} s left")
-        sys.stderr.flush()
-
-    def close(self):
-        if self.enabled:
-            sys.stderr.write("\n")
-
-
 class _Writer:
     """Per-run rows streamed to Parquet or CSV in a temporary file of a unique name beside the target
     (aircraft.files.AtomicFile), renamed over it when complete: by ``commit`` here, or, when the caller
@@ -104,8 +81,7 @@ class _Writer:
                 self.parquet = pq.ParquetWriter(self.target.tmp, table.schema)
             self.parquet.write_table(table)
         else:
-            frame.to_csv(self.target.tmp, mode="a" if self.wrote_header else "w", header=not self.wrote_header,
-                         index=False, float_format="%.10g")
+            write_frame_csv(frame, self.target.tmp, append=self.wrote_header)
             self.wrote_header = True
 
     def commit(self):
@@ -130,7 +106,7 @@ class StudyResult:
 
 def run_study(study: Study, chunk_runs: int = STUDY_CHUNK_RUNS, workers: int | None = None,
               scheduler: str | None = None, out: Path | None = None, progress: bool = False, keep_table: bool = False,
-              q_launch_kt: float | None = None, outputs: OutputSet | None = None) -> StudyResult:
+              v_launch_kt_q: float | None = None, outputs: OutputSet | None = None) -> StudyResult:
     """Fly every run of ``study`` and summarise. Identical runs whatever chunk_runs, workers or
     scheduler (each run's inputs depend only on the seed and its index).
 
@@ -147,9 +123,11 @@ def run_study(study: Study, chunk_runs: int = STUDY_CHUNK_RUNS, workers: int | N
         Stream every run (inputs and outcomes) to this .parquet or .csv file.
     outputs : OutputSet, optional
         Reserve ``out`` in the caller's set (committed with its other outputs) instead of committing it here.
+    progress : bool
+        Runs flown, rate and time left on stderr (aircraft.progress).
     keep_table : bool
         Keep every column of every run in memory (default: the columns the summary needs).
-    q_launch_kt : float, optional
+    v_launch_kt_q : float, optional
         The Q-domain launch speed, kt, for the margin in the summary.
 
     Returns
@@ -166,46 +144,43 @@ def run_study(study: Study, chunk_runs: int = STUDY_CHUNK_RUNS, workers: int | N
     fun = _Fly(study)
     writer = _Writer(out, outputs)  # the output path is checked before anything is flown
     client = None
-    bar = Progress(study.runs, progress)
     parts = []
     t0 = time.perf_counter()
     try:
         client = connect(scheduler) if scheduler else None
         results = run_dask(fun, ranges, client) if client is not None else run_local(fun, ranges, workers)
-        for frame in results:
-            writer.write(frame)
-            parts.append(frame if keep_table else frame[list(COMPACT)])
-            bar.update(len(frame))
+        with progress_bar(study.runs, "Monte Carlo", "runs", progress) as bar:
+            for frame in results:  # in range order, as chunks complete (local workers or Dask)
+                writer.write(frame)
+                parts.append(frame if keep_table else frame[list(COMPACT)])
+                bar.update(len(frame))
         writer.commit()
     except BaseException:
         writer.abort()
         raise
     finally:
-        bar.close()
         if client is not None:
             client.close()
     elapsed = time.perf_counter() - t0
     table = pd.concat(parts, ignore_index=True)
     where = {"scheduler": scheduler} if scheduler else {"workers": workers}
-    return StudyResult(study, table, summarize(study, table, elapsed, q_launch_kt, {**where,
+    return StudyResult(study, table, summarize(study, table, elapsed, v_launch_kt_q, {**where,
                                                                                    "chunk_runs": chunk_runs}))
 
 
-def summarize(study: Study, table: pd.DataFrame, elapsed_s: float, q_launch_kt=None, extra=None) -> dict:
+def summarize(study: Study, table: pd.DataFrame, elapsed_s: float, v_launch_kt_q=None, extra=None) -> dict:
     n = len(table)
     failures = int(table["failed"].sum())
     lo, hi = wilson_interval(failures, n)
     fo = study.flyout
-    e = study.errors
-    sigmas = dict(zip(ERROR_NAMES, (e.thrust_sigma, e.weight_sigma, e.speed_sigma_kt, e.temp_sigma_c),
-                      strict=True))
+    sigmas = study.errors.sigmas()
     counts = table["outcome"].value_counts()
     return {
         "aircraft": fo.aircraft.name, "law": fo.law.name, "controller": fo.controller.name, "tw": study.tw,
         "ramp_deg": deg_out(fo.ramp_rad), "weight_lb": study.weight_lb,
         "altitude_ft": study.atmosphere.altitude_ft, "temp_offset_c": study.atmosphere.temp_offset_c,
-        "v_nominal_kt": study.v_exit_kt, "q_launch_kt": q_launch_kt,
-        "margin_kt": None if q_launch_kt is None else study.v_exit_kt - q_launch_kt,
+        "v_exit_kt_nominal": study.v_exit_kt, "v_launch_kt_q": v_launch_kt_q,
+        "margin_kt": None if v_launch_kt_q is None else study.v_exit_kt - v_launch_kt_q,
         "max_sink_ft": fo.max_sink_ft, "seed": study.seed, "runs": n, "failures": failures,
         "p_fail": failures / n, "ci_low": float(lo), "ci_high": float(hi), "ci_method": CI_METHOD,
         "outcomes": {name: int(counts.get(name, 0)) for name in OUTCOMES},

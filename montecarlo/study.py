@@ -41,8 +41,12 @@ class ErrorModel:
         checks.number("temp_sigma_c", self.temp_sigma_c, 0.0, 20.0, unit="C")
 
     @property
-    def sigmas(self) -> np.ndarray:
+    def sigma_array(self) -> np.ndarray:
         return np.array([self.thrust_sigma, self.weight_sigma, self.speed_sigma_kt, self.temp_sigma_c])
+
+    def sigmas(self) -> dict:
+        """Error name (a run's column) -> its 1 sigma."""
+        return dict(zip(ERROR_NAMES, self.sigma_array.tolist(), strict=True))
 
 
 @dataclass(frozen=True)
@@ -124,7 +128,7 @@ def draw(study: Study, start: int, stop: int) -> pd.DataFrame:
         blocks = [np.random.default_rng(np.random.SeedSequence([study.seed, b])).standard_normal((4, SEED_BLOCK))
                   for b in range(first, last + 1)]
         z = np.concatenate(blocks, axis=1)[:, start - first * SEED_BLOCK: stop - first * SEED_BLOCK]
-    e = z * study.errors.sigmas[:, None]
+    e = z * study.errors.sigma_array[:, None]
     thrust_error, weight_error, speed_error, temp_error = e
     weight = study.weight_lb * (1.0 + weight_error)
     tw = study.tw * (1.0 + thrust_error) / (1.0 + weight_error)

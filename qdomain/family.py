@@ -15,7 +15,7 @@ from aircraft.constants import DEG
 from .laws import ConstantPitch, OptimumAlpha
 from .solver import QCase, QSolution, solve_batch
 
-FAMILY_COLUMNS = ["tw", "ramp_deg", "law", "feasible", "q_launch", "q_trim", "v_launch_kt", "v_trim_kt",
+FAMILY_COLUMNS = ["tw", "ramp_deg", "law", "feasible", "q_launch", "q_trim", "v_launch_kt_q", "v_trim_kt",
                   "alpha_launch_deg", "accel_along_g", "accel_normal_g", "dtheta_dq", "distance_to_trim_ft",
                   "time_to_trim_s", "reason"]
 

@@ -205,7 +205,7 @@ class QSolution:
             "aircraft": c.aircraft.name, "law": c.law.name, "tw": c.tw, "ramp_deg": deg_out(c.ramp_rad),
             "feasible": self.feasible, "reason": self.reason,
             "q_trim": float(self.q_trim), "q_launch": float(self.q_launch),
-            "v_trim_kt": self.v_trim_kt, "v_launch_kt": self.v_launch_kt,
+            "v_trim_kt": self.v_trim_kt, "v_launch_kt_q": self.v_launch_kt,
             "alpha_trim_deg": deg_out(c.alpha_trim_rad), "alpha_launch_deg": deg_out(self.alpha_launch_rad),
             "accel_along_g": self.accel_along_g, "accel_normal_g": self.accel_normal_g,
             "dtheta_dq": self.dtheta_dq, "level_at_launch": self.level_at_launch,

@@ -43,7 +43,7 @@ class LaunchSpeed:
     def summary(self) -> dict:
         return {"method": "time", "aircraft": self.flyout.aircraft.name, "law": self.flyout.law.name,
                 "controller": self.flyout.controller.name, "tw": self.tw, "ramp_deg": None, "found": self.found,
-                "v_launch_kt": self.v_launch_kt, "q_launch": self.q_launch, "max_sink_ft": self.max_sink_ft,
+                "v_launch_kt_sim": self.v_launch_kt, "q_launch": self.q_launch, "max_sink_ft": self.max_sink_ft,
                 "bracket_kt": list(self.bracket_kt), "flyouts": self.flyouts, "reason": self.reason}
 
 

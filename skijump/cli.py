@@ -145,7 +145,9 @@ def _add_condition(p):
 
 
 def _add_law(p, required=True):
-    p.add_argument("--law", choices=list(LAWS), required=required, help="angle-of-attack law")
+    p.add_argument("--law", choices=list(LAWS), required=required,
+                   help="angle-of-attack law after the ramp: constant-psi (pitch attitude held) or optimum-alpha "
+                        "(the alpha of greatest climb-angle rate, up to alpha-max)")
     p.add_argument("--psi", type=finite, metavar="DEG",
                    help="constant-psi: pitch attitude, deg (default: the ramp angle)")
     p.add_argument("--alpha-max", type=finite, metavar="DEG",
@@ -166,7 +168,32 @@ def _case(args, tw=None, ramp_deg=None) -> QCase:
 
 
 def _csv(frame, target) -> None:
-    frame.to_csv(target.tmp, index=False, float_format="%.10g")
+    output.write_frame_csv(frame, target.tmp)
+
+
+INPUT_KEYS = {"ramp": "ramp_deg", "psi": "psi_deg", "alpha_max": "alpha_max_deg", "alpha_trim": "alpha_trim_deg",
+              "alpha_exit": "alpha_exit_deg", "q_exit": "q_exit_deg_s", "t_max": "t_max_s", "dt": "dt_s",
+              "p_fail": "p_fail_target"}
+"""argparse destination -> the vocabulary's name (aircraft.vocabulary), where the two differ."""
+NOT_INPUTS = {"func", "command", "reference", "json", "quiet"}
+
+
+def _inputs(args) -> dict:
+    """The command's inputs for its JSON: every option with its default filled in, in the vocabulary's names."""
+    out = {}
+    for name, value in vars(args).items():
+        if name in NOT_INPUTS:
+            continue
+        if value is None and name in TIME_DOMAIN:
+            value = TIME_DOMAIN[name] if name != "controller" else DEFAULT_CONTROLLER
+        out[INPUT_KEYS.get(name, name)] = str(value) if isinstance(value, Path) else value
+    return dict(sorted(out.items()))
+
+
+def _print_json(args, result) -> None:
+    """One JSON object: the result's keys and ``inputs`` (a list result goes under ``rows``)."""
+    body = {"rows": result} if isinstance(result, list) else dict(result)
+    print(json.dumps(output.jsonable({**body, "inputs": _inputs(args)}), indent=2))
 
 
 def cmd_qsolve(args, outputs: OutputSet):
@@ -177,7 +204,7 @@ def cmd_qsolve(args, outputs: OutputSet):
         raise InfeasibleError(sol.reason)
     if csv:
         _csv(sol.path_frame(), csv)
-    print(json.dumps(output.jsonable(sol.summary()), indent=2) if args.json else output.qsolve_text(sol))
+    _print_json(args, sol.summary()) if args.json else print(output.qsolve_text(sol))
 
 
 def cmd_qfamily(args, outputs: OutputSet):
@@ -194,10 +221,7 @@ def cmd_qfamily(args, outputs: OutputSet):
     frame = family.to_frame()
     if csv:
         _csv(frame, csv)
-    if args.json:
-        print(json.dumps(output.jsonable(frame.to_dict(orient="records")), indent=2))
-    else:
-        print(output.family_text(family))
+    _print_json(args, frame.to_dict(orient="records")) if args.json else print(output.family_text(family))
 
 
 TIME_DOMAIN = {"controller": None, "alpha_exit": 0.0, "q_exit": 0.0, "thrust_model": "constant", "t_max": D.T_MAX_S,
@@ -229,11 +253,12 @@ def cmd_simulate(args, outputs: OutputSet):
     history = result.histories[0]
     if csv:
         _csv(history.frame, csv)
+    summary = output.simulate_summary(result)
     if plot:
         from .plots import flyout_figure, save_figure
-        save_figure(flyout_figure(history, output.simulate_title(result)), plot.tmp)
-    summary = output.simulate_summary(result)
-    print(json.dumps(output.jsonable(summary), indent=2) if args.json else output.simulate_text(result, summary))
+        title = f"{output.simulate_title(result)}\noutcome: {output.verdict_text(summary)}"
+        save_figure(flyout_figure(history, output.wrap(title, 110), flyout.exit_height_ft), plot.tmp)
+    _print_json(args, summary) if args.json else print(output.simulate_text(result, summary))
 
 
 def cmd_launch_speed(args, outputs: OutputSet):
@@ -258,7 +283,7 @@ def cmd_launch_speed(args, outputs: OutputSet):
             raise InfeasibleError(found.reason)
         summary = {**found.summary(), "ramp_deg": args.ramp, "weight_lb": found.weight_lb,
                    "altitude_ft": args.altitude_ft, "temp_offset_c": args.temp_offset_c}
-    print(json.dumps(output.jsonable(summary), indent=2) if args.json else output.launch_speed_text(summary))
+    _print_json(args, summary) if args.json else print(output.launch_speed_text(summary))
 
 
 def _study(args, **nominal):
@@ -274,25 +299,26 @@ def cmd_montecarlo(args, outputs: OutputSet):
     plot = outputs.reserve(args.plot, "plot") if args.plot else None
     study, v_q = _study(args, margin_kt=args.margin_kt, v_exit_kt=args.v_exit_kt)
     result = run_study(study, chunk_runs=args.chunk_runs, workers=args.workers, scheduler=args.scheduler,
-                       out=args.out, progress=not (args.quiet or args.json), q_launch_kt=v_q, outputs=outputs)
+                       out=args.out, progress=not args.quiet, v_launch_kt_q=v_q, outputs=outputs)
     if plot:
         from .plots import montecarlo_figure, save_figure
         save_figure(montecarlo_figure(result), plot.tmp)
     summary = {**result.summary, "out": None if args.out is None else str(args.out)}
-    print(json.dumps(output.jsonable(summary), indent=2) if args.json else output.montecarlo_text(summary))
+    _print_json(args, summary) if args.json else print(output.montecarlo_text(summary))
 
 
 def cmd_margin(args, outputs: OutputSet):
     csv = outputs.reserve(args.csv, "csv") if args.csv else None
     plot = outputs.reserve(args.plot, "plot") if args.plot else None
     study, _ = _study(args)
-    result = margin_study(study, args.p_fail, workers=args.workers, scheduler=args.scheduler)
+    result = margin_study(study, args.p_fail, workers=args.workers, scheduler=args.scheduler,
+                          progress=not args.quiet)
     if csv:
         _csv(result.curve, csv)
     if plot:
         from .plots import margin_figure, save_figure
         save_figure(margin_figure(result), plot.tmp)
-    print(json.dumps(output.jsonable(result.summary), indent=2) if args.json else output.margin_text(result.summary))
+    _print_json(args, result.summary) if args.json else print(output.margin_text(result.summary))
 
 
 def cmd_figures(args, outputs: OutputSet):
@@ -300,7 +326,7 @@ def cmd_figures(args, outputs: OutputSet):
     bad = sorted(set(args.numbers or ()) - set(range(1, 34)))
     if bad:
         raise InputError(f"--numbers {' '.join(map(str, bad))}: the report has figures 1 to 33")
-    paths = make_figures(args.out, args.numbers)
+    paths = make_figures(args.out, args.numbers, progress=not args.quiet)
     print(f"{len(paths)} figures written to {args.out}/ (fig01.png ... fig33.png: the report's figures, "
           "from the Q-domain solver)" if args.numbers is None else "\n".join(str(p) for p in paths))
 
@@ -315,18 +341,28 @@ def cmd_crosscheck(args, outputs: OutputSet):
         sol = solve(case)
         if not sol.feasible:
             raise InfeasibleError(sol.reason)
-    result = crosscheck(args.aircraft, args.tw, args.ramp, case.law, stock=args.stock, verbose=args.verbose)
+    result = crosscheck(args.aircraft, args.tw, args.ramp, case.law, stock=args.stock, verbose=args.verbose,
+                        progress=not args.quiet)
     if plot:
         from validation.jsbsim.compare import crosscheck_figure
 
         from .plots import save_figure
         save_figure(crosscheck_figure(result), plot.tmp)
-    print(json.dumps(output.jsonable(dict(result)), indent=2) if args.json else output.crosscheck_text(result))
+    _print_json(args, dict(result)) if args.json else print(output.crosscheck_text(result))
+
+
+def _cache_dir(args):
+    """The report's cache folder: --cache-dir, else the user's cache (none with --no-cache)."""
+    if args.no_cache:
+        return None
+    from validation.report.cache import default_cache_dir
+    return args.cache_dir if args.cache_dir is not None else default_cache_dir()
 
 
 def cmd_report(args, outputs: OutputSet):
     from validation.report.page import build_report
-    result = build_report(args.out, quick=args.quick, workers=args.workers, outputs=outputs)
+    result = build_report(args.out, quick=args.quick, workers=args.workers, outputs=outputs,
+                          cache_dir=_cache_dir(args), progress=not args.quiet)
     print(output.report_text(result))
 
 
@@ -339,13 +375,17 @@ def cmd_demo(args, outputs: OutputSet):
     print(output.headline_text(solve_batch(headline_cases(D.RAMP_DEG * DEG))))
     if folder is not None:
         from validation.report.page import compute_report, write_report_into
-        print("\nwriting the cross-validation report (time domain, JSBSim, Monte Carlo, figures) ...", flush=True)
-        print(output.report_text(write_report_into(compute_report(workers=args.workers), folder)))
+        print("\nthe quick cross-validation report (time domain, JSBSim, Monte Carlo, figures on a reduced grid) ...",
+              flush=True)
+        data = compute_report(quick=True, workers=args.workers, cache_dir=_cache_dir(args), progress=not args.quiet)
+        print(output.report_text(write_report_into(data, folder)))
+        print(f"the full report (every aircraft and law, all 33 figures; about {D.FULL_REPORT_MINUTES} minutes on 2 "
+              f"cores the first time, seconds from its cache after): skijump report --out {args.out}-full")
 
 
 def _add_flight(p):
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
-    p.add_argument("--tw", type=finite, required=True, help="thrust/weight")
+    p.add_argument("--tw", type=finite, required=True, help="thrust/weight at the ramp exit")
     p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
     _add_law(p)
     p.add_argument("--controller", choices=list(CONTROLLERS), default=None,
@@ -370,16 +410,40 @@ def _add_flight(p):
 
 
 def _add_errors(p, runs_default=None):
-    p.add_argument("--runs", type=whole, required=runs_default is None, default=runs_default, help="number of runs")
-    p.add_argument("--seed", type=whole, default=0 if runs_default else None, required=runs_default is None)
-    p.add_argument("--thrust-error-sigma", type=finite, default=0.0, help="1-sigma thrust error, fraction")
-    p.add_argument("--weight-error-sigma", type=finite, default=0.0, help="1-sigma weight error, fraction")
-    p.add_argument("--speed-error-sigma-kt", type=finite, default=0.0, help="1-sigma exit-speed error, kt")
-    p.add_argument("--temp-offset-sigma-c", type=finite, default=0.0, help="1-sigma temperature error, deg C")
+    p.add_argument("--runs", type=whole, required=runs_default is None, default=runs_default,
+                   help="number of runs" + ("" if runs_default is None else f" (default {runs_default:,})"))
+    p.add_argument("--seed", type=whole, default=0 if runs_default else None, required=runs_default is None,
+                   help="random seed: with the run's index it fixes each run's errors" +
+                        ("" if runs_default is None else " (default 0)"))
+    p.add_argument("--thrust-error-sigma", type=finite, default=0.0,
+                   help="1-sigma thrust error, fraction of the nominal (default 0)")
+    p.add_argument("--weight-error-sigma", type=finite, default=0.0,
+                   help="1-sigma weight error, fraction of the nominal (default 0)")
+    p.add_argument("--speed-error-sigma-kt", type=finite, default=0.0,
+                   help="1-sigma exit-speed error, kt (default 0)")
+    p.add_argument("--temp-offset-sigma-c", type=finite, default=0.0,
+                   help="1-sigma temperature error, deg C (default 0)")
     p.add_argument("--max-sink-ft", type=finite, default=0.0,
                    help="a run fails if it loses more height than this, ft (default 0: theta never below zero)")
     p.add_argument("--workers", type=whole, help="local worker processes (default: one per core)")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (tcp://host:8786) instead of local")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="a Dask scheduler (tcp://host:8786) instead of local workers (default: local)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: a bar on a terminal, "
+                   f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
+
+
+JSON_HELP = "print one JSON object (the result's keys and its inputs; see the README's vocabulary) instead of tables"
+
+
+def _add_report_options(p):
+    p.add_argument("--workers", type=whole, default=D.REPORT_WORKERS,
+                   help=f"local worker processes (default {D.REPORT_WORKERS})")
+    p.add_argument("--cache-dir", type=path, default=None, metavar="DIR",
+                   help="where the sections' results are kept, keyed by their inputs and the code's version "
+                        "(default: $XDG_CACHE_HOME/skijump or ~/.cache/skijump)")
+    p.add_argument("--no-cache", action="store_true", help="compute every section afresh and keep nothing")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: a bar on a terminal, "
+                   f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -393,67 +457,73 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
     _add_law(p)
     _add_condition(p)
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the whole path to this CSV file")
     p.set_defaults(func=cmd_qsolve)
 
     p = sub.add_parser("qfamily", help="a family of Q-domain solutions over T/W or ramp angle")
-    p.add_argument("--aircraft", required=True)
+    p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     _add_law(p)
-    p.add_argument("--vary", choices=["tw", "ramp"], required=True)
+    p.add_argument("--vary", choices=["tw", "ramp"], required=True, help="the quantity the family varies")
     p.add_argument("--values", nargs="+", required=True, metavar="V",
                    help="values of T/W or ramp (deg): numbers or START:STOP:STEP")
     p.add_argument("--tw", type=finite, help="fixed T/W for --vary ramp (default: the aircraft's nominal)")
-    p.add_argument("--ramp", type=finite, metavar="DEG", help="fixed ramp angle for --vary tw (default 15)")
+    p.add_argument("--ramp", type=finite, metavar="DEG",
+                   help=f"fixed ramp angle for --vary tw, deg (default {D.RAMP_DEG:g})")
     _add_condition(p)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the family table to this CSV file")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(func=cmd_qfamily)
 
     p = sub.add_parser("simulate", help="a time-domain fly-out from the ramp exit")
     _add_flight(p)
-    p.add_argument("--v-exit-kt", type=finite, required=True, help="airspeed at the ramp exit, kt")
+    p.add_argument("--v-exit-kt", type=finite, required=True, help="true airspeed at the ramp exit, kt")
     p.add_argument("--max-sink-ft", type=finite, default=0.0,
                    help="allowed height loss, ft: more is the outcome sink (default 0: theta never below zero, "
                         "the report's criterion)")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the time history to this CSV file")
     p.add_argument("--plot", type=path, metavar="PATH.png", help="write the time history as a figure")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("launch-speed", help="the smallest exit speed that flies away (Q domain or time domain)")
     _add_flight(p)
-    p.add_argument("--method", choices=["q", "time"], required=True)
-    p.add_argument("--max-sink-ft", type=finite, default=0.0, help="allowed sink, ft (default 0: theta never < 0)")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--method", choices=["q", "time"], required=True,
+                   help="q: the Q domain, exact (the law flown exactly); time: a search with the time-domain "
+                        "simulator and the controller")
+    p.add_argument("--max-sink-ft", type=finite, default=0.0,
+                   help="allowed height loss, ft (default 0: theta never below zero)")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(func=cmd_launch_speed)
 
     p = sub.add_parser("montecarlo", help="thrust, weight, speed and temperature errors around a fly-out")
     _add_flight(p)
     nominal = p.add_mutually_exclusive_group(required=True)
-    nominal.add_argument("--v-exit-kt", type=finite, help="nominal exit speed, kt")
+    nominal.add_argument("--v-exit-kt", type=finite, help="nominal exit speed, kt (true airspeed)")
     nominal.add_argument("--margin-kt", type=finite, help="nominal exit speed = Q-domain launch speed + this, kt")
     _add_errors(p)
     p.add_argument("--chunk-runs", type=whole, default=D.STUDY_CHUNK_RUNS,
                    help=f"runs per chunk (does not change the results; default {D.STUDY_CHUNK_RUNS})")
     p.add_argument("--out", type=path, metavar="runs.parquet|runs.csv", help="write every run to this file")
-    p.add_argument("--plot", type=path, metavar="PATH.png")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--plot", type=path, metavar="PATH.png", help="write the runs and their outcomes as a figure")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(func=cmd_montecarlo)
 
     p = sub.add_parser("margin", help="the margin above the Q-domain launch speed for a failure probability")
     _add_flight(p)
-    p.add_argument("--p-fail", type=finite, required=True, help="allowed failure probability (95 %% upper bound)")
+    p.add_argument("--p-fail", type=finite, required=True,
+                   help="allowed failure probability, in (0, 1), met by the 95 %% upper bound")
     _add_errors(p, runs_default=D.MARGIN_RUNS)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the curve p_fail(margin) to this CSV")
     p.add_argument("--plot", type=path, metavar="PATH.png", help="write the curve as a figure")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(func=cmd_margin)
 
     p = sub.add_parser("figures", help="the report's figures 1-33, regenerated from the Q-domain solver")
     p.add_argument("--out", type=path, required=True, help="folder for fig01.png ... fig33.png")
-    p.add_argument("--numbers", type=whole, nargs="+", metavar="N", help="only these figures (1-33)")
+    p.add_argument("--numbers", type=whole, nargs="+", metavar="N", help="only these figures (1-33; default all)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: a bar on a terminal, "
+                   f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
     p.set_defaults(func=cmd_figures)
 
     p = sub.add_parser("crosscheck", help="cross-checks against an independent reference")
@@ -462,29 +532,29 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     p.add_argument("--tw", type=finite, required=True, help="thrust/weight")
     p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
-    p.add_argument("--law", choices=list(LAWS), required=True)
+    p.add_argument("--law", choices=list(LAWS), required=True, help="angle-of-attack law after the ramp")
     p.add_argument("--alpha-max", type=finite, metavar="DEG",
                    help=f"optimum-alpha: alpha limit, deg (default {D.ALPHA_MAX_DEG:g})")
     p.add_argument("--stock", action="store_true", help="JSBSim's shipped f16 (at 35,000 lb) instead of a model "
                    "generated from the aircraft file")
     p.add_argument("--verbose", action="store_true", help="let JSBSim print its messages")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: a bar on a terminal, "
+                   f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
     p.add_argument("--plot", type=path, metavar="PATH.png", help="the two fly-outs against time")
     p.set_defaults(func=cmd_crosscheck, psi=None, alpha_trim=None, weight_lb=None, altitude_ft=0.0,
                    temp_offset_c=0.0)
 
     p = sub.add_parser("report", help="the cross-validation report: one HTML page and its tables as CSV")
     p.add_argument("--out", type=path, required=True, help="folder for index.html and the CSV files")
-    p.add_argument("--quick", action="store_true", help="a reduced grid (about a minute)")
-    p.add_argument("--workers", type=whole, default=D.REPORT_WORKERS,
-                   help=f"local worker processes (default {D.REPORT_WORKERS})")
+    p.add_argument("--quick", action="store_true", help="a reduced grid (under a minute; default: the full grid)")
+    _add_report_options(p)
     p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("demo", help="the headline analysis: launch and trim speeds of the four aircraft")
-    p.add_argument("--out", type=path, default=Path("out"), help="output folder for the report (default out/)")
-    p.add_argument("--workers", type=whole, default=D.REPORT_WORKERS,
-                   help=f"local worker processes (default {D.REPORT_WORKERS})")
+    p.add_argument("--out", type=path, default=Path("out"), help="output folder for the quick report (default out/)")
     p.add_argument("--no-report", action="store_true", help="the table only, without the report")
+    _add_report_options(p)
     p.set_defaults(func=cmd_demo)
     return parser
 

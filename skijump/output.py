@@ -1,12 +1,12 @@
 """What the command line prints and writes: text tables with units, JSON, atomic CSV files."""
 
-from aircraft import jsonable, write_atomic, write_csv_atomic
+from aircraft import jsonable, write_atomic, write_csv_atomic, write_frame_csv
 from aircraft.constants import DEG, deg_out, fps_to_kt
 from qdomain import Family, QSolution
 
 from .tables import Column, format_table
 
-__all__ = ["jsonable", "write_atomic", "write_csv_atomic"]
+__all__ = ["jsonable", "write_atomic", "write_csv_atomic", "write_frame_csv"]
 
 
 def _condition_line(sol: QSolution) -> str:
@@ -48,7 +48,7 @@ def qsolve_text(sol: QSolution) -> str:
 
 FAMILY_COLUMNS = [
     Column("tw", "T/W", "{:.3g}"), Column("ramp_deg", "ramp (deg)", "{:g}"),
-    Column("q_launch", "Q launch", "{:.4f}"), Column("v_launch_kt", "V launch (kt)", "{:.2f}"),
+    Column("q_launch", "Q launch", "{:.4f}"), Column("v_launch_kt_q", "V launch (kt)", "{:.2f}"),
     Column("q_trim", "Q trim", "{:.4f}"), Column("v_trim_kt", "V trim (kt)", "{:.2f}"),
     Column("alpha_launch_deg", "alpha launch (deg)", "{:.2f}"),
     Column("accel_along_g", "along accel (g)", "{:.3f}"), Column("accel_normal_g", "normal accel (g)", "{:.3f}"),
@@ -76,7 +76,7 @@ def family_text(family: Family) -> str:
 
 HEADLINE_COLUMNS = [
     Column("aircraft", "aircraft"), Column("tw", "T/W", "{:.2f}"), Column("law", "law"),
-    Column("q_launch", "Q launch", "{:.4f}"), Column("v_launch_kt", "V launch (kt)", "{:.1f}"),
+    Column("q_launch", "Q launch", "{:.4f}"), Column("v_launch_kt_q", "V launch (kt)", "{:.2f}"),
     Column("q_trim", "Q trim", "{:.4f}"), Column("v_trim_kt", "V trim (kt)", "{:.1f}"),
     Column("alpha_launch_deg", "alpha launch (deg)", "{:.2f}"),
     Column("distance_to_trim_ft", "to trim (ft)", "{:,.0f}"), Column("time_to_trim_s", "to trim (s)", "{:.2f}"),
@@ -94,11 +94,17 @@ def headline_text(solutions) -> str:
     ])
 
 
+def wrap(text: str, width: int) -> str:
+    """Each line of ``text`` wrapped at ``width`` characters (figure titles)."""
+    import textwrap
+    return "\n".join(textwrap.fill(line, width) for line in text.split("\n"))
+
+
 def simulate_title(result) -> str:
     fo = result.flyout
     return (f"{fo.aircraft.name}: {fo.law.describe(fo.ramp_rad)}, {fo.controller.name} controller; "
             f"T/W {float(result.runs.tw[0]):g}, ramp {fo.ramp_rad / DEG:g} deg, "
-            f"exit {float(fps_to_kt(result.runs.v_exit_fps[0])):.2f} kt")
+            f"exit {float(fps_to_kt(result.runs.v_exit_fps[0])):.2f} kt true airspeed")
 
 
 def simulate_summary(result) -> dict:
@@ -121,12 +127,19 @@ def sink_text(sink_ft: float) -> str:
     return f"{sink_ft:.2f}" if sink_ft >= 0.01 else f"{sink_ft:.2g}"
 
 
+def small_angle_text(deg: float) -> str:
+    """An angle in deg to 3 decimals, or to 2 significant figures when that would show a sign beside zeros."""
+    if deg == 0:
+        return "0"
+    return f"{deg:+.3f}" if abs(deg) >= 0.0005 else f"{deg:+.2g}"
+
+
 def verdict_text(s: dict) -> str:
     """Which criterion decided the outcome, in words, with its numbers."""
     o, sink = s["outcome"], s["max_sink_ft"]
-    theta = f"theta never below 0 (min {s['min_theta_deg']:+.3f} deg)"
+    theta = f"theta never below 0 (min {small_angle_text(s['min_theta_deg'])} deg)"
     if s["min_theta_deg"] < 0:
-        theta = f"theta went below 0 (min {s['min_theta_deg']:.3f} deg)"
+        theta = f"theta went below 0 (min {small_angle_text(s['min_theta_deg'])} deg)"
     allowed = ("no height loss is allowed" if s["sink_allowed_ft"] == 0
                else f"the allowance is {s['sink_allowed_ft']:g} ft")
     lost = f"it lost {sink_text(sink)} ft below its highest point ({allowed})"
@@ -165,11 +178,11 @@ def simulate_text(result, summary: dict) -> str:
 def launch_speed_text(summary: dict) -> str:
     if summary["method"] == "q":
         return (f"{summary['aircraft']} {summary['law']}, T/W {summary['tw']:g}, ramp {summary['ramp_deg']:g} deg: "
-                f"launch speed {summary['v_launch_kt']:.2f} kt (Q {summary['q_launch']:.4f}), "
+                f"launch speed {summary['v_launch_kt_q']:.2f} kt (Q {summary['q_launch']:.4f}), "
                 f"trim {summary['v_trim_kt']:.2f} kt (Q {summary['q_trim']:.4f}) [Q domain, exact]")
     sink = "theta never below 0" if summary["max_sink_ft"] == 0 else f"sink <= {summary['max_sink_ft']:g} ft"
     return (f"{summary['aircraft']} {summary['law']}, {summary['controller']} controller, T/W {summary['tw']:g}, "
-            f"ramp {summary['ramp_deg']:g} deg: launch speed {summary['v_launch_kt']:.3f} kt "
+            f"ramp {summary['ramp_deg']:g} deg: launch speed {summary['v_launch_kt_sim']:.2f} kt "
             f"(Q {summary['q_launch']:.4f}) for {sink} [time domain, {summary['flyouts']} fly-outs]")
 
 
@@ -179,12 +192,12 @@ def _fmt(x, spec):
 
 def montecarlo_text(s: dict) -> str:
     margin = ("" if s.get("margin_kt") is None
-              else f" ({s['margin_kt']:+.2f} kt on the Q-domain {s['q_launch_kt']:.2f} kt)")
+              else f" ({s['margin_kt']:+.2f} kt on the Q-domain {s['v_launch_kt_q']:.2f} kt)")
     e = s["errors_1sigma"]
     sink = "theta below 0" if s["max_sink_ft"] == 0 else f"sink above {s['max_sink_ft']:g} ft"
     lines = [
         f"{s['aircraft']}: {s['law']}, {s['controller']} controller; T/W {s['tw']:g}, ramp {s['ramp_deg']:g} deg, "
-        f"nominal exit {s['v_nominal_kt']:.2f} kt{margin}",
+        f"nominal exit {s['v_exit_kt_nominal']:.2f} kt{margin}",
         f"errors (1 sigma): thrust {100 * e['thrust_error']:g} %, weight {100 * e['weight_error']:g} %, "
         f"exit speed {e['speed_error_kt']:g} kt, temperature {e['temp_error_c']:g} C; a run fails on {sink}, "
         "impact, stall, or not completing",
@@ -215,7 +228,7 @@ def montecarlo_text(s: dict) -> str:
 def margin_text(s: dict) -> str:
     return "\n".join([
         f"{s['aircraft']}: {s['law']}, {s['controller']} controller; T/W {s['tw']:g}; Q-domain launch speed "
-        f"{s['v_q_launch_kt']:.2f} kt",
+        f"{s['v_launch_kt_q']:.2f} kt",
         f"margin for p_fail <= {s['p_fail_target']:g} at 95 % confidence: {s['margin_kt']:.2f} kt "
         f"(exit at {s['v_exit_kt']:.2f} kt)",
         f"there: p_fail {s['p_fail_at_margin']:.4g}, interval [{s['ci_low']:.4g}, {s['ci_high']:.4g}] "
@@ -235,23 +248,39 @@ def report_text(result) -> str:
 
 def crosscheck_text(r) -> str:
     """The JSBSim cross-check for a person: launch speeds three ways, and the same fly-out compared."""
-    head = (f"{r.get('aircraft', 'F-16')}{' (stock JSBSim f16)' if r.get('stock') else ''}: {r['law']}, "
-            f"T/W {r['tw']:g}, ramp {r['ramp_deg']:g} deg; JSBSim step {r['jsbsim_dt_s']:.5g} s")
-    rows = [{"what": "launch speed, Q domain", "value": r["v_launch_kt_q"], "unit": "kt"},
-            {"what": "launch speed, sim", "value": r["v_launch_kt_sim"], "unit": "kt"},
-            {"what": "launch speed, JSBSim", "value": r["v_launch_kt_jsbsim"], "unit": "kt"},
-            {"what": "same fly-out: max |theta difference|", "value": r["max_dtheta_deg"], "unit": "deg"},
-            {"what": "same fly-out: max |airspeed difference|", "value": r["max_dv_kt"], "unit": "kt"},
-            {"what": "same fly-out: max |height difference|", "value": r["max_dh_ft"], "unit": "ft"}]
+    name = r.get("aircraft", "F-16")  # the stock f16's name already says so
+    head = (f"{name}: {r['law']}, T/W {r['tw']:g}, ramp {r['ramp_deg']:g} deg; JSBSim step "
+            f"{r['jsbsim_dt_s']:.5g} s; speeds are true airspeeds")
+    speed = "{:.2f}"  # one format for every launch speed; their differences are shown relative, below
+    rows = [{"what": "launch speed, Q domain", "value": speed.format(r["v_launch_kt_q"]), "unit": "kt"},
+            {"what": "launch speed, time domain (sim)", "value": speed.format(r["v_launch_kt_sim"]), "unit": "kt"},
+            {"what": "launch speed, JSBSim", "value": speed.format(r["v_launch_kt_jsbsim"]), "unit": "kt"},
+            {"what": "JSBSim / sim - 1", "value": f"{r['v_launch_kt_jsbsim'] / r['v_launch_kt_sim'] - 1:+.2e}",
+             "unit": "-"},
+            {"what": "JSBSim / Q domain - 1", "value": f"{r['v_launch_kt_jsbsim'] / r['v_launch_kt_q'] - 1:+.2e}",
+             "unit": "-"},
+            {"what": "same fly-out: max |theta difference|", "value": f"{r['max_dtheta_deg']:.2e}", "unit": "deg"},
+            {"what": "same fly-out: max |airspeed difference|", "value": f"{r['max_dv_kt']:.2e}", "unit": "kt"},
+            {"what": "same fly-out: max |height difference|", "value": f"{r['max_dh_ft']:.2e}", "unit": "ft"}]
     if "max_dalpha_deg" in r:
-        rows.append({"what": "same fly-out: max |alpha difference|", "value": r["max_dalpha_deg"], "unit": "deg"})
-    table = format_table(rows, [Column("what", "quantity"), Column("value", "value", "{:.6g}"), Column("unit", "unit")])
+        rows.append({"what": "same fly-out: max |alpha difference|", "value": f"{r['max_dalpha_deg']:.2e}",
+                     "unit": "deg"})
+    table = format_table(rows, [Column("what", "quantity"), Column("value", "value"), Column("unit", "unit")])
     lines = [head, "", table]
     if r.get("dt_study"):
         half = r["dt_study"][-1]
         lines += ["", f"at half the JSBSim step ({half['dt_s']:.5g} s): launch speed "
-                      f"{half['v_launch_kt_jsbsim']:.6g} kt, max |theta difference| {half['max_dtheta_deg']:.3g} deg"]
+                      f"{half['v_launch_kt_jsbsim']:.2f} kt (JSBSim / sim - 1 = "
+                      f"{half['launch_rel_diff_vs_sim']:+.2e}), "
+                      f"max |theta difference| {half['max_dtheta_deg']:.2e} deg"]
     if r.get("gap"):
-        lines += ["", "gap between the stock f16 and the Q domain, by source (kt):"]
-        lines += [f"  {k}: {v:+.4g}" for k, v in r["gap"].items() if isinstance(v, int | float)]
+        g = r["gap"]
+        parts = [("trim elevator", "trim_elevator_kt"), ("JSBSim integration and world", "jsbsim_integration_kt"),
+                 ("pitch dynamics (trim drift with dynamic pressure)", "pitch_dynamics_kt"),
+                 ("thrust change with speed", "thrust_change_with_speed_kt"),
+                 ("flap switching, on the launch speed", "flap_switching_on_launch_speed_kt")]
+        rows = [{"what": what, "kt": g[key]} for what, key in parts if key in g]
+        rows.append({"what": "total: JSBSim stock f16 - Q domain (elevator-0 polar)", "kt": g.get("total_kt")})
+        lines += ["", "the gap between the stock f16 and the Q domain, by source:",
+                  format_table(rows, [Column("what", "source"), Column("kt", "gap component (kt)", "{:+.2f}")])]
     return "\n".join(lines)

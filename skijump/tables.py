@@ -19,7 +19,9 @@ class Column:
             return "yes" if value else "no"
         if isinstance(value, str):
             return value
-        return self.fmt.format(value)
+        text = self.fmt.format(value)
+        # no negative zero: a value that rounds to zero is shown without a sign
+        return text.lstrip("-") if text.startswith("-") and not any(ch in "123456789" for ch in text) else text
 
 
 def format_table(rows: Sequence[dict], columns: Sequence[Column]) -> str:

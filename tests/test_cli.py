@@ -14,7 +14,7 @@ def run(*args):
     return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=120)
 
 
-QSOLVE_KEYS = {"aircraft", "law", "tw", "ramp_deg", "q_trim", "q_launch", "v_trim_kt", "v_launch_kt",
+QSOLVE_KEYS = {"aircraft", "law", "tw", "ramp_deg", "q_trim", "q_launch", "v_trim_kt", "v_launch_kt_q",
                "alpha_launch_deg", "accel_along_g", "accel_normal_g", "dtheta_dq"}
 
 
@@ -61,7 +61,7 @@ def test_qfamily_tw_and_ramp(tmp_path):
     assert "thrust below drag" in r.stdout
     r = run("qfamily", "--aircraft", "F-15", "--law", "optimum-alpha", "--vary", "tw", "--values", "0.6", "1.0",
             "2.0", "--json")
-    rows = json.loads(r.stdout)
+    rows = json.loads(r.stdout)["rows"]
     assert [row["tw"] for row in rows] == [0.6, 1.0, 2.0] and all(row["ramp_deg"] == 15 for row in rows)
     assert rows[0]["q_launch"] > rows[1]["q_launch"] > rows[2]["q_launch"]
 
@@ -164,12 +164,12 @@ def test_launch_speed_q_and_time():
     t = json.loads(run(*base, "--method", "time", "--controller", "ideal").stdout)
     d = json.loads(run(*base, "--method", "time").stdout)  # the default controller, as every command that flies
     for data in (q, t, d):
-        assert {"method", "q_launch", "v_launch_kt"} <= set(data)
+        assert {"method", "q_launch"} <= set(data)
     assert q["method"] == "q" and t["method"] == "time" and d["controller"] == "default"
-    assert t["v_launch_kt"] == pytest.approx(q["v_launch_kt"], rel=1e-6)
-    assert 0 < d["v_launch_kt"] / q["v_launch_kt"] - 1 < 5e-3
+    assert t["v_launch_kt_sim"] == pytest.approx(q["v_launch_kt_q"], rel=1e-6)
+    assert 0 < d["v_launch_kt_sim"] / q["v_launch_kt_q"] - 1 < 5e-3
     sink = json.loads(run(*base, "--method", "time", "--max-sink-ft", "5").stdout)
-    assert sink["v_launch_kt"] < t["v_launch_kt"]
+    assert sink["v_launch_kt_sim"] < t["v_launch_kt_sim"]
 
 
 @pytest.fixture
@@ -185,7 +185,7 @@ def no_pitch_file(tmp_path):
     (["--v-exit-kt", "-20"], "--v-exit-kt -20 kt is not allowed"),
     (["--v-exit-kt", "100", "--controller", "pid"], "argument --controller: invalid choice: 'pid'"),
     (["--v-exit-kt", "100", "--dt", "0.5"], "--dt 0.5 s is not allowed: it must be in [0.0001, 0.1] s"),
-    (["--v-exit-kt", "100", "--thrust-model", "table"], "has no propulsion.thrust_table"),
+    (["--v-exit-kt", "100", "--thrust-model", "table", "--aircraft", "F-15"], "has no propulsion.thrust_table"),
 ])
 def test_simulate_bad_input(extra, message):
     r = run("simulate", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi", *extra)

@@ -341,7 +341,7 @@ def _variant(tmp_path, old, new, extra=None):
     ("iyy_slug_ft2 = { value = 55814,", "iyy_slug_ft2 = { value = 1e-300,", None, "pitch radius of gyration"),
     ('model = "analytic"', 'model = "table"\ntable = { file = "aero.csv", source = "test" }',
      {"aero.csv": "alpha_deg,cl,cd\n-10,-0.4,0.05\n0,0.4,-0.01\n30,2.7,0.9\n"}, "cd -0.01 is out of range"),
-    ('thrust_angle_deg = {', 'thrust_table = { file = "t.csv", source = "test" }\nthrust_angle_deg = {',
+    ('thrust_table = { file = "shipped:f16_thrust.csv",', 'thrust_table = { file = "t.csv",',
      {"t.csv": "airspeed_kt,thrust_ratio\n0,1\n400,1e300\n"}, "thrust_ratio 1e+300 is out of range"),
     ('name = "F-16"', 'name = "F-16\\nbad: line"', None, "one line of printable characters"),
 ])

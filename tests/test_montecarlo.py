@@ -125,7 +125,7 @@ def test_montecarlo_cli_json_and_out(tmp_path):
                 "--speed-error-sigma-kt", "3", "--json", "--out", str(out), "--workers", "2")
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
-    assert {"runs", "failures", "p_fail", "ci_low", "ci_high", "v_nominal_kt", "elapsed_s"} <= set(s)
+    assert {"runs", "failures", "p_fail", "ci_low", "ci_high", "v_exit_kt_nominal", "elapsed_s"} <= set(s)
     assert s["runs"] == 3000 and s["ci_low"] <= s["p_fail"] <= s["ci_high"]
     table = pd.read_parquet(out)
     assert len(table) == 3000 and table["failed"].sum() == s["failures"]

@@ -41,5 +41,5 @@ def test_differences_sees_a_change():
 @pytest.mark.slow
 @pytest.mark.parametrize("record", RECORDS, ids=[" ".join(a for a in r["argv"] if a != "--json") for r in RECORDS])
 def test_output_unchanged(record):
-    got = strip(run_json(record["argv"]))
+    got = strip(run_json(record["argv"]), record["argv"][0])
     assert differences(record["output"], got) == []

@@ -61,10 +61,10 @@ def test_case2_the_q_domain_goes_through_its_turning_point():
     q = run("launch-speed", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "18", "--law", "constant-psi", "--method",
             "q", "--json")
     assert q.returncode == 0, q.stderr
-    v_q = json.loads(q.stdout)["v_launch_kt"]
+    v_q = json.loads(q.stdout)["v_launch_kt_q"]
     t = json.loads(run("launch-speed", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "18", "--law", "constant-psi",
                        "--method", "time", "--controller", "ideal", "--json").stdout)
-    assert t["v_launch_kt"] == pytest.approx(v_q, rel=1e-6) and v_q == pytest.approx(98.11, abs=0.01)
+    assert t["v_launch_kt_sim"] == pytest.approx(v_q, rel=1e-6) and v_q == pytest.approx(98.11, abs=0.01)
     sim = json.loads(run("simulate", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "18", "--law", "constant-psi",
                          "--controller", "ideal", "--v-exit-kt", "98.2", "--json").stdout)
     assert sim["min_theta_deg"] >= 0 and sim["outcome"] == "flyaway"

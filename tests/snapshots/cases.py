@@ -11,6 +11,12 @@ through its turning point); the F-4 at 100 kt is an impact, not a flyaway; a sin
 (the F-16 with --max-sink-ft 3 flies on to completion, the Monte Carlo runs that sink fly on: their sink
 and x_trim percentiles, and an impact count); completion holds for 1 s (the cross-check compares 1 s more
 of the fly-out).
+
+Issue 12 (one vocabulary) renamed keys and did not re-record: the recorded numbers were kept and their keys
+renamed in the file (``v_launch_kt`` -> ``v_launch_kt_q`` in the Q domain and ``v_launch_kt_sim`` in the time
+domain; ``q_launch_kt``, ``v_q_launch_kt`` -> ``v_launch_kt_q``; ``v_nominal_kt`` -> ``v_exit_kt_nominal``; a
+family's list under ``rows``), so the test still shows every number unchanged. The keys it added are left out
+of the comparison (``ADDED``): ``inputs`` (the command line echoed) and the margin's case description.
 """
 
 import contextlib
@@ -24,6 +30,9 @@ SNAPSHOT = HERE / "redesign.json"
 
 # Keys that measure the machine, not the answer.
 VOLATILE = {"elapsed_s", "runs_per_s", "model_path", "version", "workers", "out"}
+# Keys added after the recording (issue 12), which describe the inputs rather than compute anything new.
+ADDED = {"inputs"}
+ADDED_TO_MARGIN = {"ramp_deg", "weight_lb", "altitude_ft", "temp_offset_c", "max_sink_ft", "errors_1sigma"}
 
 NOMINAL_TW = {"F-4": "0.52", "A-10": "0.34", "F-15": "0.71", "F-16": "0.57"}
 LAWS = ("constant-psi", "optimum-alpha")
@@ -74,9 +83,11 @@ def run_json(argv: list[str]):
     return json.loads(buf.getvalue())
 
 
-def strip(value):
+def strip(value, command: str = ""):
+    """The output without what measures the machine and without the keys added after the recording."""
     if isinstance(value, dict):
-        return {k: strip(v) for k, v in value.items() if k not in VOLATILE}
+        drop = VOLATILE | ADDED | (ADDED_TO_MARGIN if command == "margin" else set())
+        return {k: strip(v) for k, v in value.items() if k not in drop}
     if isinstance(value, list):
         return [strip(v) for v in value]
     return value
@@ -86,7 +97,7 @@ def main():
     records = []
     for argv in commands():
         print(" ".join(argv), file=sys.stderr, flush=True)
-        records.append({"argv": argv, "output": strip(run_json(argv))})
+        records.append({"argv": argv, "output": strip(run_json(argv), argv[0])})
     SNAPSHOT.write_text(json.dumps(records, indent=1) + "\n")
     print(f"{len(records)} commands kept in {SNAPSHOT}", file=sys.stderr)
 

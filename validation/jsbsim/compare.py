@@ -28,6 +28,7 @@ import pandas as pd
 
 from aircraft import DEG, Aircraft, InfeasibleError, InputError, load_aircraft
 from aircraft.constants import G0_FT_S2
+from aircraft.progress import bar as progress_bar
 from qdomain import ConstantPitch, Law, OptimumAlpha, QCase, make_law, solve
 from sim import Flyout, PitchController, launch_speeds
 
@@ -75,7 +76,7 @@ def gravity_prediction(ac: Aircraft, tw: float, ramp_rad: float, law, g_ft_s2: f
 
 def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law: Law | str = "constant-psi",
                stock: bool = False, verbose: bool = False, dt_s: float = DT_S, rel_tol: float = 1e-5,
-               world_studies: bool = True) -> CrosscheckResult:
+               world_studies: bool = True, progress: bool = False) -> CrosscheckResult:
     """The whole cross-check of one case (see the module docstring).
 
     Parameters
@@ -95,6 +96,8 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
         The launch-speed searches' bracket width relative to the speed (the answer is interpolated inside).
     world_studies : bool
         Also measure the Earth-sphere gravity and the standard atmosphere (two more searches).
+    progress : bool
+        Searches done, on stderr.
 
     Returns
     -------
@@ -110,7 +113,10 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
     if stock:
         if law.held_attitude(ramp) is None:
             raise InputError("`stock` flies the shipped f16 with a pitch-attitude hold: use `law` constant-psi")
-        values = gap_study(tw, ramp, dt_s, rel_tol, verbose)
+        with progress_bar(1, "crosscheck, stock f16", "studies", progress) as bar:
+            bar.set_postfix_str("extraction, trim, and six launch-speed searches")
+            values = gap_study(tw, ramp, dt_s, rel_tol, verbose)
+            bar.update(1)
         values["ramp_deg"] = ramp_deg
         histories = values.pop("histories")
         return CrosscheckResult(values, histories)
@@ -119,13 +125,17 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
     q = solve(QCase(ac, tw, ramp, law))
     if not q.feasible:
         raise InfeasibleError(f"{ac.name}: the Q-domain case is {q.reason}")
+    bar = progress_bar(3 + 2 * world_studies, f"crosscheck {ac.name} {law.name}", "searches", progress)
+    bar.set_postfix_str("time-domain search")
     v_sim_found = launch_speeds(flyout, [tw], rel_tol=1e-9)[0]
     if not v_sim_found.found:
         raise InfeasibleError(f"{ac.name}: sim finds no launch speed ({v_sim_found.reason})")
     v_sim = v_sim_found.v_launch_kt
     ref = sim_history(flyout, v_sim, tw)
+    bar.update(1)
     study, histories = [], {}
     for step in (dt_s, dt_s / 2):
+        bar.set_postfix_str(f"JSBSim at {step:.4g} s")
         setup = JsbsimSetup(dt_s=step, verbose=verbose)
         flight = fly(flyout, [v_sim], tw, setup, record=True)[0]
         found = launch_speed(flyout, tw, v_sim, setup, rel_tol=rel_tol)
@@ -134,6 +144,7 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
                       "launch_rel_diff_vs_sim": v_js / v_sim - 1.0,
                       "min_theta_deg_at_v_sim": flight.min_theta_rad / DEG, "flyouts": found.flyouts})
         histories["jsbsim" if step == dt_s else "jsbsim_half_dt"] = flight.history
+        bar.update(1)
     coarse, fine = study
     order = {key: _order(coarse[key], fine[key]) for _, key in COMPARED}
     order["launch"] = _order(coarse["launch_rel_diff_vs_sim"], fine["launch_rel_diff_vs_sim"])
@@ -158,8 +169,11 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
                    "model_path": str(write_aircraft(ac, Planet.flat()).model_path), "version": _jsbsim_version()},
     }
     if world_studies:
+        bar.set_postfix_str("JSBSim's Earth sphere and standard atmosphere")
         result["world"] = _world_studies(ac, flyout, tw, ramp, law, dt_s, coarse["v_launch_kt_jsbsim"], rel_tol,
                                          verbose)
+        bar.update(2)
+    bar.close()
     return CrosscheckResult(result, histories)
 
 
@@ -242,16 +256,22 @@ def crosscheck_figure(result: CrosscheckResult):
     return fig
 
 
+REPORT_CASES = tuple((name, law) for name in ("F-4", "A-10", "F-15", "F-16") for law in ("constant-psi",
+                                                                                             "optimum-alpha"))
+"""The report's JSBSim cases: each shipped aircraft at its nominal T/W, ramp 15 deg, both laws."""
+REPORT_CASES_QUICK = (("F-16", "constant-psi"), ("F-16", "optimum-alpha"))
+
+
 def report_rows(quick: bool = False) -> tuple[pd.DataFrame, pd.DataFrame, list[str]]:
-    """What the cross-validation report shows (validation/report.py): one row per shipped aircraft (constant
-    psi, nominal T/W, ramp 15 deg) with the launch speeds and the largest differences over the same fly-out;
-    the stock f16's launch speeds and gap sources (kt), one row each; and notes. ``quick``: brackets of 1e-3
-    and no world studies (about 13 s instead of about 25 s)."""
-    rel_tol = 1e-3 if quick else 1e-5
+    """What the cross-validation report shows (validation/report/page.py): one row per case of
+    ``REPORT_CASES`` with the launch speeds and the largest differences over the same fly-out; the stock f16's
+    launch speeds and gap sources (kt), one row each; and notes. ``quick``: the F-16 only, brackets of 1e-4
+    and no world studies."""
+    rel_tol = 1e-4 if quick else 1e-5
     rows = []
-    for name in ("F-4", "A-10", "F-15", "F-16"):
+    for name, law_name in REPORT_CASES_QUICK if quick else REPORT_CASES:
         ac = load_aircraft(name)
-        r = crosscheck(ac, ac.nominal_tw, 15.0, ConstantPitch(), rel_tol=rel_tol, world_studies=not quick)
+        r = crosscheck(ac, ac.nominal_tw, 15.0, make_law(law_name), rel_tol=rel_tol, world_studies=not quick)
         fine = r["dt_study"][1]
         world = r.get("world", {})
         h = r.histories
@@ -268,20 +288,20 @@ def report_rows(quick: bool = False) -> tuple[pd.DataFrame, pd.DataFrame, list[s
                      "standard_atmosphere_shift_rel": world.get("standard_atmosphere_shift_rel", math.nan)})
     s = crosscheck("F-16", 0.57, 15.0, ConstantPitch(), stock=True, rel_tol=rel_tol)
     g = s["gap"]
-    stock = pd.DataFrame([
-        {"item": "Q domain, elevator-0 polar extracted from JSBSim", "kt": s["v_launch_kt_q_clean"]},
-        {"item": "Q domain, trimmed polar (elevator for zero pitching moment, thrust line included)",
-         "kt": s["v_launch_kt_q"]},
-        {"item": "JSBSim, extracted aircraft, exact attitude hold", "kt": s["v_launch_kt_jsbsim_exact_hold"]},
-        {"item": "sim, extracted aircraft with JSBSim's thrust against speed", "kt": s["v_launch_kt_sim"]},
-        {"item": "JSBSim stock f16, thrust servoed constant", "kt": s["v_launch_kt_jsbsim_constant_thrust"]},
-        {"item": "JSBSim stock f16, throttle fixed at the exit", "kt": s["v_launch_kt_jsbsim"]},
-        {"item": "gap: trim elevator", "kt": g["trim_elevator_kt"]},
-        {"item": "gap: JSBSim integration and world", "kt": g["jsbsim_integration_kt"]},
-        {"item": "gap: pitch dynamics (trim drift with dynamic pressure)", "kt": g["pitch_dynamics_kt"]},
-        {"item": "gap: thrust change with speed", "kt": g["thrust_change_with_speed_kt"]},
-        {"item": "gap: flap switching, on the launch speed", "kt": g["flap_switching_on_launch_speed_kt"]},
-    ])
+    speeds = [("Q domain, elevator-0 polar extracted from JSBSim", s["v_launch_kt_q_clean"]),
+              ("Q domain, trimmed polar (elevator for zero pitching moment, thrust line included)", s["v_launch_kt_q"]),
+              ("JSBSim, extracted aircraft, exact attitude hold", s["v_launch_kt_jsbsim_exact_hold"]),
+              ("sim, extracted aircraft with JSBSim's thrust against speed", s["v_launch_kt_sim"]),
+              ("JSBSim stock f16, thrust servoed constant", s["v_launch_kt_jsbsim_constant_thrust"]),
+              ("JSBSim stock f16, throttle fixed at the exit", s["v_launch_kt_jsbsim"])]
+    gaps = [("trim elevator", g["trim_elevator_kt"]), ("JSBSim integration and world", g["jsbsim_integration_kt"]),
+            ("pitch dynamics (trim drift with dynamic pressure)", g["pitch_dynamics_kt"]),
+            ("thrust change with speed", g["thrust_change_with_speed_kt"]),
+            ("flap switching, on the launch speed", g["flap_switching_on_launch_speed_kt"])]
+    # launch speeds and the components of the gap between them in separate columns (both kt)
+    stock = pd.DataFrame([{"item": what, "launch_speed_kt": v, "gap_component_kt": math.nan} for what, v in speeds]
+                         + [{"item": f"gap: {what}", "launch_speed_kt": math.nan, "gap_component_kt": v}
+                            for what, v in gaps])
     notes = [
         "JSBSim flies a non-rotating sphere of 100 Earth radii whose GM gives g = 32.174 ft/s^2, with the air held "
         "at the sea-level density: the SPEC's world. On JSBSim's Earth-sized sphere (32.147 ft/s^2) the launch "

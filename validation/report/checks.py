@@ -23,8 +23,11 @@ DEFAULT_TOLERANCES: dict[str, tuple[float | None, float | None]] = {
     "time.default_opt_gap_low": (0.0, None),  # the Q domain's optimum alpha is a bound no controller beats
     "time.default_opt_gap_high": (None, 0.25),  # seen 1.8-18.4 % (validation/notes/time-vs-q.md)
     # JSBSim (relative launch-speed differences; the theta difference over JSBSim's own error estimate)
+    "jsbsim.launch_vs_sim": (None, 5e-4),  # seen <= 1.1e-4 at JSBSim's 1/120 s (first order in its step)
     "jsbsim.launch_vs_q_low": (-1e-4, None),
     "jsbsim.launch_vs_q_high": (None, 5e-3),
+    "jsbsim.opt_launch_vs_q_low": (0.0, None),  # the Q domain's optimum alpha is a bound JSBSim cannot beat
+    "jsbsim.opt_launch_vs_q_high": (None, 0.25),  # as the time domain's controller gap
     "jsbsim.theta_over_own_error": (None, 1.5),
     # Monte Carlo (per aircraft keys are added by the section: montecarlo.<aircraft>.*)
     # figures (figures.<n>: plotted data against a fresh solve, relative)

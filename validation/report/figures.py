@@ -27,6 +27,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from aircraft import DEG, InputError, OutputSet, load_aircraft
+from aircraft.progress import bar as progress_bar
 from qdomain import (
     ConstantPitch,
     Law,
@@ -228,7 +229,7 @@ def _efficiency_limits(launch_values: Sequence[float]) -> tuple[float, float]:
 
 def _q_axis(ax, case: QCase):
     """Label the Q axis, start it at Q = 0 and add the knots axis for ``case`` on top."""
-    ax.set_xlabel(r"Q = $\rho V^2 S / (2W)$ (nondimensional airspeed)")
+    ax.set_xlabel(r"Q = $\rho V^2 S / (2W)$ (nondimensional dynamic pressure)")
     ax.set_xlim(left=0.0)
     ax.grid(True, alpha=0.3)
     _knots_axis(ax, case, "x")
@@ -633,9 +634,9 @@ def figure(n: int) -> Figure:
 
 
 
-def make_figures(out_dir, numbers: Iterable[int] | None = None) -> list[Path]:
+def make_figures(out_dir, numbers: Iterable[int] | None = None, progress: bool = False) -> list[Path]:
     """Write ``figNN.png`` into ``out_dir`` for each figure number (default: all 33); returns the
-    paths in figure order. All the runs are solved in one batch first."""
+    paths in figure order. All the runs are solved in one batch first; ``progress``: figures drawn, on stderr."""
     wanted = sorted(FIGURES) if numbers is None else sorted(set(numbers))
     unknown = [n for n in wanted if n not in FIGURES]
     if unknown:
@@ -644,10 +645,35 @@ def make_figures(out_dir, numbers: Iterable[int] | None = None) -> list[Path]:
     paths = [out / f"fig{n:02d}.png" for n in wanted]
     with OutputSet() as outputs:  # every path checked first; all renamed into place together at the end
         files = [outputs.reserve(p, "out") for p in paths]
-        sols = solve_runs(r for n in wanted for r in FIGURES[n].runs)
-        for n, f in zip(wanted, files, strict=True):
-            render(FIGURES[n], sols).savefig(f.tmp, format="png", dpi=DPI)
+        runs = [r for n in wanted for r in FIGURES[n].runs]
+        with progress_bar(len(wanted), "figures", "figures", progress) as bar:
+            bar.set_postfix_str(f"solving their {len(runs)} cases in one batch")
+            sols = solve_runs(runs)
+            bar.set_postfix_str("drawing")
+            for n, f in zip(wanted, files, strict=True):
+                render(FIGURES[n], sols).savefig(f.tmp, format="png", dpi=DPI)
+                bar.update(1)
     return paths
+
+
+def draw_failure_curve(ax, curve, color=None, label="p_fail"):
+    """p_fail against margin on a log axis where it is above zero (a log axis has no zero: the margin from
+    which no run fails is marked with a dotted line instead), with its 95 % interval (its upper end is never
+    zero)."""
+    m = curve["margin_kt"].to_numpy()
+    p, lo, hi = (curve[k].to_numpy() for k in ("p_fail", "ci_low", "ci_high"))
+    some = p > 0
+    line, = ax.plot(np.where(some, m, np.nan), np.where(some, p, np.nan), color=color, label=label)
+    ax.fill_between(m, lo, hi, where=some, color=line.get_color(), alpha=0.15, lw=0)
+    ax.plot(np.where(some, np.nan, m), np.where(some, np.nan, hi), color=line.get_color(), lw=0.8, ls="-.")
+    zero = np.flatnonzero(~some)
+    if zero.size:
+        ax.axvline(m[zero[0]], color=line.get_color(), lw=0.8, ls=":")
+    runs = int(curve["runs"].iloc[0])
+    floor = 0.2 / runs  # below the smallest p_fail a run can show (1 / runs)
+    bottom = ax.get_ylim()[0] if ax.get_yscale() == "log" and ax.has_data() else floor
+    ax.set_ylim(bottom=max(min(bottom, floor), 1e-12))
+    return line
 
 
 # ---- what a figure plots, against the solver -------------------------------------------------------

@@ -9,6 +9,7 @@ import base64
 import html
 import io
 import math
+import os
 import platform
 import time
 from collections.abc import Mapping
@@ -18,16 +19,28 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from aircraft import DEG, SEA_LEVEL, AtomicFolder, OutputSet, load_aircraft, output_set, shipped_aircraft_names
+from aircraft import (
+    DEG,
+    SEA_LEVEL,
+    AtomicFolder,
+    OutputSet,
+    load_aircraft,
+    output_set,
+    shipped_aircraft_names,
+    write_frame_csv,
+)
 from aircraft.defaults import RAMP_DEG
+from aircraft.progress import bar as progress_bar
+from aircraft.vocabulary import header
 from montecarlo.execute import check_workers
-from qdomain import ConstantPitch, QCase, headline_cases, solve, solve_batch
+from qdomain import LAWS, QCase, headline_cases, make_law, solve, solve_batch
 
 from . import time_domain
 from .checks import DEFAULT_TOLERANCES, FAIL, FIGURE_AGAINST_SOLVER, MONTECARLO_MISMATCHES, Check, Explanation
 from .checks import headline as headline
 from .report_numbers import AGREES, REPORT_NUMBERS
 
+LAW_NAMES = tuple(LAWS)
 MC_ERRORS = {"thrust_sigma": 0.03, "weight_sigma": 0.02, "speed_sigma_kt": 3.0, "temp_sigma_c": 5.0}
 MC_P_FAIL = 0.01
 FRESH_SEED = 2  # the margin is found on seed 1's runs and checked on seed 2's
@@ -75,7 +88,7 @@ class ReportResult:
 
 def headline_section() -> Section:
     sols = solve_batch(headline_cases(RAMP_DEG * DEG))
-    frame = pd.DataFrame([{k: s.summary()[k] for k in ("aircraft", "law", "tw", "q_launch", "v_launch_kt", "q_trim",
+    frame = pd.DataFrame([{k: s.summary()[k] for k in ("aircraft", "law", "tw", "q_launch", "v_launch_kt_q", "q_trim",
                                                          "v_trim_kt", "alpha_launch_deg", "distance_to_trim_ft",
                                                          "time_to_trim_s")} for s in sols])
     sec = Section("headline", "Launch and trim speeds (Q domain)",
@@ -156,24 +169,43 @@ def jsbsim_section(quick: bool) -> tuple[Section, list, dict]:
     frame, stock, notes = report_rows(quick=quick)
     sec = Section("jsbsim", "Time domain against JSBSim",
                   "JSBSim 1.3.3 flies models generated from the same aircraft files (same mass, inertia, geometry, "
-                  "thrust, aerodynamics, pitch model and controller); and the stock JSBSim F-16 as shipped, against "
-                  "the Q domain fed with aerodynamics and thrust extracted from JSBSim itself.")
-    sec.tables.append(("Generated models: launch speeds (kt) and the largest differences over the same fly-out",
+                  "thrust, aerodynamics, pitch model and controller), for both laws; and the stock JSBSim F-16 as "
+                  "shipped, against the Q domain fed with aerodynamics and thrust extracted from JSBSim itself.")
+    sec.tables.append(("Generated models: launch speeds and the largest differences over the same fly-out",
                        frame, "jsbsim.csv"))
     if stock is not None:
-        sec.tables.append(("Stock JSBSim F-16", stock, "jsbsim_stock_f16.csv"))
+        sec.tables.append(("Stock JSBSim F-16: launch speeds and the gap to the Q domain by source", stock,
+                           "jsbsim_stock_f16.csv"))
     sec.notes.extend(notes)
-    rel = frame["v_launch_kt_jsbsim"] / frame["v_launch_kt_q"] - 1
+    rel_q = frame["v_launch_kt_jsbsim"] / frame["v_launch_kt_q"] - 1
+    rel_sim = frame["v_launch_kt_jsbsim"] / frame["v_launch_kt_sim"] - 1
+    psi, opt = (frame["law"] == "constant-psi").to_numpy(), (frame["law"] == "optimum-alpha").to_numpy()
     checks = [
-        Check("jsbsim", "jsbsim.launch_vs_q_low", "JSBSim (generated models, default controller): smallest relative "
-              "excess of its launch speed over the Q domain's", float(np.nanmin(rel))),
-        Check("jsbsim", "jsbsim.launch_vs_q_high", "JSBSim: largest relative excess of its launch speed over the Q "
-              "domain's", float(np.nanmax(rel))),
-        Check("jsbsim", "jsbsim.theta_over_own_error", "Same fly-out, sim against JSBSim: largest |theta difference| "
-              "over JSBSim's own error estimate (from its run at half the step)",
+        Check("jsbsim", "jsbsim.launch_vs_sim", "JSBSim against the time domain, same controller, both laws: largest "
+              "|relative difference| of the launch speed", float(np.nanmax(np.abs(rel_sim)))),
+        Check("jsbsim", "jsbsim.launch_vs_q_low", "Constant psi: smallest relative excess of JSBSim's launch speed "
+              "over the Q domain's", _nan_min(rel_q[psi])),
+        Check("jsbsim", "jsbsim.launch_vs_q_high", "Constant psi: largest relative excess of JSBSim's launch speed "
+              "over the Q domain's", _nan_max(rel_q[psi])),
+        Check("jsbsim", "jsbsim.opt_launch_vs_q_low", "Optimum alpha: smallest relative excess of JSBSim's launch "
+              "speed over the Q domain's (its optimum is a bound)", _nan_min(rel_q[opt])),
+        Check("jsbsim", "jsbsim.opt_launch_vs_q_high", "Optimum alpha: largest relative excess of JSBSim's launch "
+              "speed over the Q domain's", _nan_max(rel_q[opt])),
+        Check("jsbsim", "jsbsim.theta_over_own_error", "Same fly-out, sim against JSBSim, both laws: largest |theta "
+              "difference| over JSBSim's own error estimate (from its run at half the step)",
               float(np.nanmax(frame["max_dtheta_deg"] / frame["jsbsim_theta_error_deg"]))),
     ]
     return sec, checks, {}
+
+
+def _nan_min(values) -> float:
+    values = np.asarray(values, float)
+    return float(np.nanmin(values)) if values.size else math.nan
+
+
+def _nan_max(values) -> float:
+    values = np.asarray(values, float)
+    return float(np.nanmax(values)) if values.size else math.nan
 
 
 def montecarlo_section(quick: bool, workers: int) -> tuple[Section, list, dict]:
@@ -186,10 +218,12 @@ def montecarlo_section(quick: bool, workers: int) -> tuple[Section, list, dict]:
     p_fail = 0.05 if quick else MC_P_FAIL
     margins = (0.0, 2.5, 5.0, 10.0)
     rows, curves, checks, ranges = [], [], [], {}
-    for name in shipped_aircraft_names():
-        ac = load_aircraft(name)
-        v_q = solve(QCase(ac, ac.nominal_tw, RAMP_DEG * DEG, ConstantPitch())).v_launch_kt
-        flyout = Flyout(ac, RAMP_DEG * DEG, ConstantPitch(), PitchController(), max_sink_ft=0.0)
+    cases = ([("F-16", law) for law in LAW_NAMES] if quick
+             else [(name, law) for name in shipped_aircraft_names() for law in LAW_NAMES])
+    for name, law_name in cases:
+        ac, law = load_aircraft(name), make_law(law_name)
+        v_q = solve(QCase(ac, ac.nominal_tw, RAMP_DEG * DEG, law)).v_launch_kt
+        flyout = Flyout(ac, RAMP_DEG * DEG, law, PitchController(), max_sink_ft=0.0)
         study = Study(flyout, ac.nominal_tw, ac.weight_lb, SEA_LEVEL, v_q, ErrorModel(**MC_ERRORS), runs, seed=1)
         m = margin_study(study, p_fail, workers=workers)
         crit = m.table["critical_margin_kt"].to_numpy()
@@ -202,23 +236,25 @@ def montecarlo_section(quick: bool, workers: int) -> tuple[Section, list, dict]:
         # Fresh runs (another seed) flown at that margin: their failure rate must be consistent with the target.
         fresh = run_study(replace(at_margin, seed=FRESH_SEED), workers=workers).table["failed"].to_numpy()
         fresh_lo, fresh_hi = (float(x) for x in wilson_interval(int(fresh.sum()), fresh.size))
-        rows.append({"aircraft": name, "tw": ac.nominal_tw, "v_q_launch_kt": v_q, "runs": runs,
+        rows.append({"aircraft": name, "law": law_name, "tw": ac.nominal_tw, "v_launch_kt_q": v_q, "runs": runs,
                      "margin_kt_for_p_fail": m.margin_kt, "p_fail_target": p_fail,
                      "ci_high_at_margin": m.summary["ci_high"], "p_fail_flown_at_margin": float(flown.mean()),
                      "p_fail_fresh_seed": float(fresh.mean()), "ci_fresh_seed_low": fresh_lo,
                      "ci_fresh_seed_high": fresh_hi,
-                     **{f"p_fail_at_{g:g}_kt": p for g, p in zip(margins, at["p_fail"], strict=True)}})
-        curves.append((name, m.curve))
-        key = f"montecarlo.{name}"
+                     **{f"p_fail_at_{g:g}_kt_margin": p for g, p in zip(margins, at["p_fail"], strict=True)}})
+        curves.append((f"{name} {law_name}", m.curve))
+        key = f"montecarlo.{name}.{law_name}"
         ranges[f"{key}.mismatches"] = MONTECARLO_MISMATCHES
         ranges[f"{key}.fresh"] = (None, p_fail)
-        checks.append(Check("montecarlo", f"{key}.mismatches", f"{name}: runs flown at the margin whose outcome "
-                            "disagrees with their critical margin", float(mismatches), "runs"))
-        checks.append(Check("montecarlo", f"{key}.fresh", f"{name}: {runs} fresh runs (seed {FRESH_SEED}) flown at the "
+        checks.append(Check("montecarlo", f"{key}.mismatches", f"{name} {law_name}: runs flown at the margin whose "
+                            "outcome disagrees with their critical margin", float(mismatches), "runs"))
+        checks.append(Check("montecarlo", f"{key}.fresh", f"{name} {law_name}: {runs} fresh runs (seed {FRESH_SEED}) "
+                            "flown at the "
                             f"margin: lower end of the 95 % interval of their p_fail, against the target {p_fail:g}",
                             fresh_lo))
     sec = Section("montecarlo", "Monte Carlo: failure probability against margin",
-                  f"Constant psi = 15 deg ramp, default controller, nominal T/W, {runs} runs each (seed 1). Errors, "
+                  f"Both laws (constant psi = ramp), 15 deg ramp, default controller, nominal T/W, {runs} runs each "
+                  f"(seed 1){'; the F-16 only on the quick grid' if quick else ''}. Errors, "
                   f"1 sigma: thrust {100 * MC_ERRORS['thrust_sigma']:g} %, "
                   f"weight {100 * MC_ERRORS['weight_sigma']:g} %, "
                   f"exit speed {MC_ERRORS['speed_sigma_kt']:g} kt, temperature {MC_ERRORS['temp_sigma_c']:g} C. A run "
@@ -258,16 +294,16 @@ def _margin_png(curves, p_fail) -> bytes:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(8, 4.6))
-    for name, c in curves:
-        floor = 0.5 / c["runs"].iloc[0]
-        line, = ax.plot(c["margin_kt"], c["p_fail"].clip(lower=floor), label=name)
-        ax.fill_between(c["margin_kt"], c["ci_low"].clip(lower=floor), c["ci_high"].clip(lower=floor),
-                        color=line.get_color(), alpha=0.15)
+
+    from .figures import draw_failure_curve
+    fig, ax = plt.subplots(figsize=(10, 5.5))
+    ax.set_yscale("log")
+    for k, (name, c) in enumerate(curves):
+        draw_failure_curve(ax, c, color=f"C{k}", label=name)
     ax.axhline(p_fail, color="k", ls="--", lw=0.8, label=f"target {p_fail:g}")
     ax.set_yscale("log")
     ax.set_xlabel("margin above the Q-domain launch speed (kt)")
-    ax.set_ylabel("failure probability")
+    ax.set_ylabel("failure probability (-); dotted: from here no run fails")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     fig.tight_layout()
@@ -277,14 +313,34 @@ def _margin_png(curves, p_fail) -> bytes:
     return buf.getvalue()
 
 
-def versions() -> dict:
-    from importlib.metadata import version
+LIBRARIES = ("numpy", "scipy", "pandas", "matplotlib", "jsbsim", "pyarrow", "tqdm", "numba", "dask", "distributed")
 
-    import jsbsim
-    import scipy
-    return {"skijump": version("skijump"), "python": platform.python_version(), "numpy": np.__version__,
-            "scipy": scipy.__version__, "pandas": pd.__version__, "jsbsim": jsbsim.__version__,
-            "machine": f"{platform.machine()}, {platform.system()}"}
+
+def git_commit() -> str:
+    """The checkout's commit (with '+changes' when files differ from it), or 'not a git checkout'."""
+    import subprocess
+    root = Path(__file__).resolve().parents[2]
+    try:
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short=12", "HEAD"], capture_output=True,
+                              text=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "not a git checkout"
+    return head + (" +changes" if dirty else "")
+
+
+def versions() -> dict:
+    """The version of skijump (and its commit), Python, every library that computes or writes, the machine."""
+    from importlib.metadata import PackageNotFoundError, version
+    out = {"skijump": version("skijump"), "git commit": git_commit(), "python": platform.python_version()}
+    for lib in LIBRARIES:
+        try:
+            out[lib] = version(lib)
+        except PackageNotFoundError:
+            out[lib] = "not installed"
+    out["machine"] = f"{platform.machine()}, {platform.system()}, {os.cpu_count()} cores"
+    return out
 
 
 TITLE = "skijump cross-validation report"
@@ -293,36 +349,45 @@ body{font-family:system-ui,-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;m
 padding:0 24px 48px;color:#1b1f24;line-height:1.45}
 h1{font-size:1.7em;margin:28px 0 4px} h2{font-size:1.3em;margin-top:36px;border-bottom:2px solid #d0d7de;
 padding-bottom:4px} .sub{color:#57606a;margin-top:0}
-table{border-collapse:collapse;margin:10px 0 18px;font-size:.86em;display:block;overflow-x:auto;max-width:100%}
+.scroll{overflow-x:auto;max-width:100%;margin:10px 0 18px;border-left:1px solid #eaeef2}
+table{border-collapse:collapse;font-size:.86em}
 th,td{border:1px solid #d0d7de;padding:4px 8px;text-align:right;white-space:nowrap}
-th{background:#f6f8fa;position:sticky;top:0;white-space:normal;vertical-align:bottom;max-width:110px}
-td.t{text-align:left;white-space:normal;min-width:120px;max-width:360px}
+th{background:#f6f8fa;white-space:normal;vertical-align:bottom;min-width:64px;max-width:180px;hyphens:none;
+word-break:normal;overflow-wrap:normal}
+td.t{text-align:left;white-space:normal;min-width:120px;max-width:420px}
 tr:nth-child(even) td{background:#fbfcfd} .pass{color:#116329;font-weight:600} .fail{color:#b3261e;font-weight:700}
 .badge{display:inline-block;padding:3px 10px;border-radius:12px;font-weight:600}
 .badge.ok{background:#dafbe1;color:#116329} .badge.bad{background:#ffebe9;color:#b3261e}
-figure{margin:12px 0 22px} figure img{max-width:100%;border:1px solid #d0d7de} figcaption{color:#57606a;font-size:.9em}
-.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(520px,1fr));gap:14px}
+figure{margin:16px 0 28px} figure img{width:100%;height:auto;border:1px solid #d0d7de}
+figcaption{color:#1b1f24;font-size:.95em;margin-top:4px}
 .note{background:#f6f8fa;border-left:4px solid #8c959f;padding:8px 12px;margin:8px 0}
 nav a{margin-right:14px} caption{caption-side:top;text-align:left;font-weight:600;padding:4px 0;font-size:1.05em}
 """
 
 
+SIGNED = ("gap", "difference", "shift", "rel_diff")
+"""Columns whose sign matters (a difference): shown with it."""
+
+
 def _cell(value, column: str) -> str:
+    """A value for people: four significant figures, no negative zero, yes/no, '-' for a missing value."""
     if isinstance(value, bool | np.bool_):
         return "yes" if value else "no"
+    if isinstance(value, int | np.integer):
+        return f"{int(value):,}" if abs(int(value)) >= 10_000 else str(int(value))
     if isinstance(value, float | np.floating):
         if math.isnan(value):
             return "-"
-        if column.startswith("gap") or column in ("difference",):
-            return f"{value:+.3g}"
-        return f"{value:.6g}"
+        signed = any(word in column for word in SIGNED)
+        text = f"{value:+.4g}" if signed else f"{value:.4g}"
+        return text.replace("-0", "0", 1) if float(text) == 0 else text
     return html.escape(str(value))
 
 
 def _table_html(caption: str, frame: pd.DataFrame) -> str:
     text_cols = {c for c in frame.columns if frame[c].dtype == object or pd.api.types.is_string_dtype(frame[c])}
-    # Headers break after their underscores, so that wide tables of long column names fit the page.
-    head = "".join(f"<th>{html.escape(str(c)).replace('_', '_<wbr>')}</th>" for c in frame.columns)
+    # Headers in words with their units (aircraft.vocabulary); the CSV files keep the keys.
+    head = "".join(f"<th title='{html.escape(str(c))}'>{html.escape(header(str(c)))}</th>" for c in frame.columns)
     body = []
     for _, row in frame.iterrows():
         cells = []
@@ -333,12 +398,26 @@ def _table_html(caption: str, frame: pd.DataFrame) -> str:
                 cls = ' class="pass"' if v == "pass" else ' class="fail"'
             cells.append(f"<td{cls}>{_cell(v, str(c))}</td>")
         body.append("<tr>" + "".join(cells) + "</tr>")
-    return (f"<table><caption>{html.escape(caption)}</caption><thead><tr>{head}</tr></thead>"
-            f"<tbody>{''.join(body)}</tbody></table>")
+    return (f"<div class='scroll'><table><caption>{html.escape(caption)}</caption><thead><tr>{head}</tr></thead>"
+            f"<tbody>{''.join(body)}</tbody></table></div>")
+
+
+MATHTEXT = {r"\psi": "ψ", r"\theta": "θ", r"\alpha": "α", r"\degree": "°", r"\leq": "≤", r"\geq": "≥",
+            r"\rho": "ρ", r"\Theta": "Θ", r"\,": " "}
+
+
+def plain_title(title: str) -> str:
+    """A matplotlib title (mathtext between $...$) as plain text: '$\\psi$ = 15$\\degree$' -> 'ψ = 15°'."""
+    text = title
+    for tex, char in MATHTEXT.items():
+        text = text.replace(tex, char)
+    text = text.replace("_{", "_").replace("{", "").replace("}", "").replace("$", "")
+    return " ".join(text.split())
 
 
 def _png_html(caption: str, png: bytes) -> str:
     data = base64.b64encode(png).decode("ascii")
+    caption = plain_title(caption)
     return (f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">'
             f"<figcaption>{html.escape(caption)}</figcaption></figure>")
 
@@ -370,29 +449,85 @@ def render(data: ReportData, tolerances: Mapping) -> str:
             parts.append(_table_html(caption, frame))
         for note in s.footnotes:
             parts.append(f"<div class='note'>{html.escape(note)}</div>")
-        if s.figures:
-            parts.append("<div class='grid'>" + "".join(_png_html(c, p) for c, p in s.figures) + "</div>")
+        parts.extend(_png_html(c, p) for c, p in s.figures)  # one a row, at the page's width
     vt = pd.DataFrame([{"package": k, "version": v} for k, v in meta["versions"].items()])
     parts.append("<h2 id='versions'>Versions</h2>" + _table_html("What produced this page", vt))
     parts.append("</body></html>")
     return "\n".join(parts)
 
 
-def compute_report(quick: bool = False, workers: int = 2, with_jsbsim: bool = True) -> ReportData:
-    """Run every section (the expensive part)."""
+SECTIONS = {
+    "time": lambda quick, workers: time_domain_section(quick, workers),
+    "report": lambda quick, workers: report_numbers_section(),
+    "jsbsim": lambda quick, workers: jsbsim_section(quick),
+    "montecarlo": lambda quick, workers: montecarlo_section(quick, workers),
+    "figures": lambda quick, workers: figures_section(quick),
+}
+"""The sections after the headline, in page order: key -> build(quick, workers) -> (Section, checks, ranges)."""
+LONGEST_FIRST = ("jsbsim", "montecarlo", "time", "figures", "report")
+"""The order sections start in when they run side by side (the longest first keeps both cores busy)."""
+
+
+class _BuildSection:
+    """A picklable 'build this section' for worker processes (each section on one core)."""
+
+    def __init__(self, quick: bool):
+        self.quick = quick
+
+    def __call__(self, key: str):
+        t0 = time.perf_counter()
+        return key, SECTIONS[key](self.quick, 1), time.perf_counter() - t0
+
+
+def compute_report(quick: bool = False, workers: int = 2, with_jsbsim: bool = True, cache_dir=None,
+                   progress: bool = False) -> ReportData:
+    """Run every section (the expensive part): side by side on ``workers`` processes, each section read
+    from the cache in ``cache_dir`` when its inputs and the code are those it was computed with.
+
+    Parameters
+    ----------
+    quick : bool
+        The reduced grid (the F-16 only for JSBSim and Monte Carlo, five figures, nominal T/W).
+    workers : int
+        Local processes; sections run side by side, one a process (1: one after another, in this process).
+    with_jsbsim : bool
+        Include the JSBSim section.
+    cache_dir : path, optional
+        Where sections are kept (validation.report.cache); None computes everything and keeps nothing.
+    progress : bool
+        Sections done, on stderr.
+    """
+    from montecarlo.execute import run_local
+
+    from .cache import SectionCache
+
     t0 = time.perf_counter()
+    keys = [k for k in SECTIONS if with_jsbsim or k != "jsbsim"]
+    cache = SectionCache.at(cache_dir)
+    built, seconds, cached = {}, {}, []
+    for key in keys:
+        kept = cache.get(key, quick)
+        if kept is not None:
+            built[key], seconds[key] = kept, 0.0
+            cached.append(key)
+    todo = [k for k in LONGEST_FIRST if k in keys and k not in built]
+    with progress_bar(len(keys), "report", "sections", progress) as bar:
+        bar.update(len(cached))
+        bar.set_postfix_str(", ".join(todo))
+        for key, result, took in run_local(_BuildSection(quick), todo, workers):
+            built[key], seconds[key] = result, took
+            cache.put(key, quick, result)
+            bar.set_postfix_str(f"{key} done in {took:.0f} s", refresh=False)
+            bar.update(1)
     sections, checks, tolerances = [headline_section()], [], dict(DEFAULT_TOLERANCES)
-    builders = [lambda: time_domain_section(quick, workers), report_numbers_section]
-    if with_jsbsim:
-        builders.append(lambda: jsbsim_section(quick))
-    builders += [lambda: montecarlo_section(quick, workers), lambda: figures_section(quick)]
-    for build in builders:
-        sec, cs, ranges = build()
+    for key in keys:
+        sec, cs, ranges = built[key]
         sections.append(sec)
         checks.extend(cs)
         tolerances.update(ranges)
     meta = {"generated": time.strftime("generated %Y-%m-%d %H:%M UTC", time.gmtime()), "quick": quick,
-            "elapsed_s": time.perf_counter() - t0, "versions": versions()}
+            "elapsed_s": time.perf_counter() - t0, "versions": versions(), "cached": cached,
+            "section_seconds": seconds}
     return ReportData(tuple(sections), tuple(checks), meta, tolerances)
 
 
@@ -425,18 +560,20 @@ def write_report_into(data: ReportData, folder: AtomicFolder, tolerances: Mappin
     names = [name for s in data.sections for _, _, name in s.tables]
     for s in data.sections:
         for _, frame, name in s.tables:
-            frame.to_csv(folder.tmp / name, index=False, float_format="%.10g")
+            write_frame_csv(frame, folder.tmp / name)
     rows = tuple(c.row(tol) for c in data.checks)
-    pd.DataFrame(list(rows)).to_csv(folder.tmp / "checks.csv", index=False, float_format="%.10g")
+    write_frame_csv(pd.DataFrame(list(rows)), folder.tmp / "checks.csv")
     (folder.tmp / "index.html").write_text(render(data, tol), encoding="utf-8")
     return ReportResult(folder.path / "index.html", tuple(folder.path / n for n in [*names, "checks.csv"]), rows)
 
 
 def build_report(out_dir, quick: bool = False, tolerances: Mapping | None = None, workers: int = 2,
-                 with_jsbsim: bool = True, outputs: OutputSet | None = None) -> ReportResult:
-    """Compute every section and write the page and its CSV tables as the folder ``out_dir`` (see
-    :func:`write_report`). The folder and ``workers`` are checked before anything is computed."""
+                 with_jsbsim: bool = True, outputs: OutputSet | None = None, cache_dir=None,
+                 progress: bool = False) -> ReportResult:
+    """Compute every section (:func:`compute_report`) and write the page and its CSV tables as the folder
+    ``out_dir`` (see :func:`write_report`). The folder and ``workers`` are checked before anything is computed."""
     check_workers(workers)
     with output_set(outputs) as outputs:
         folder = reserve_report_folder(outputs, out_dir)
-        return write_report_into(compute_report(quick, workers, with_jsbsim), folder, tolerances)
+        data = compute_report(quick, workers, with_jsbsim, cache_dir=cache_dir, progress=progress)
+        return write_report_into(data, folder, tolerances)

@@ -57,8 +57,8 @@ def _grid_rows(name, ramps_deg, which_tws, laws, rel_tol):
             default = launch_speeds(Flyout(ac, ramp * DEG, law, PitchController()), tws, rel_tol=rel_tol)
             for tw, qs, li, ld in zip(tws, q, ideal, default, strict=True):
                 v_q = qs.v_launch_kt if qs.feasible else np.nan
-                rows.append({"aircraft": name, "law": law.name, "ramp_deg": ramp, "tw": tw, "v_q_kt": v_q,
-                             "v_ideal_kt": li.v_launch_kt, "v_default_kt": ld.v_launch_kt,
+                rows.append({"aircraft": name, "law": law.name, "ramp_deg": ramp, "tw": tw, "v_launch_kt_q": v_q,
+                             "v_launch_kt_ideal": li.v_launch_kt, "v_launch_kt_default": ld.v_launch_kt,
                              "gap_ideal": li.v_launch_kt / v_q - 1, "gap_default": ld.v_launch_kt / v_q - 1})
     return rows
 
@@ -75,9 +75,10 @@ def turning_point_rows(cases=TURNING_CASES, dt: float = 0.01) -> pd.DataFrame:
         ac = load_aircraft(name)
         q = solve_batch([QCase(ac, tw, ramp * DEG, ConstantPitch())], record_path=True)[0]
         ideal = launch_speeds(Flyout(ac, ramp * DEG, ConstantPitch(), Ideal()), [tw], dt=dt, rel_tol=1e-10)[0]
-        rows.append({"aircraft": name, "law": ConstantPitch.name, "ramp_deg": ramp, "tw": tw, "v_q_kt": q.v_launch_kt,
+        rows.append({"aircraft": name, "law": ConstantPitch.name, "ramp_deg": ramp, "tw": tw,
+                     "v_launch_kt_q": q.v_launch_kt,
                      "q_launch": q.q_launch, "q_min_on_path": q.path.q_min, "accel_along_g_at_launch": q.accel_along_g,
-                     "v_ideal_kt": ideal.v_launch_kt, "gap_ideal": ideal.v_launch_kt / q.v_launch_kt - 1})
+                     "v_launch_kt_ideal": ideal.v_launch_kt, "gap_ideal": ideal.v_launch_kt / q.v_launch_kt - 1})
     return pd.DataFrame(rows)
 
 
@@ -92,7 +93,7 @@ def turning_point_convergence(dts=(0.005, 0.0025, 0.00125, 0.000625)) -> pd.Data
     rows = []
     for dt in dts:
         v = launch_speeds(fo, [0.34], dt=dt, rel_tol=1e-10, guess_kt=[v_q])[0].v_launch_kt
-        rows.append({"dt_s": dt, "v_q_kt": v_q, "v_ideal_kt": v, "gap_ideal": v / v_q - 1})
+        rows.append({"dt_s": dt, "v_launch_kt_q": v_q, "v_launch_kt_ideal": v, "gap_ideal": v / v_q - 1})
     return pd.DataFrame(rows)
 
 
@@ -111,7 +112,7 @@ def bandwidth_sweep(names=None, bandwidths=BANDWIDTHS_RAD_S, ramp_deg=15.0) -> p
             for w in bandwidths:
                 fo = Flyout(plane, ramp_deg * DEG, law, PitchController(omega_rad_s=w))
                 v = launch_speeds(fo, [ac.nominal_tw], rel_tol=1e-6)[0].v_launch_kt
-                rows.append({"aircraft": name, "effector_limits": limits, "omega_rad_s": w, "v_q_kt": v_q,
+                rows.append({"aircraft": name, "effector_limits": limits, "omega_rad_s": w, "v_launch_kt_q": v_q,
                              "v_time_kt": v, "gap": v / v_q - 1})
     return pd.DataFrame(rows)
 

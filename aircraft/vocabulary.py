@@ -1,0 +1,302 @@
+"""One vocabulary: every JSON key and CSV column the project writes, with its unit and meaning.
+
+Every command's JSON, every CSV file and every table of the report uses these names; the README's
+vocabulary table is this table (tests/test_vocabulary.py holds the two together and checks that every key
+a command writes is here). A name carries its unit (``_kt``, ``_deg``, ``_ft``, ``_s``, ``_lb``, ``_g``);
+speeds are true airspeeds. ``decimals``: how tables for people show the quantity (files keep full precision).
+"""
+
+from dataclasses import dataclass
+
+TRUE_AIRSPEED = "true airspeed"
+
+
+@dataclass(frozen=True)
+class Term:
+    key: str
+    unit: str
+    meaning: str
+    header: str  # a table header for people: words and the unit
+
+
+UNIT_FORMATS = {"kt": "{:.2f}", "deg": "{:.3f}", "deg/s": "{:.3f}", "ft": "{:,.1f}", "s": "{:.2f}",
+                "lb": "{:,.0f}",
+                "g": "{:.3f}", "slug/ft^3": "{:.7f}", "C": "{:.1f}", "-": "{:.4g}", "rad": "{:.4f}", "runs": "{:,.0f}",
+                "slug ft^2": "{:,.0f}", "runs/s": "{:,.0f}", "in": "{:.2f}", "ft/s^2": "{:.4f}", "lb/ft^2": "{:.1f}", "psf": "{:.1f}"}
+"""How a table shows a quantity of each unit (fixed decimals per quantity; four significant figures for
+numbers without a unit)."""
+
+
+def _terms(rows):
+    out = {}
+    for key, unit, meaning, header in rows:
+        if key in out:
+            raise ValueError(f"vocabulary: {key} twice")
+        out[key] = Term(key, unit, meaning, header)
+    return out
+
+
+TERMS = _terms([
+    # the case (inputs, echoed by every command)
+    ("aircraft", "", "aircraft name (or its file's name)", "aircraft"),
+    ("law", "", "angle-of-attack law after the ramp: constant-psi or optimum-alpha", "law"),
+    ("controller", "", "pitch control in the time domain: default (dynamic inversion with the effector's limits) or "
+                       "ideal (the law flown exactly)", "controller"),
+    ("tw", "-", "thrust/weight at the ramp exit", "T/W"),
+    ("ramp_deg", "deg", "ramp exit angle = flight-path angle theta at the exit", "ramp (deg)"),
+    ("psi_deg", "deg", "pitch attitude psi = theta + alpha", "psi (deg)"),
+    ("alpha_max_deg", "deg", "optimum alpha: the alpha limit", "alpha max (deg)"),
+    ("alpha_trim_deg", "deg", "alpha at the trim point", "alpha trim (deg)"),
+    ("weight_lb", "lb", "aircraft weight", "weight (lb)"),
+    ("altitude_ft", "ft", "pressure altitude of the ramp exit", "altitude (ft)"),
+    ("temp_offset_c", "C", "temperature offset from ISA", "ISA offset (C)"),
+    ("density_slug_ft3", "slug/ft^3", "air density", "air density (slug/ft^3)"),
+    ("integrator", "", "time-domain integrator: rk4 (fixed step) or dop853 (adaptive reference)", "integrator"),
+    ("dt_s", "s", "RK4 step", "step (s)"),
+    ("t_max_s", "s", "end of simulated time", "end of time (s)"),
+    ("exit_height_ft", "ft", "height of the ramp exit above the surface (coming down to it is an impact)",
+     "exit height (ft)"),
+    ("alpha_exit_deg", "deg", "alpha at the ramp exit", "alpha at exit (deg)"),
+    ("q_exit_deg_s", "deg/s", "pitch rate at the ramp exit", "pitch rate at exit (deg/s)"),
+    ("thrust_model", "", "constant thrust (the report) or the aircraft file's thrust table against airspeed",
+     "thrust model"),
+    ("max_sink_ft", "ft", "height loss allowed below the highest point reached (0: theta never below zero); in a "
+                          "run's row, the height it lost", "sink (ft)"),
+    ("sink_allowed_ft", "ft", "height loss allowed", "sink allowed (ft)"),
+    ("stall_alpha_deg", "deg", "stall alpha of the aircraft", "stall alpha (deg)"),
+    ("method", "", "launch-speed method: q (Q domain, exact) or time (time-domain search)", "method"),
+    ("rows", "", "the rows of a result that is a table (a family: one row a member)", "rows"),
+    ("inputs", "", "the command's inputs, defaults filled in (the keys of this table, degrees)", "inputs"),
+    ("thrust_error_sigma", "-", "input: 1-sigma thrust error, fraction", "thrust error sigma"),
+    ("weight_error_sigma", "-", "input: 1-sigma weight error, fraction", "weight error sigma"),
+    ("speed_error_sigma_kt", "kt", "input: 1-sigma exit-speed error", "speed error sigma (kt)"),
+    ("temp_offset_sigma_c", "C", "input: 1-sigma temperature error", "temperature error sigma (C)"),
+    ("vary", "", "input: the quantity a family varies (tw or ramp)", "varied"),
+    ("values", "", "input: the family's values (T/W, or ramp in deg)", "values"),
+    ("csv", "", "input: the CSV file written", "csv"), ("plot", "", "input: the figure written", "plot"),
+    ("verbose", "", "input: JSBSim prints its messages", "verbose"),
+    # Q-domain solution
+    ("feasible", "", "the Q domain has a launch speed for this case", "feasible"),
+    ("reason", "", "why a case has no launch speed", "reason"),
+    ("level_at_launch", "", "the aircraft is already trimmed at the launch point", "level at launch"),
+    ("q_launch", "-", "nondimensional dynamic pressure Q = rho V^2 S / (2 W) at the launch point", "Q at launch"),
+    ("q_trim", "-", "Q at the trim point (level flight at alpha trim)", "Q at trim"),
+    ("v_launch_kt_q", "kt", "launch speed from the Q domain: the smallest ramp-exit speed whose theta never goes "
+                            "below zero (true airspeed)", "launch speed, Q domain (kt)"),
+    ("v_launch_kt_sim", "kt", "launch speed from the time-domain simulator with the stated controller",
+     "launch speed, time domain (kt)"),
+    ("v_launch_kt_jsbsim", "kt", "launch speed from JSBSim flying the same case", "launch speed, JSBSim (kt)"),
+    ("v_trim_kt", "kt", "trim speed (true airspeed)", "trim speed (kt)"),
+    ("alpha_launch_deg", "deg", "alpha at the launch point", "alpha at launch (deg)"),
+    ("accel_along_g", "g", "acceleration along the flight path", "along-path accel (g)"),
+    ("accel_normal_g", "g", "acceleration normal to the flight path", "normal accel (g)"),
+    ("dtheta_dq", "rad", "d theta / d Q at the point (rad per unit Q)", "dtheta/dQ (rad)"),
+    ("distance_to_trim_ft", "ft", "distance along the path from the launch point to trim", "to trim, path (ft)"),
+    ("horizontal_distance_to_trim_ft", "ft", "horizontal distance to trim", "to trim, horizontal (ft)"),
+    ("height_gain_ft", "ft", "height gained from the launch point to trim", "height gain (ft)"),
+    ("time_to_trim_s", "s", "time from the launch point to trim", "to trim (s)"),
+    # path columns (Q-domain path and time history)
+    ("q", "-", "nondimensional dynamic pressure Q along the path", "Q"),
+    ("v_kt", "kt", "true airspeed", "airspeed (kt)"),
+    ("theta_deg", "deg", "flight-path (climb) angle", "theta (deg)"),
+    ("alpha_deg", "deg", "angle of attack", "alpha (deg)"),
+    ("time_s", "s", "time from the ramp exit (Q-domain path)", "time (s)"),
+    ("t_s", "s", "time from the ramp exit", "time (s)"),
+    ("distance_ft", "ft", "distance along the path", "distance (ft)"),
+    ("x_ft", "ft", "horizontal distance from the ramp exit", "x (ft)"),
+    ("height_ft", "ft", "height above the ramp exit (Q-domain path)", "height (ft)"),
+    ("h_ft", "ft", "height above the ramp exit", "height (ft)"),
+    ("level_flight", "", "the path point is the trim point", "level flight"),
+    ("q_deg_s", "deg/s", "pitch rate", "pitch rate (deg/s)"),
+    ("q_nd", "-", "nondimensional dynamic pressure Q at the time point", "Q"),
+    ("nz_g", "g", "load factor", "load factor (g)"),
+    ("delta_deg", "deg", "effector (elevator) position, + trailing edge down", "effector (deg)"),
+    ("delta_cmd_deg", "deg", "effector command", "effector command (deg)"),
+    ("saturated", "", "the effector is at its travel or rate limit", "saturated"),
+    # fly-out metrics
+    ("v_exit_kt", "kt", "airspeed at the ramp exit (true airspeed)", "exit speed (kt)"),
+    ("outcome", "", "flyaway, sink, impact, stall, timeout or diverged: the criterion that decided the fly-out",
+     "outcome"),
+    ("min_theta_deg", "deg", "lowest flight-path angle after the exit", "min theta (deg)"),
+    ("drop_below_exit_ft", "ft", "lowest point below the ramp exit", "below exit (ft)"),
+    ("max_alpha_deg", "deg", "highest alpha", "max alpha (deg)"),
+    ("max_nz_g", "g", "highest load factor", "max load factor (g)"),
+    ("t_trim_s", "s", "time to the trim speed", "to trim (s)"),
+    ("x_trim_ft", "ft", "horizontal distance to the trim speed", "to trim (ft)"),
+    ("t_end_s", "s", "time the fly-out was decided", "end (s)"),
+    ("saturation_s", "s", "time the effector spent at a limit", "effector saturated (s)"),
+    ("found", "", "the search found a launch speed", "found"),
+    ("bracket_kt", "kt", "the search's final bracket [fails, flies] (true airspeed)", "bracket (kt)"),
+    ("flyouts", "runs", "fly-outs the search flew", "fly-outs"),
+    # Monte Carlo and margin
+    ("run", "", "run index (with the seed it fixes the run's errors)", "run"),
+    ("seed", "", "random seed", "seed"),
+    ("runs", "runs", "number of runs", "runs"),
+    ("workers", "", "local worker processes", "workers"),
+    ("scheduler", "", "Dask scheduler address", "scheduler"),
+    ("chunk_runs", "runs", "runs per unit of work (does not change results)", "runs per chunk"),
+    ("thrust_error", "-", "a run's thrust error, fraction of the nominal", "thrust error (fraction)"),
+    ("weight_error", "-", "a run's weight error, fraction of the nominal", "weight error (fraction)"),
+    ("speed_error_kt", "kt", "a run's exit-speed error", "exit-speed error (kt)"),
+    ("temp_error_c", "C", "a run's temperature error", "temperature error (C)"),
+    ("errors_1sigma", "", "1-sigma of each error (thrust and weight as fractions, speed kt, temperature C)",
+     "errors (1 sigma)"),
+    ("failed", "", "the run did not fly away", "failed"),
+    ("failures", "runs", "runs that did not fly away", "failures"),
+    ("p_fail", "-", "failure probability (share of runs that fail)", "p_fail"),
+    ("ci_low", "-", "lower end of the 95 % interval of p_fail", "95 % low"),
+    ("ci_high", "-", "upper end of the 95 % interval of p_fail", "95 % high"),
+    ("ci_method", "", "how the interval is computed (Wilson score)", "interval"),
+    ("outcomes", "runs", "runs by outcome", "outcomes"),
+    ("flyaway", "runs", "runs that flew away", "flyaway"),
+    ("sink", "runs", "runs that lost more height than allowed", "sink"),
+    ("impact", "runs", "runs that came down to the surface", "impact"),
+    ("stall", "runs", "runs that passed the stall alpha", "stall"),
+    ("timeout", "runs", "runs not complete by the end of time", "timeout"),
+    ("diverged", "runs", "runs whose state stopped being finite", "diverged"),
+    ("percentiles", "", "percentiles (p1 ... p99) of each run metric, in its unit", "percentiles"),
+    ("p1", "", "1st percentile", "p1"), ("p5", "", "5th percentile", "p5"), ("p50", "", "median", "p50"),
+    ("p90", "", "90th percentile", "p90"), ("p95", "", "95th percentile", "p95"),
+    ("p99", "", "99th percentile", "p99"),
+    ("sensitivity", "", "what drives the failures: one row per error", "sensitivity"),
+    ("error", "", "an error's name", "error"),
+    ("sigma", "", "its 1 sigma, in its unit", "1 sigma"),
+    ("corr_with_failure", "-", "correlation of the error with failure", "corr. with failure"),
+    ("mean_z_of_failures", "-", "mean of the error over the failed runs, in sigmas", "mean of failures (sigma)"),
+    ("p_fail_lowest_tenth", "-", "p_fail of the runs with the lowest tenth of this error", "p_fail, lowest 10 %"),
+    ("p_fail_highest_tenth", "-", "p_fail of the runs with the highest tenth of this error",
+     "p_fail, highest 10 %"),
+    ("share", "-", "its share of the failures explained", "share"),
+    ("elapsed_s", "s", "wall time", "wall time (s)"),
+    ("runs_per_s", "runs/s", "runs flown per second of wall time", "runs/s"),
+    ("out", "", "the file every run was written to", "out"),
+    ("v_exit_kt_nominal", "kt", "nominal exit speed of the study (true airspeed)", "nominal exit speed (kt)"),
+    ("margin_kt", "kt", "exit speed above the Q-domain launch speed", "margin (kt)"),
+    ("p_fail_target", "-", "allowed failure probability (met by the 95 % upper bound)", "p_fail target"),
+    ("p_fail_at_margin", "-", "p_fail of the runs at the margin found", "p_fail at the margin"),
+    ("p_fail_at_zero_margin", "-", "p_fail at the Q-domain launch speed", "p_fail at zero margin"),
+    ("never_fly", "runs", "runs that fail at any exit speed up to the search limit", "never fly"),
+    ("critical_margin_kt", "kt", "the margin a run needs", "critical margin (kt)"),
+    ("critical_margin_percentiles_kt", "kt", "percentiles of the critical margin", "critical margin (kt)"),
+    ("v_needed_kt", "kt", "exit speed a run needs (its launch speed)", "speed needed (kt)"),
+    # JSBSim cross-check
+    ("stock", "", "JSBSim's shipped f16 instead of a generated model", "stock f16"),
+    ("jsbsim_dt_s", "s", "JSBSim's step", "JSBSim step (s)"),
+    ("max_dtheta_deg", "deg", "largest |theta difference| between the two fly-outs at the same exit speed",
+     "max |d theta| (deg)"),
+    ("max_dv_kt", "kt", "largest |airspeed difference|", "max |d V| (kt)"),
+    ("max_dh_ft", "ft", "largest |height difference|", "max |d h| (ft)"),
+    ("max_dalpha_deg", "deg", "largest |alpha difference|", "max |d alpha| (deg)"),
+    ("max_dpsi_deg", "deg", "largest |pitch-attitude difference|", "max |d psi| (deg)"),
+    ("compared_until_s", "s", "the fly-outs are compared up to this time", "compared until (s)"),
+    ("launch_rel_diff_jsbsim_vs_sim", "-", "JSBSim's launch speed over the simulator's, minus 1",
+     "JSBSim / sim - 1"),
+    ("launch_rel_diff_jsbsim_vs_q", "-", "JSBSim's launch speed over the Q domain's, minus 1", "JSBSim / Q - 1"),
+    ("dt_study", "", "the cross-check at JSBSim's step and at half of it", "step study"),
+    ("observed_order", "-", "observed order of each difference in JSBSim's step", "observed order"),
+    ("v_launch_kt_jsbsim_dt0", "kt", "JSBSim's launch speed extrapolated to a zero step", "JSBSim at step 0 (kt)"),
+    ("launch_rel_diff_jsbsim_dt0_vs_sim", "-", "that over the simulator's, minus 1", "JSBSim(step 0) / sim - 1"),
+    ("launch_rel_diff_vs_sim", "-", "JSBSim's launch speed at this step over the simulator's, minus 1",
+     "JSBSim / sim - 1"),
+    ("min_theta_deg_at_v_sim", "deg", "JSBSim's lowest theta at the simulator's launch speed",
+     "JSBSim min theta at the sim's speed (deg)"),
+    ("jsbsim", "", "JSBSim's settings: step, planet, gravity, density, integrators, model, version", "JSBSim"),
+    ("world", "", "launch speed on JSBSim's Earth-sized sphere and in its standard atmosphere", "world"),
+    ("gap", "kt", "stock f16: the launch-speed gap between JSBSim and the Q domain by source", "gap (kt)"),
+    ("v_launch_kt_q_clean", "kt", "stock f16: Q-domain launch speed with the elevator-0 polar",
+     "Q domain, elevator 0 (kt)"),
+    ("v_launch_kt_sim_constant_thrust", "kt", "stock f16: simulator at constant thrust", "sim, constant thrust (kt)"),
+    ("v_launch_kt_jsbsim_constant_thrust", "kt", "stock f16: JSBSim with thrust servoed constant",
+     "JSBSim, constant thrust (kt)"),
+    ("v_launch_kt_jsbsim_exact_hold", "kt", "stock f16: JSBSim with the attitude held exactly",
+     "JSBSim, exact hold (kt)"),
+    ("v_launch_kt_jsbsim_half_dt", "kt", "JSBSim at half its step", "JSBSim, half step (kt)"),
+    ("shipped_weight_lb", "lb", "stock f16: its weight as shipped", "shipped weight (lb)"),
+    ("weight_added_as", "", "stock f16: how the weight was added", "weight added as"),
+    ("cg_in", "in", "stock f16: centre of gravity (x, y, z) in JSBSim's structural frame", "CG (in)"),
+    ("iyy_slug_ft2", "slug ft^2", "pitch moment of inertia", "Iyy (slug ft^2)"),
+    ("planet", "", "JSBSim's world: flat (a sphere of 100 Earth radii) or earth", "planet"),
+    ("gravity_ft_s2", "ft/s^2", "gravity", "g (ft/s^2)"),
+    ("extraction", "", "stock f16: aerodynamics and thrust read from JSBSim at the launch speed", "extraction"),
+    ("flight", "", "stock f16: how the attitude hold flew (errors, elevator, thrust, flap switching)", "flight"),
+    ("item", "", "what a row is", "item"),
+    # the cross-validation report's tables
+    ("section", "", "report: the section a check belongs to", "section"),
+    ("check", "", "report: what a check compares, in words", "check"),
+    ("value", "", "report: the measured value of a check, in its unit", "value"),
+    ("allowed", "", "report: the range a check's value must be in", "allowed"),
+    ("unit", "", "the unit of a row's value", "unit"),
+    ("result", "", "report: pass, 'differs, explained' or FAIL", "result"),
+    ("explanation", "", "report: why a known disagreement with the report is not a failure", "explanation"),
+    ("key", "", "report: a check's or a number's identifier", "key"),
+    ("where", "", "report: where in the report a number is stated", "where in the report"),
+    ("quantity", "", "report: what a number is", "quantity"),
+    ("report", "", "report: the report's value", "report's value"),
+    ("reading_precision", "", "report: how precisely the report's value can be read off its plot",
+     "reading precision"),
+    ("solver", "", "report: the solver's value", "solver's value"),
+    ("difference", "", "report: solver minus the report", "solver - report"),
+    ("verdict", "", "report: agrees, or differs (with the explanation)", "verdict"),
+    ("v_launch_kt_ideal", "kt", "launch speed, time domain, ideal controller", "launch speed, ideal (kt)"),
+    ("v_launch_kt_default", "kt", "launch speed, time domain, default controller", "launch speed, default (kt)"),
+    ("gap_ideal", "-", "time domain (ideal controller) over the Q domain, minus 1", "ideal / Q - 1"),
+    ("gap_default", "-", "time domain (default controller) over the Q domain, minus 1", "default / Q - 1"),
+    ("q_min_on_path", "-", "lowest Q along the path (below Q at launch: the aircraft decelerates first)",
+     "lowest Q on the path"),
+    ("accel_along_g_at_launch", "g", "along-path acceleration at the launch point", "along accel at launch (g)"),
+    ("max_dtheta_deg_half_dt", "deg", "max |theta difference| at half JSBSim's step", "max |d theta|, half step (deg)"),
+    ("jsbsim_theta_error_deg", "deg", "JSBSim's own theta error at its step, from its run at half the step",
+     "JSBSim's own theta error (deg)"),
+    ("earth_sphere_shift_rel", "-", "launch speed on JSBSim's Earth sphere over the flat world's, minus 1",
+     "Earth sphere shift"),
+    ("earth_sphere_shift_rel_predicted_from_g", "-", "that shift predicted by the Q domain from the gravity",
+     "Earth sphere shift, predicted"),
+    ("standard_atmosphere_shift_rel", "-", "launch speed in JSBSim's standard atmosphere over constant density, "
+                                           "minus 1", "standard atmosphere shift"),
+    ("margin_kt_for_p_fail", "kt", "margin for the target failure probability", "margin for the target (kt)"),
+    ("ci_high_at_margin", "-", "upper end of the 95 % interval of p_fail at that margin", "95 % high at the margin"),
+    ("p_fail_flown_at_margin", "-", "p_fail of the same runs flown at that margin", "p_fail flown at the margin"),
+    ("p_fail_fresh_seed", "-", "p_fail of fresh runs (another seed) flown at that margin", "p_fail, fresh runs"),
+    ("ci_fresh_seed_low", "-", "lower end of their 95 % interval", "fresh runs: 95 % low"),
+    ("ci_fresh_seed_high", "-", "upper end of their 95 % interval", "fresh runs: 95 % high"),
+    ("p_fail_at_0_kt_margin", "-", "p_fail at zero margin", "p_fail at 0 kt"),
+    ("p_fail_at_2.5_kt_margin", "-", "p_fail at 2.5 kt margin", "p_fail at 2.5 kt"),
+    ("p_fail_at_5_kt_margin", "-", "p_fail at 5 kt margin", "p_fail at 5 kt"),
+    ("p_fail_at_10_kt_margin", "-", "p_fail at 10 kt margin", "p_fail at 10 kt"),
+    ("launch_speed_kt", "kt", "a launch speed (true airspeed)", "launch speed (kt)"),
+    ("gap_component_kt", "kt", "a component of the gap between two launch speeds", "gap component (kt)"),
+])
+"""key -> Term."""
+
+
+def header(key: str) -> str:
+    """A table header for people (words and unit); an unknown key is shown with its underscores as spaces."""
+    term = TERMS.get(key)
+    return term.header if term is not None else key.replace("_", " ")
+
+
+def decimals(key: str) -> str:
+    """The format of a quantity in a table for people."""
+    term = TERMS.get(key)
+    return UNIT_FORMATS.get(term.unit if term is not None else "-", "{:.4g}")
+
+
+def markdown_table() -> str:
+    """The README's vocabulary table."""
+    lines = ["| key | unit | meaning |", "|---|---|---|"]
+    lines += [f"| `{t.key}` | {t.unit or ''} | {t.meaning} |" for t in TERMS.values()]
+    return "\n".join(lines)
+
+
+def _write_readme(readme) -> None:
+    """Put the table between the README's vocabulary markers."""
+    import re
+    text = readme.read_text(encoding="utf-8")
+    start = re.search(r"<!-- vocabulary:[^\n]*-->\n", text)
+    end = text.index("<!-- /vocabulary -->")
+    readme.write_text(text[:start.end()] + markdown_table() + "\n" + text[end:], encoding="utf-8")
+
+
+if __name__ == "__main__":
+    from pathlib import Path
+    _write_readme(Path(__file__).resolve().parents[1] / "README.md")

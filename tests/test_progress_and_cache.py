@@ -1,0 +1,105 @@
+"""Progress on stderr (never on stdout, off with --quiet) and the report's cache (read back only for the same
+code, a damaged entry recomputed)."""
+
+import json
+import pickle
+import subprocess
+import sys
+import time
+
+import pytest
+
+from aircraft.progress import bar
+from validation.report import cache as report_cache
+from validation.report.cache import SectionCache, code_digest
+
+MC = ["montecarlo", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi", "--margin-kt",
+      "3", "--runs", "2000", "--seed", "1", "--thrust-error-sigma", "0.03", "--workers", "1", "--chunk-runs", "200"]
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=300)
+
+
+def test_progress_away_from_a_terminal_is_whole_lines_on_stderr():
+    r = run(*MC, "--json")
+    assert r.returncode == 0, r.stderr
+    json.loads(r.stdout)  # stdout is the JSON object alone
+    lines = r.stderr.strip().splitlines()
+    assert lines and all(line.startswith("Monte Carlo: ") for line in lines), r.stderr
+    assert "\r" not in r.stderr
+    assert "2,000/2,000 runs (100 %)" in lines[-1] or "2000/2000 runs (100 %)" in lines[-1]
+
+
+def test_quiet_prints_no_progress():
+    r = run(*MC, "--quiet")
+    assert r.returncode == 0 and r.stderr == ""
+
+
+def test_a_line_at_most_every_few_seconds(capsys, monkeypatch):
+    monkeypatch.setattr(sys, "stderr", sys.stderr)
+    with bar(1000, "work", "items") as b:
+        for _ in range(1000):
+            b.update(1)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and err[0].startswith("work: 0/1000 items") and "1000/1000 items (100 %)" in err[1]
+
+
+def test_disabled_bar_writes_nothing(capsys):
+    with bar(10, "work", "items", enabled=False) as b:
+        b.update(10)
+    assert capsys.readouterr().err == ""
+
+
+def test_cache_reads_back_what_it_kept(tmp_path):
+    cache = SectionCache.at(tmp_path)
+    assert cache.get("time", True) is None
+    cache.put("time", True, {"answer": 42.0})
+    assert cache.get("time", True) == {"answer": 42.0}
+    assert cache.get("time", False) is None  # the full grid is another entry
+    assert SectionCache.at(None).get("time", True) is None
+    assert not list(tmp_path.glob("*.part"))
+
+
+def test_a_damaged_entry_is_recomputed_not_trusted(tmp_path):
+    cache = SectionCache.at(tmp_path)
+    cache.put("jsbsim", False, [1, 2, 3])
+    (entry,) = tmp_path.glob("jsbsim-full-*.pickle")
+    entry.write_bytes(pickle.dumps([1, 2, 3])[:-3])
+    assert cache.get("jsbsim", False) is None
+
+
+def test_the_key_changes_with_the_code(tmp_path, monkeypatch):
+    pkg = tmp_path / "fakepkg"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("X = 1\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setattr(report_cache, "PACKAGES", ("fakepkg",))
+    before = code_digest()
+    (pkg / "__init__.py").write_text("X = 2\n")
+    assert code_digest() != before
+    (pkg / "__init__.py").write_text("X = 1\n")
+    assert code_digest() == before
+
+
+def test_unwritable_cache_is_skipped(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    cache = SectionCache.at(blocker / "cache")
+    cache.put("time", True, 1)  # no error: the report does not depend on its cache
+    assert cache.get("time", True) is None
+
+
+@pytest.mark.slow
+def test_second_report_reads_its_sections_from_the_cache(tmp_path):
+    """A second quick report from the same code takes its sections from the cache: much faster, same checks."""
+    from validation.report.page import compute_report
+    t0 = time.perf_counter()
+    first = compute_report(quick=True, workers=2, cache_dir=tmp_path / "cache", with_jsbsim=False)
+    t1 = time.perf_counter()
+    second = compute_report(quick=True, workers=2, cache_dir=tmp_path / "cache", with_jsbsim=False)
+    t2 = time.perf_counter()
+    assert first.meta["cached"] == [] and sorted(second.meta["cached"]) == sorted(["time", "report", "montecarlo",
+                                                                                    "figures"])
+    assert [(c.key, c.value) for c in first.checks] == [(c.key, c.value) for c in second.checks]
+    assert t2 - t1 < 0.25 * (t1 - t0)
