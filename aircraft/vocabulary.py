@@ -22,7 +22,8 @@ class Term:
 UNIT_FORMATS = {"kt": "{:.2f}", "deg": "{:.3f}", "deg/s": "{:.3f}", "ft": "{:,.1f}", "s": "{:.2f}",
                 "lb": "{:,.0f}",
                 "g": "{:.3f}", "slug/ft^3": "{:.7f}", "C": "{:.1f}", "-": "{:.4g}", "rad": "{:.4f}", "runs": "{:,.0f}",
-                "slug ft^2": "{:,.0f}", "runs/s": "{:,.0f}", "in": "{:.2f}", "ft/s^2": "{:.4f}", "lb/ft^2": "{:.1f}", "psf": "{:.1f}"}
+                "slug ft^2": "{:,.0f}", "runs/s": "{:,.0f}", "in": "{:.2f}", "ft/s^2": "{:.4f}", "lb/ft^2": "{:.1f}",
+                "psf": "{:.1f}"}
 """How a table shows a quantity of each unit (fixed decimals per quantity; four significant figures for
 numbers without a unit)."""
 
