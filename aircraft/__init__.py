@@ -21,6 +21,7 @@ from .files import (
     write_csv_atomic,
     write_text_atomic,
 )
+from .gear import GearUnit, LandingGear
 from .loader import (
     AircraftFileError,
     UnknownAircraftError,
@@ -34,7 +35,8 @@ from .propulsion import THRUST_MODELS, ConstantThrust, Propulsion, TabulatedThru
 
 __all__ = [
     "Aircraft", "AircraftFileError", "AnalyticAero", "Atmosphere", "AtmosphereError", "AtomicFile", "AtomicFolder",
-    "ConstantThrust", "DEG", "FT_S_PER_KT", "G0_FT_S2", "InfeasibleError", "InputError", "LinearPitch", "OutputSet",
+    "ConstantThrust", "DEG", "FT_S_PER_KT", "G0_FT_S2", "GearUnit", "LandingGear", "InfeasibleError", "InputError",
+    "LinearPitch", "OutputSet",
     "PitchData", "PitchEffector", "Propulsion", "RHO_SL_SLUG_FT3", "RuntimeFailure", "SEA_LEVEL", "SkijumpError",
     "TabulatedAero", "TabulatedPitch", "TabulatedThrust", "THRUST_MODELS", "ThrustTable", "UnknownAircraftError",
     "checks", "defaults", "fps_to_kt", "jsonable", "kt_to_fps", "load_aircraft", "load_aircraft_file",

@@ -110,3 +110,26 @@ WORKERS_PER_CORE_MAX = 4
 
 RHO_RANGE_SLUG_FT3 = (1e-5, 0.01)
 """Air densities accepted, slug/ft^3 (the troposphere model gives 7.1e-4 to 2.5e-3)."""
+
+# ---- the ground run (deck and ramp) -------------------------------------------------------------------
+
+RAMP_RADIUS_FT = (20.0, 1.0e5)
+"""Ramp radii of curvature accepted, ft (an arc's radius; the smallest radius of a tabulated profile)."""
+
+DECK_RUN_MAX_FT = 5000.0
+"""Longest deck run accepted, ft."""
+
+GROUND_DT_S = 0.005
+"""Default RK4 step of the ground run, s: the gear's modes are 5-9 rad/s and the contact forces change
+with the surface; 0.002 s keeps the exit speed and pitch rate within 1e-6 of their dt -> 0 limit
+(tests/test_ground.py measures it)."""
+
+GROUND_T_MAX_S = 120.0
+"""Longest ground run, s (brake release to the last wheel off the ramp)."""
+
+ELEVATOR_HELD_DEG = 0.0
+"""Default effector setting held during the ground run, deg (+ trailing edge down)."""
+
+ROLL_SPEED_FPS = 0.01
+"""Below this rolling speed of a wheel, ft/s, its rolling friction falls linearly to zero (a regularised
+Coulomb friction; at brake release thrust is far above friction, so the aircraft is through it within ms)."""

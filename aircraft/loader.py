@@ -17,6 +17,7 @@ from .aero import INTERPOLATIONS, AnalyticAero, LinearPitch, TabulatedAero, Tabu
 from .constants import DEG, G0_FT_S2
 from .defaults import TW_MAX, WEIGHT_MAX_LB
 from .errors import InputError
+from .gear import GearUnit, LandingGear
 from .model import Aircraft, PitchData, PitchEffector, ThrustTable
 
 SCHEMA_VERSION = 1
@@ -78,7 +79,14 @@ GYRATION_CHORDS = (0.05, 10.0)
 TABLE_LIMITS = {"cl": (-10.0, 10.0), "cd": (0.0, 10.0), "cm": (-10.0, 10.0), "thrust_ratio": (0.0, 10.0)}
 """Ranges of the tabulated coefficients (C_D and the thrust ratio must be positive: see the readers)."""
 TEXT_LIMITS = {"name": 80, "description": 500}
-_TOP_KEYS = {"schema", "name", "description", "mass", "geometry", "propulsion", "limits", "aero", "pitch"}
+_TOP_KEYS = {"schema", "name", "description", "mass", "geometry", "propulsion", "limits", "aero", "pitch", "gear"}
+_GEAR_UNIT = {
+    "x_ft": _Num(-200.0, 200.0), "z_ft": _Num(0.0, 50.0, low_open=True), "count": _Num(1.0, 20.0),
+    "preload_lb": _Num(0.0, 1e7), "stiffness_lb_ft": _Num(0.0, 1e9, low_open=True),
+    "damping_lb_s_ft": _Num(0.0, 1e8), "stroke_ft": _Num(0.0, 20.0, low_open=True),
+    "rolling_friction": _Num(0.0, 1.0), "tyre_lb_ft": _Num(0.0, 1e9, low_open=True, required=False),
+}
+"""Fields of [gear.nose] and [gear.main] (aircraft.gear: body axes, x forward of the CG, z below it)."""
 
 
 class _Reader:
@@ -230,6 +238,41 @@ def _read_pitch(r: _Reader) -> PitchData | None:
     return PitchData(moment, effector)
 
 
+def _read_gear(r: _Reader, weight_lb: float) -> LandingGear | None:
+    """[gear.nose] and [gear.main]; checked: nose ahead of the CG, main behind it, whole struts, and the static
+    load (the weight split by the CG's position) within each oleo's stroke."""
+    sec = r.table("gear", required=False)
+    if sec is None:
+        return None
+    r.unknown("gear", sec, {"nose", "main"})
+    units = {}
+    for name in ("nose", "main"):
+        if name not in sec:
+            r.fail(f"gear.{name}", "section missing")
+        unit = sec[name]
+        if not isinstance(unit, dict):
+            r.fail(f"gear.{name}", "must be a table ([gear.{name}])")
+        r.unknown(f"gear.{name}", unit, set(_GEAR_UNIT))
+        v = r.numbers(f"gear.{name}", unit, _GEAR_UNIT)
+        if not float(v["count"]).is_integer():
+            r.fail(f"gear.{name}.count", f"{v['count']:g} is not a whole number of struts")
+        units[name] = GearUnit(name, v["x_ft"], v["z_ft"], int(v["count"]), v["preload_lb"], v["stiffness_lb_ft"],
+                               v["damping_lb_s_ft"], v["stroke_ft"], v["rolling_friction"], v["tyre_lb_ft"])
+    if units["nose"].x_ft <= 0.0:
+        r.fail("gear.nose.x_ft", f"{units['nose'].x_ft:g} ft: the nose gear must be forward of the CG (> 0)")
+    if units["main"].x_ft >= 0.0:
+        r.fail("gear.main.x_ft", f"{units['main'].x_ft:g} ft: the main gear must be behind the CG (< 0)")
+    gear = LandingGear(units["nose"], units["main"])
+    for unit, load in zip(gear.units, gear.static_split_lb(weight_lb), strict=True):
+        per_strut = load / unit.count
+        stroke = float(unit.stroke_of(per_strut))
+        if per_strut > unit.preload_lb + unit.stiffness_lb_ft * unit.stroke_ft:
+            r.fail(f"gear.{unit.name}.stroke_ft", f"the static load {per_strut:,.0f} lb per strut (weight "
+                   f"{weight_lb:,.0f} lb split by the CG position) bottoms the oleo ({stroke:.3g} ft of "
+                   f"{unit.stroke_ft:g} ft): stiffness, preload or stroke too small")
+    return gear
+
+
 def _read_thrust_table(r: _Reader, sec: dict) -> ThrustTable | None:
     if "thrust_table" not in sec:
         return None
@@ -268,6 +311,7 @@ def load_aircraft_file(path: str | Path) -> Aircraft:
         r.fail("propulsion.nominal_tw", f"{nominal_tw:g} is not within 2 % of thrust_lb / weight_lb = {tw_ratio:.4f}")
     aero = _read_aero(r)
     pitch = _read_pitch(r)
+    gear = _read_gear(r, values["weight_lb"])
     if pitch is not None and values["iyy_slug_ft2"] is None:
         r.fail("mass.iyy_slug_ft2", "required when a [pitch] section is given")
     if values["iyy_slug_ft2"] is not None:
@@ -281,7 +325,7 @@ def load_aircraft_file(path: str | Path) -> Aircraft:
         thrust_lb=values["thrust_lb"], nominal_tw=nominal_tw, thrust_angle_rad=values["thrust_angle_deg"] * DEG,
         wing_area_ft2=values["wing_area_ft2"], mean_chord_ft=values["mean_chord_ft"],
         alpha_stall_rad=values["alpha_stall_deg"] * DEG, aero=aero, iyy_slug_ft2=values["iyy_slug_ft2"],
-        pitch=pitch, thrust_table=thrust_table, sources=dict(r.sources), path=path,
+        pitch=pitch, thrust_table=thrust_table, gear=gear, sources=dict(r.sources), path=path,
     )
 
 

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from .aero import LiftDragModel, PitchMomentModel
+from .gear import LandingGear
 
 
 @dataclass(frozen=True)
@@ -43,7 +44,7 @@ class Aircraft:
 
     ``nominal_tw`` is the T/W the report flies this aircraft at (its rounded value of thrust/weight).
     ``thrust_angle_rad`` is alpha_e, the thrust line above the fuselage reference line.
-    ``iyy_slug_ft2`` and ``pitch`` may be absent (the Q domain needs neither).
+    ``iyy_slug_ft2``, ``pitch`` and ``gear`` may be absent (the Q domain needs none of them).
     ``sources`` maps each field (as written in the file, e.g. ``aero.cd0``) to its source.
     """
 
@@ -60,6 +61,7 @@ class Aircraft:
     iyy_slug_ft2: float | None = None
     pitch: PitchData | None = None
     thrust_table: ThrustTable | None = None
+    gear: LandingGear | None = None
     sources: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
     path: Path | None = field(default=None, compare=False)
 

@@ -85,15 +85,19 @@ class Plant:
 
 
 def initial_state(flyout: Flyout, plant: Plant) -> np.ndarray:
-    """Ramp exit: position 0, airspeed V_exit along theta_ramp, psi = theta_ramp + alpha_exit,
-    pitch rate q_exit, effector at the controller's first command (what holds the attitude)."""
+    """Ramp exit: position 0, airspeed V_exit along theta_ramp (or the exit state's theta), psi = theta +
+    alpha_exit, pitch rate q_exit, effector at the exit state's setting or else at the controller's first
+    command (what holds the attitude)."""
     v = plant.runs.v_exit_fps
+    theta = flyout.theta_start_rad
     s = np.zeros((N_STATE, v.size))
-    s[VX] = v * np.cos(flyout.ramp_rad)
-    s[VY] = v * np.sin(flyout.ramp_rad)
-    s[PSI] = flyout.ramp_rad + flyout.alpha_exit_rad
+    s[VX] = v * np.cos(theta)
+    s[VY] = v * np.sin(theta)
+    s[PSI] = theta + flyout.alpha_exit_rad
     s[QRATE] = flyout.q_exit_rad_s
-    if not flyout.ideal:
+    if flyout.delta_exit_rad is not None and not flyout.ideal:
+        s[DELTA] = flyout.delta_exit_rad
+    elif not flyout.ideal:
         _, point = rates(flyout, plant, s, with_point=True)
         effector = flyout.aircraft.pitch.effector
         s[DELTA] = np.clip(point.delta_cmd, effector.delta_min_rad, effector.delta_max_rad)

@@ -48,6 +48,8 @@ class Flyout:
     t_max_s: float = T_MAX_S
     max_sink_ft: float = 0.0  # the allowed sink, ft: a run that sinks more fails (outcome sink)
     exit_height_ft: float = EXIT_HEIGHT_FT  # the ramp exit above the surface, ft (impact below it)
+    theta_exit_rad: float | None = None  # flight-path angle at the exit (None: the ramp angle)
+    delta_exit_rad: float | None = None  # effector at the exit (None: the controller's first command)
 
     def __post_init__(self):
         ac = self.aircraft
@@ -61,7 +63,18 @@ class Flyout:
                      low_open=True, high_open=True)
         checks.number("q_exit_rad_s", self.q_exit_rad_s, -Q_EXIT_LIMIT_DEG_S, Q_EXIT_LIMIT_DEG_S, unit="deg/s",
                       scale=1.0 / DEG)
+        if self.theta_exit_rad is not None:
+            checks.angle("theta_exit_rad", self.theta_exit_rad, -RAMP_MAX_DEG, RAMP_MAX_DEG, low_open=True,
+                         high_open=True)
+        if self.delta_exit_rad is not None and ac.pitch is not None:
+            eff = ac.pitch.effector
+            checks.angle("delta_exit_rad", self.delta_exit_rad, eff.delta_min_rad / DEG, eff.delta_max_rad / DEG)
         self.law.check(ac, self.ramp_rad)
+
+    @property
+    def theta_start_rad(self) -> float:
+        """The flight-path angle the fly-out starts at: the ramp angle unless the exit state says otherwise."""
+        return self.ramp_rad if self.theta_exit_rad is None else self.theta_exit_rad
 
     @property
     def ideal(self) -> bool:

@@ -1,4 +1,4 @@
-"""The layering, read from the modules' own imports: aircraft <- qdomain <- sim <- montecarlo <- validation
+"""The layering, read from the modules' own imports: aircraft <- qdomain <- sim <- ground <- montecarlo <- validation
 <- skijump, one way, and no import cycle between modules.
 
 Every module of the project is imported in a fresh interpreter (so nothing is cached) and its source parsed
@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-LAYERS = ["aircraft", "qdomain", "sim", "montecarlo", "validation", "skijump"]
+LAYERS = ["aircraft", "qdomain", "sim", "ground", "montecarlo", "validation", "skijump"]
 ALLOWED = {name: set(LAYERS[: i + 1]) for i, name in enumerate(LAYERS)}
 
 
