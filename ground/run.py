@@ -28,7 +28,6 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.optimize import fsolve
 
 from aircraft import Aircraft, ConstantThrust, InputError, Propulsion, checks
 from aircraft.constants import DEG, G0_FT_S2, kt_to_fps
@@ -51,6 +50,8 @@ from .ramp import RampProfile, Surface
 X, H, VX, VY, PSI, Q = range(6)
 N_STATE = 6
 NOSE, MAIN = 0, 1
+NEWTON_ITERATIONS = 50
+STATIC_TOL = 1e-11  # g and rad/s^2: the static equilibrium's residual (3.5e-7 lb on 35,000 lb)
 V_MIN_FPS = 1e-9  # below this airspeed the pitch-damping term's 1/V is held (its moment is ~V, so ~0 there)
 
 ENDS = ("exit", "lifted", "stopped", "timeout", "diverged")
@@ -247,19 +248,28 @@ def static_state(run: GroundRun, weight_lb: float) -> tuple[float, float]:
     nose, main = g.static_split_lb(weight_lb)
     d_n = g.nose.compression_at(nose / g.nose.count)
     d_m = g.main.compression_at(main / g.main.count)
-    wheelbase = g.nose.x_ft - g.main.x_ft
-    psi0 = math.atan2(d_m - d_n, wheelbase)
-    h0 = 0.5 * (g.nose.z_ft + g.main.z_ft) - 0.5 * (d_n + d_m)
+    # first guess: each unit compressed by its share of the weight, small angles
+    psi0 = ((g.nose.z_ft - d_n) - (g.main.z_ft - d_m)) / (g.nose.x_ft - g.main.x_ft)
+    h0 = g.nose.z_ft - g.nose.x_ft * psi0 - d_n
 
     def residual(y):
         st = np.array([[0.0], [y[0]], [0.0], [0.0], [y[1]], [0.0]])
         d, _ = rates(still, cases, surface, st, on)
         return [d[VY, 0] / G0_FT_S2, d[Q, 0]]
 
-    sol, info, ok, msg = fsolve(residual, [h0, psi0], full_output=True, xtol=1e-13)
-    if np.max(np.abs(residual(sol))) > 1e-12:
-        raise InputError(f"{ac.name}: no static equilibrium of the gear on the deck at {weight_lb:,.0f} lb ({msg})")
-    return float(sol[0]), float(sol[1])
+    y = np.array([h0, psi0])
+    for _ in range(NEWTON_ITERATIONS):  # Newton's method with a central-difference Jacobian
+        r = np.asarray(residual(y))
+        if np.max(np.abs(r)) <= STATIC_TOL:
+            return float(y[0]), float(y[1])
+        jac = np.empty((2, 2))
+        for k, step in enumerate((1e-7, 1e-9)):
+            e = np.zeros(2)
+            e[k] = step
+            jac[:, k] = (np.asarray(residual(y + e)) - np.asarray(residual(y - e))) / (2 * step)
+        y = y - np.linalg.solve(jac, r)
+    raise InputError(f"{ac.name}: no static equilibrium of the gear on the deck at {weight_lb:,.0f} lb "
+                     f"(residual {np.max(np.abs(residual(y))):.3g} g after {NEWTON_ITERATIONS} Newton steps)")
 
 
 def initial_state(run: GroundRun, cases: GroundCases) -> np.ndarray:
@@ -323,13 +333,15 @@ HISTORY_COLUMNS = ("t_s", "x_ft", "h_ft", "v_kt", "theta_deg", "alpha_deg", "psi
                    "main_stroke_ft", "nose_x_ft", "main_x_ft", "energy_ft_lb")
 
 
-def history_rows(run, cases, t, s, p: Point, static) -> np.ndarray:
+def history_rows(run, cases, t, s, p: Point, static, released) -> np.ndarray:
+    """Rows of HISTORY_COLUMNS; ``energy_ft_lb`` is kinetic + potential + strain + ``released`` (the strain
+    energy wheels carried off the edge so far): what a run without losses keeps."""
     c = p.contact
     return np.column_stack([
         np.broadcast_to(t, s[X].shape), s[X], s[H], p.v_fps / kt_to_fps(1.0), p.theta / DEG, p.alpha / DEG,
         s[PSI] / DEG, s[Q] / DEG, c.load_lb[NOSE], c.load_lb[MAIN], c.load_lb[NOSE] / static[NOSE],
         c.load_lb[MAIN] / static[MAIN], c.stroke_ft[NOSE], c.stroke_ft[MAIN], c.x_ft[NOSE], c.x_ft[MAIN],
-        energy_ft_lb(run, cases, s, p)])
+        energy_ft_lb(run, cases, s, p) + released])
 
 
 def _static_loads(run, cases):
@@ -346,6 +358,7 @@ class _Tracker:
         self.peak, self.peak_x, self.peak_t = np.zeros((2, n)), np.full((2, n), np.nan), np.full((2, n), np.nan)
         self.stroke = np.zeros((2, n))
         self.record = {int(i): [] for i in record}
+        self.released = np.zeros(n)  # strain energy carried off the edge so far, ft lb
 
     def histories(self):
         import pandas as pd
@@ -407,7 +420,7 @@ def run_rk4(run: GroundRun, cases: GroundCases, dt: float = GROUND_DT_S, record=
     end = np.full(n, -1)
     t_end = np.full(n, np.nan)
     final = np.full((N_STATE, n), np.nan)
-    released = np.zeros(n)
+    released = tracker.released
     act = np.arange(n)
     cs, sf = cases, surface
     while act.size:
@@ -457,7 +470,7 @@ def tracker_observe(tracker: _Tracker, act, t, s, p: Point):
         j = np.searchsorted(act, i)
         if j < act.size and act[j] == i:
             rows.append(history_rows(tracker.run, tracker.cases.take([i]), t[j], s[:, [j]], _take_point(p, j),
-                                     tracker.static[:, [i]])[0])
+                                     tracker.static[:, [i]], tracker.released[i])[0])
 
 
 RTOL, ATOL = 1e-11, 1e-10
@@ -505,7 +518,7 @@ def run_dop853(run: GroundRun, cases: GroundCases, rtol: float = RTOL, atol: flo
     tracker = _Tracker(run, cases, record)
     end, t_end = np.full(n, -1), np.full(n, np.nan)
     final = np.full((N_STATE, n), np.nan)
-    released = np.zeros(n)
+    released = tracker.released
     for i in range(n):
         seg = _Segmented(run, cases.take([i]))
         t0, y0 = 0.0, s0[:, i]
@@ -548,7 +561,7 @@ def tracker_observe_series(tracker: _Tracker, i: int, ts, ys, pts: Point):
     tracker.stroke[:, i] = np.maximum(tracker.stroke[:, i], c.stroke_ft.max(axis=1))
     if i in tracker.record:
         rows = history_rows(tracker.run, tracker.cases.take(np.zeros(ts.size, dtype=int)), ts, ys, pts,
-                            np.repeat(tracker.static[:, [i]], ts.size, axis=1))
+                            np.repeat(tracker.static[:, [i]], ts.size, axis=1), tracker.released[i])
         tracker.record[i].extend(list(rows))
 
 
