@@ -5,7 +5,7 @@ Between ``sim`` and ``montecarlo`` in the layering: it reads the aircraft and it
 its exit state to the existing fly-out (``sim``). Angles in radians inside; degrees at the edges.
 """
 
-from .ramp import RampProfile, Surface, arc, read_table, shipped_profiles, table
+from .ramp import RampProfile, Surface, arc, profile_of, read_table, shipped_profiles, table
 from .rollup import DeckRun, Rollup, RollupResult, fly_rollup, flyout_margin, shortest_deck_run
 from .run import (
     ENDS,
@@ -20,5 +20,5 @@ from .run import (
 )
 
 __all__ = ["DeckRun", "ENDS", "GroundCases", "GroundResult", "GroundRun", "RampProfile", "Rollup", "RollupResult",
-           "Surface", "arc", "energy_ft_lb", "fly_rollup", "flyout_margin", "read_table", "run_dop853", "run_ground",
-           "run_rk4", "shipped_profiles", "shortest_deck_run", "static_state", "table"]
+           "Surface", "arc", "energy_ft_lb", "fly_rollup", "flyout_margin", "profile_of", "read_table", "run_dop853",
+           "run_ground", "run_rk4", "shipped_profiles", "shortest_deck_run", "static_state", "table"]

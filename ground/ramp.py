@@ -183,3 +183,20 @@ class Surface:
         h, h1, h2 = self.profile.derivatives(uu)
         return (np.where(on_ramp, h, 0.0), np.where(on_ramp, h1, 0.0), np.where(on_ramp, h2, 0.0),
                 u <= self.profile.length_ft + EDGE_TOL_FT)
+
+
+def profile_of(name_or_path: str, ramp_rad: float | None = None, radius_ft: float | None = None,
+               arc_length_ft: float | None = None) -> RampProfile:
+    """The ramp profile the command line names: ``arc`` (with the exit angle and radius or arc length) or the
+    path of a table file (whose own exit angle ``ramp_rad``, if given, must match within 0.1 deg)."""
+    if name_or_path == "arc":
+        if ramp_rad is None:
+            raise InputError("a circular-arc ramp needs its exit angle `ramp_rad`")
+        return arc(ramp_rad, radius_ft, arc_length_ft)
+    if radius_ft is not None or arc_length_ft is not None:
+        raise InputError("`radius_ft` and `arc_length_ft` belong to the circular arc: a table gives its own profile")
+    profile = read_table(name_or_path)
+    if ramp_rad is not None and abs(profile.exit_rad - ramp_rad) > 0.1 * DEG:
+        raise InputError(f"`ramp_rad` {ramp_rad / DEG:g} deg does not match the profile's exit angle "
+                         f"{profile.exit_rad / DEG:.4g} deg (within 0.1 deg; leave it out to use the profile's)")
+    return profile

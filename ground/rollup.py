@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aircraft import SEA_LEVEL, Atmosphere, InputError, checks
-from aircraft.constants import G0_FT_S2, kt_to_fps
+from aircraft.constants import DEG, G0_FT_S2, kt_to_fps
 from aircraft.defaults import (
     DECK_RUN_MAX_FT,
     DT_S,
@@ -29,8 +29,9 @@ from sim import Controller, Flyout, FlyoutResult, PitchController, Runs, fly, pa
 
 from .run import ENDS, EXIT, LIFTED, GroundCases, GroundResult, GroundRun, run_ground
 
-DECK_SEARCH_REL_TOL = 1e-4
-"""Relative width of the last bracket of the deck-run search (0.05 ft on 500 ft)."""
+DECK_SEARCH_REL_TOL = 1e-3
+"""Relative width of the last bracket of the deck-run search (0.5 ft on 500 ft; the answer is interpolated
+inside it)."""
 DECK_RUN_MIN_FT = 1.0
 """The shortest deck run the search tries, ft."""
 
@@ -73,6 +74,31 @@ class RollupResult:
     def outcome(self, i: int = 0) -> str:
         f = self.flyouts[i]
         return ENDS[int(self.ground.end[i])] if f is None else f.metrics.summary(0)["outcome"]
+
+    def inputs(self, i: int = 0) -> dict:
+        """What run i was asked for (units in the names, degrees at this edge)."""
+        ro, g, c = self.rollup, self.rollup.ground, self.ground.cases
+        return {"aircraft": g.aircraft.name, "tw": float(c.tw[i]), "weight_lb": float(c.weight_lb[i]),
+                "density_slug_ft3": float(c.rho[i]), **g.profile.summary(), "deck_run_ft": float(c.deck_run_ft[i]),
+                "elevator_deg": round(g.elevator_rad / DEG, 10), "law": ro.law.name,
+                **ro.law.summary(g.profile.exit_rad), "controller": ro.controller.name,
+                "deck_height_ft": ro.deck_height_ft, "sink_allowed_ft": ro.max_sink_ft, "t_max_s": ro.t_max_s,
+                "stall_alpha_deg": round(g.aircraft.alpha_stall_rad / DEG, 10), "integrator": self.ground.method}
+
+    def frame(self, i: int = 0):
+        """Run i's whole history, brake release to the fly-out's end: the ground run's columns (loads, strokes)
+        then the fly-out's, with time, x and h continued from the exit (``phase`` says which)."""
+        import pandas as pd
+        ground = self.ground.histories[i].assign(phase="ground")
+        f = self.flyouts[i]
+        if f is None or i not in f.histories:
+            return ground
+        s = self.ground.state[:, i]
+        fly = f.histories[0].frame.copy()
+        fly["t_s"] += float(self.ground.t_end_s[i])
+        fly["x_ft"] += float(s[0])
+        fly["h_ft"] += float(s[1])
+        return pd.concat([ground, fly.assign(phase="flyout")], ignore_index=True)
 
     def summary(self, i: int = 0) -> dict:
         """Run i: exit state, gear loads, the fly-out's metrics and the outcome (units in the names)."""

@@ -343,6 +343,84 @@ def cmd_demo(args, outputs: OutputSet):
         print(output.report_text(write_report_into(compute_report(workers=args.workers), folder)))
 
 
+FLAGS.update({"radius_ft": "--radius-ft", "arc_length_ft": "--ramp-length-ft", "deck_run_ft": "--deck-run-ft",
+              "elevator_rad": "--elevator-deg", "deck_height_ft": "--deck-height-ft", "v0_kt": "--deck-run-ft"})
+
+
+ROLLUP_LAW = "constant-psi"
+"""The fly-out's law of a rollup unless --law says otherwise (the report's baseline: psi = the ramp angle)."""
+
+
+def cmd_rollup(args, outputs: OutputSet):
+    """Brake release -> deck -> ramp -> fly-out (ground.rollup), or the shortest deck run that flies out."""
+    from ground import GroundRun, Rollup, fly_rollup, profile_of, shortest_deck_run
+
+    from .plots import rollup_figure, save_figure
+
+    if args.find_deck_run == (args.deck_run_ft is not None):
+        raise InputError("give --deck-run-ft L, or --find-deck-run for the shortest deck run (one of them)")
+    csv = outputs.reserve(args.csv, "csv") if args.csv else None
+    plot = outputs.reserve(args.plot, "plot") if args.plot else None
+    aircraft = load_aircraft(args.aircraft)
+    profile = profile_of(args.ramp_profile, None if args.ramp is None else args.ramp * DEG, args.radius_ft,
+                         args.ramp_length_ft)
+    ground = GroundRun(aircraft, profile, args.elevator_deg * DEG, make_propulsion(args.thrust_model, aircraft))
+    controller = CONTROLLERS[args.controller or DEFAULT_CONTROLLER]()
+    law = _law(args) if args.law else make_law(ROLLUP_LAW)
+    rollup = Rollup(ground, law, controller, args.deck_height_ft, args.max_sink_ft)
+    atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
+    if args.find_deck_run:
+        found = shortest_deck_run(rollup, args.tw, args.weight_lb, atmosphere, args.integrator)
+        if not found.found:
+            raise InfeasibleError(found.reason)
+        result = found.at
+        summary = {**result.inputs(0), **found.summary()}
+    else:
+        result = fly_rollup(rollup, [args.deck_run_ft], args.tw, args.weight_lb, atmosphere, args.integrator,
+                            record=[0])
+        summary = {**result.inputs(0), **result.summary(0)}
+    frame = result.frame(0)
+    if csv:
+        _csv(frame, csv)
+    if plot:
+        save_figure(rollup_figure(frame, output.rollup_text(summary).splitlines()[0]), plot.tmp)
+    print(json.dumps(output.jsonable(summary), indent=2) if args.json else output.rollup_text(summary))
+
+
+def _add_rollup(sub):
+    p = sub.add_parser("rollup", help="brake release, deck run and ramp on the landing gear, then the fly-out")
+    p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
+    p.add_argument("--tw", type=finite, help="thrust/weight (default: the aircraft's nominal)")
+    p.add_argument("--ramp-profile", default="arc", metavar="arc|PATH",
+                   help="arc (a circular arc: --ramp and --radius-ft or --ramp-length-ft) or a CSV table "
+                        "distance_ft,height_ft from the ramp's start (a C2 spline through it)")
+    p.add_argument("--ramp", type=finite, metavar="DEG", help="ramp exit angle, deg (a table's must match it)")
+    p.add_argument("--radius-ft", type=finite, metavar="FT", help="the arc's radius, ft")
+    p.add_argument("--ramp-length-ft", type=finite, metavar="FT", help="the arc's length along the ramp, ft")
+    p.add_argument("--deck-run-ft", type=finite, metavar="FT",
+                   help="deck run from the main wheels at brake release to the ramp's start, ft")
+    p.add_argument("--find-deck-run", action="store_true", help="find the shortest deck run that flies out")
+    p.add_argument("--elevator-deg", type=finite, default=D.ELEVATOR_HELD_DEG, metavar="DEG",
+                   help=f"pitch effector held during the ground run, deg, + trailing edge down (default "
+                        f"{D.ELEVATOR_HELD_DEG:g}); the fly-out's controller takes over at the exit")
+    _add_law(p, required=False)
+    p.add_argument("--controller", choices=list(CONTROLLERS), default=None,
+                   help=f"the fly-out's pitch control (default {DEFAULT_CONTROLLER})")
+    p.add_argument("--thrust-model", choices=list(THRUST_MODELS), default="constant",
+                   help="constant thrust (default) or the aircraft file's thrust table")
+    p.add_argument("--deck-height-ft", type=finite, default=D.EXIT_HEIGHT_FT, metavar="FT",
+                   help=f"the deck above the surface below (the sea), ft (default {D.EXIT_HEIGHT_FT:g}): coming "
+                        "down to it after the exit is an impact")
+    p.add_argument("--max-sink-ft", type=finite, default=0.0, help="allowed height loss after the exit, ft")
+    p.add_argument("--integrator", choices=METHODS, default="rk4", help="RK4 (default) or DOP853, both phases")
+    _add_condition(p)
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--csv", type=path, metavar="PATH",
+                   help="write the history (ground run with gear loads and strokes, then the fly-out)")
+    p.add_argument("--plot", type=path, metavar="PATH.png", help="draw the history")
+    p.set_defaults(func=cmd_rollup)
+
+
 def _add_flight(p):
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     p.add_argument("--tw", type=finite, required=True, help="thrust/weight")
@@ -479,6 +557,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=whole, default=D.REPORT_WORKERS,
                    help=f"local worker processes (default {D.REPORT_WORKERS})")
     p.set_defaults(func=cmd_report)
+
+    _add_rollup(sub)
 
     p = sub.add_parser("demo", help="the headline analysis: launch and trim speeds of the four aircraft")
     p.add_argument("--out", type=path, default=Path("out"), help="output folder for the report (default out/)")

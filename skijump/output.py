@@ -255,3 +255,42 @@ def crosscheck_text(r) -> str:
         lines += ["", "gap between the stock f16 and the Q domain, by source (kt):"]
         lines += [f"  {k}: {v:+.4g}" for k, v in r["gap"].items() if isinstance(v, int | float)]
     return "\n".join(lines)
+
+
+ROLLUP_COLUMNS = [
+    Column("deck_run_ft", "deck run (ft)", "{:,.1f}"), Column("v_exit_kt", "V exit (kt)", "{:.2f}"),
+    Column("theta_exit_deg", "theta exit (deg)", "{:.3f}"), Column("alpha_exit_deg", "alpha exit (deg)", "{:.3f}"),
+    Column("q_exit_deg_s", "q exit (deg/s)", "{:+.3f}"), Column("h_exit_ft", "CG height (ft)", "{:.2f}"),
+    Column("t_ground_s", "ground run (s)", "{:.2f}"),
+]
+GEAR_COLUMNS = [
+    Column("unit", "unit"), Column("static_lb", "static (lb)", "{:,.0f}"), Column("peak_lb", "peak (lb)", "{:,.0f}"),
+    Column("ratio", "peak / static", "{:.3f}"), Column("ramp_ft", "at ramp station (ft)", "{:.1f}"),
+    Column("t_s", "at time (s)", "{:.3f}"), Column("stroke_ft", "max stroke (ft)", "{:.3f}"),
+]
+
+
+def rollup_text(s: dict) -> str:
+    """Inputs, exit state, gear loads and the fly-out's outcome of one rollup (``RollupResult.summary``)."""
+    radius = f", radius {s['radius_ft']:g} ft" if s.get("radius_ft") else ""
+    title = (f"{s['aircraft']}: T/W {s['tw']:g}, {s['weight_lb']:,.0f} lb; ramp {s['ramp_profile']} "
+             f"{s['ramp_deg']:.4g} deg{radius} ({s['ramp_length_ft']:.1f} ft long, {s['ramp_height_ft']:.2f} ft "
+             f"high); effector held at {s['elevator_deg']:g} deg on the ground; then {s['law']}, "
+             f"{s['controller']} controller")
+    lines = [title]
+    if "deck_run_min_ft" in s:
+        lines.append(f"shortest deck run that flies out: {s['deck_run_min_ft']:,.2f} ft "
+                     f"[{s['bracket_ft'][0]:,.2f}, {s['bracket_ft'][1]:,.2f}] ({s['rollups']} rollups)")
+    lines += ["", format_table([s], ROLLUP_COLUMNS), ""]
+    rows = [{"unit": u, "static_lb": s[f"static_{u}_load_lb"], "peak_lb": s[f"peak_{u}_load_lb"],
+             "ratio": s[f"peak_load_ratio_{u}"], "ramp_ft": s[f"peak_{u}_ramp_ft"], "t_s": s[f"peak_{u}_t_s"],
+             "stroke_ft": s[f"max_{u}_stroke_ft"]} for u in ("nose", "main")]
+    lines += [format_table(rows, GEAR_COLUMNS), ""]
+    if s["ground_end"] not in ("exit", "lifted"):
+        lines.append(f"{s['outcome']}: the ground run ended before the ramp's edge ({s['ground_end']})")
+    else:
+        fly = {k[len("flyout_"):]: v for k, v in s.items() if k.startswith("flyout_")}
+        fly.update({"outcome": s["outcome"], "sink_allowed_ft": s["sink_allowed_ft"], "t_max_s": s["t_max_s"],
+                    "exit_height_ft": s["deck_height_ft"] + s["h_exit_ft"], "stall_alpha_deg": s["stall_alpha_deg"]})
+        lines.append("fly-out: " + verdict_text(fly))
+    return "\n".join(lines)
