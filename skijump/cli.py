@@ -366,8 +366,8 @@ def cmd_rollup(args, outputs: OutputSet):
                          args.ramp_length_ft)
     ground = GroundRun(aircraft, profile, args.elevator_deg * DEG, make_propulsion(args.thrust_model, aircraft))
     controller = CONTROLLERS[args.controller or DEFAULT_CONTROLLER]()
-    law = _law(args) if args.law else make_law(ROLLUP_LAW)
-    rollup = Rollup(ground, law, controller, args.deck_height_ft, args.max_sink_ft)
+    args.law = args.law or ROLLUP_LAW
+    rollup = Rollup(ground, _law(args), controller, args.deck_height_ft, args.max_sink_ft)
     atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
     if args.find_deck_run:
         found = shortest_deck_run(rollup, args.tw, args.weight_lb, atmosphere, args.integrator)
