@@ -371,7 +371,8 @@ COMMANDS = {  # a good command line of every command; the fuzz puts bad values i
     "figures": ["figures", "--numbers", "3"],
     "report": ["report", "--quick"],
     "demo": ["demo"],
-    "rollup": ["rollup", "--aircraft", "F-16", "--tw", "0.9", "--ramp", "12", "--radius-ft", "600", "--deck-run-ft", "300"],
+    "rollup": ["rollup", "--aircraft", "F-16", "--tw", "0.9", "--ramp", "12", "--radius-ft", "600",
+               "--deck-run-ft", "300"],
 }
 OUTPUTS = {"qsolve": ["--csv", "o.csv"], "qfamily": ["--csv", "o.csv"], "simulate": ["--csv", "o.csv"],
            "montecarlo": ["--out", "o.csv"], "margin": ["--csv", "o.csv"], "crosscheck jsbsim": ["--plot", "o.png"],
