@@ -358,3 +358,20 @@ def test_energy_function_counts_strain():
     strain = sum(u.count * 0.5 * u.stiffness_lb_ft * p.contact.compression_ft[i, 0] ** 2
                  for i, u in enumerate(F16.gear.units))
     assert energy_ft_lb(run, cases, s, p)[0] == pytest.approx(F16.weight_lb * h + strain, rel=1e-12)
+
+
+@pytest.mark.jsbsim
+def test_static_loads_against_jsbsim():
+    """The stock JSBSim f16 settled on a flat runway against the project's static solution with the same gear,
+    weight and CG: loads within 0.1 %, compressions within 0.001 ft, attitude within 0.005 deg (measured: 1.5 lb
+    of 4,905 lb on the nose, 9e-5 ft, 5e-4 deg)."""
+    from validation.jsbsim.ground import static_comparison
+
+    r = static_comparison()
+    for row in r.rows():
+        if row["quantity"].endswith("_lb"):
+            assert abs(row["difference"]) < 1e-3 * row["jsbsim"], row
+        elif row["quantity"].endswith("_ft"):
+            assert abs(row["difference"]) < 1e-3, row
+        else:
+            assert abs(row["difference"]) < 5e-3, row
