@@ -120,9 +120,13 @@ DECK_RUN_MAX_FT = 5000.0
 """Longest deck run accepted, ft."""
 
 GROUND_DT_S = 0.005
-"""Default RK4 step of the ground run, s: the gear's modes are 5-9 rad/s and the contact forces change
-with the surface; 0.002 s keeps the exit speed and pitch rate within 1e-6 of their dt -> 0 limit
-(tests/test_ground.py measures it)."""
+"""Default RK4 step of the ground run on the ramp, s: the gear's modes are 5-9 rad/s and the contact forces
+change with the surface. Against DOP853 (tests/test_ground.py) the F-16's exit speed is then within 1e-5 kt,
+its exit pitch rate within 1e-3 deg/s, its peak gear loads within 0.5 %."""
+
+GROUND_DECK_DT_S = 0.02
+"""Default RK4 step of the ground run on the flat deck, s, until the leading wheel nears the ramp (the struts
+only settle there after brake release)."""
 
 GROUND_T_MAX_S = 120.0
 """Longest ground run, s (brake release to the last wheel off the ramp)."""

@@ -34,6 +34,7 @@ from aircraft.constants import DEG, G0_FT_S2, kt_to_fps
 from aircraft.defaults import (
     DT_MAX_S,
     DT_MIN_S,
+    GROUND_DECK_DT_S,
     GROUND_DT_S,
     GROUND_T_MAX_S,
     MAX_STEPS,
@@ -51,6 +52,7 @@ X, H, VX, VY, PSI, Q = range(6)
 N_STATE = 6
 NOSE, MAIN = 0, 1
 NEWTON_ITERATIONS = 50
+DECK_REACH = 3.0  # long deck steps end this many of them (at the present speed) before the ramp
 STATIC_TOL = 1e-11  # g and rad/s^2: the static equilibrium's residual (3.5e-7 lb on 35,000 lb)
 V_MIN_FPS = 1e-9  # below this airspeed the pitch-damping term's 1/V is held (its moment is ~V, so ~0 there)
 
@@ -407,10 +409,15 @@ def check_step(dt: float, t_max_s: float) -> float:
     return dt
 
 
-def run_rk4(run: GroundRun, cases: GroundCases, dt: float = GROUND_DT_S, record=()) -> GroundResult:
+def run_rk4(run: GroundRun, cases: GroundCases, dt: float = GROUND_DT_S, record=(),
+            deck_dt: float | None = None) -> GroundResult:
     """Every run from brake release (or its start speed) to its end, classical RK4 at step ``dt`` (s), each
-    run's step shortened to land on its wheels' crossings of the ramp's edge."""
+    run's step shortened to land on its wheels' crossings of the ramp's edge. On the flat deck, until the
+    leading wheel comes within DECK_REACH steps of the ramp, the step is ``deck_dt`` (default GROUND_DECK_DT_S,
+    never below ``dt``): the struts there only settle after brake release."""
     check_step(dt, run.t_max_s)
+    deck_dt = max(dt, GROUND_DECK_DT_S if deck_dt is None else deck_dt)
+    check_step(deck_dt, run.t_max_s)
     n = len(cases)
     surface = Surface(run.profile, cases.deck_run_ft)
     s = initial_state(run, cases)
@@ -437,7 +444,10 @@ def run_rk4(run: GroundRun, cases: GroundCases, dt: float = GROUND_DT_S, record=
             if not act.size:
                 break
         edge = _edge_time(run, sf, s, d1, on)
-        h = np.minimum(np.minimum(dt, run.t_max_s - t), edge.min(axis=0))
+        # the long step on the flat deck, until the leading wheel is within reach of the ramp
+        lead_x = s[X] + np.max(_Units.of(run.aircraft.gear).x) * np.cos(s[PSI]) + 1.0
+        on_deck = lead_x + DECK_REACH * deck_dt * np.maximum(s[VX], 1.0) < sf.deck_run_ft
+        h = np.minimum(np.minimum(np.where(on_deck, deck_dt, dt), run.t_max_s - t), edge.min(axis=0))
         crossing = edge <= h[None, :]
         d2, _ = rates(run, cs, sf, s + (0.5 * h) * d1, on)
         d3, _ = rates(run, cs, sf, s + (0.5 * h) * d2, on)
