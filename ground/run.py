@@ -327,6 +327,8 @@ class GroundResult:
             "peak_nose_t_s": float(self.peak_t_s[NOSE, i]), "peak_main_t_s": float(self.peak_t_s[MAIN, i]),
             "max_nose_stroke_ft": float(self.max_stroke_ft[NOSE, i]),
             "max_main_stroke_ft": float(self.max_stroke_ft[MAIN, i]),
+            "nose_bottomed": bool(self.max_stroke_ft[NOSE, i] >= self.run.aircraft.gear.nose.stroke_ft),
+            "main_bottomed": bool(self.max_stroke_ft[MAIN, i] >= self.run.aircraft.gear.main.stroke_ft),
         }
 
 

@@ -267,6 +267,7 @@ GEAR_COLUMNS = [
     Column("unit", "unit"), Column("static_lb", "static (lb)", "{:,.0f}"), Column("peak_lb", "peak (lb)", "{:,.0f}"),
     Column("ratio", "peak / static", "{:.3f}"), Column("ramp_ft", "at ramp station (ft)", "{:.1f}"),
     Column("t_s", "at time (s)", "{:.3f}"), Column("stroke_ft", "max stroke (ft)", "{:.3f}"),
+    Column("bottomed", "oleo bottomed"),
 ]
 
 
@@ -284,7 +285,8 @@ def rollup_text(s: dict) -> str:
     lines += ["", format_table([s], ROLLUP_COLUMNS), ""]
     rows = [{"unit": u, "static_lb": s[f"static_{u}_load_lb"], "peak_lb": s[f"peak_{u}_load_lb"],
              "ratio": s[f"peak_load_ratio_{u}"], "ramp_ft": s[f"peak_{u}_ramp_ft"], "t_s": s[f"peak_{u}_t_s"],
-             "stroke_ft": s[f"max_{u}_stroke_ft"]} for u in ("nose", "main")]
+             "stroke_ft": s[f"max_{u}_stroke_ft"], "bottomed": "yes" if s[f"{u}_bottomed"] else "no"}
+            for u in ("nose", "main")]
     lines += [format_table(rows, GEAR_COLUMNS), ""]
     if s["ground_end"] not in ("exit", "lifted"):
         lines.append(f"{s['outcome']}: the ground run ended before the ramp's edge ({s['ground_end']})")
