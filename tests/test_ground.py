@@ -375,3 +375,22 @@ def test_static_loads_against_jsbsim():
             assert abs(row["difference"]) < 1e-3, row
         else:
             assert abs(row["difference"]) < 5e-3, row
+
+
+@pytest.mark.jsbsim
+def test_ground_roll_against_jsbsim():
+    """Full afterburner from brake release on a flat runway: JSBSim's stock f16 on its own gear (thruster moved
+    to the CG) against the project's ground run with the same gear, JSBSim's thrust and its runway C_L, C_D,
+    C_m: distance and time to 40-120 kt, and the nose and main loads there, within 2 % (measured: distance
+    1e-5, time 5e-4 (half a JSBSim step), loads 0.25 %)."""
+    from validation.jsbsim.ground import ground_roll
+
+    r = ground_roll()
+    assert r.coefficients["cl_spread"] < 0.02 * r.coefficients["cl"]  # constant coefficients are what it flies
+    for row in r.rows:
+        assert row["x_project_ft"] == pytest.approx(row["x_jsbsim_ft"], rel=0.02)
+        assert row["t_project_s"] == pytest.approx(row["t_jsbsim_s"], rel=0.02)
+        assert row["nose_project_lb"] == pytest.approx(row["nose_jsbsim_lb"], rel=0.02)
+        assert row["main_project_lb"] == pytest.approx(row["main_jsbsim_lb"], rel=0.02)
+    at_100 = next(row for row in r.rows if row["v_kt"] == 100.0)
+    assert abs(at_100["x_project_ft"] / at_100["x_jsbsim_ft"] - 1) < 1e-3  # much better than asked
