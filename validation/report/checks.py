@@ -26,6 +26,12 @@ DEFAULT_TOLERANCES: dict[str, tuple[float | None, float | None]] = {
     "jsbsim.launch_vs_q_low": (-1e-4, None),
     "jsbsim.launch_vs_q_high": (None, 5e-3),
     "jsbsim.theta_over_own_error": (None, 1.5),
+    # the ground run (validation/jsbsim/ground.py: measured 3e-4 at rest, 1e-5 and 2.5e-3 in the roll)
+    "ground.deck_run_found": (1.0, None),
+    "ground.load_falls_with_radius": (None, 0.0),
+    "ground.jsbsim_static_loads": (None, 1e-3),
+    "ground.jsbsim_roll_distance": (None, 0.02),
+    "ground.jsbsim_roll_loads": (None, 0.02),
     # Monte Carlo (per aircraft keys are added by the section: montecarlo.<aircraft>.*)
     # figures (figures.<n>: plotted data against a fresh solve, relative)
 }

@@ -22,12 +22,13 @@ TW = 0.9
 REL_TOL = 3e-3
 
 
-def tradeoff(ramps_deg=RAMPS_DEG, radii_ft=RADII_FT, tw: float = TW, aircraft: str = "F-16") -> pd.DataFrame:
+def tradeoff(ramps_deg=RAMPS_DEG, radii_ft=RADII_FT, tw: float = TW, aircraft: str = "F-16",
+             rel_tol: float = REL_TOL) -> pd.DataFrame:
     ac = load_aircraft(aircraft)
     rows = []
     for ramp in ramps_deg:
         for radius in radii_ft:
-            found = shortest_deck_run(Rollup(GroundRun(ac, arc(ramp * DEG, radius_ft=radius))), tw, rel_tol=REL_TOL)
+            found = shortest_deck_run(Rollup(GroundRun(ac, arc(ramp * DEG, radius_ft=radius))), tw, rel_tol=rel_tol)
             row = {"aircraft": ac.name, "tw": tw, "ramp_deg": ramp, "radius_ft": radius, "found": found.found,
                    "deck_run_min_ft": found.deck_run_ft}
             if found.found:

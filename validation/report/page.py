@@ -252,6 +252,73 @@ def figures_section(quick: bool) -> tuple[Section, list, dict]:
     return sec, checks, ranges
 
 
+def ground_section(quick: bool, with_jsbsim: bool) -> tuple[Section, list, dict]:
+    """Deck run, ramp and gear loads (ground/): one rollup's histories, the trade-off of ramp angle and radius
+    against deck run and gear load, and the gear against JSBSim's stock f16 (at rest and in a ground roll)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ground import GroundRun, Rollup, arc, fly_rollup
+    from skijump.plots import rollup_figure
+
+    from .ground_tradeoff import RADII_FT, RAMPS_DEG, REL_TOL, tradeoff, tradeoff_figure
+
+    sec = Section("ground", "Deck run, ramp and gear loads",
+                  "The ground run before the fly-out (skijump rollup): the F-16 from brake release at T/W 0.9 along "
+                  "the deck, onto a circular-arc ramp, on its landing gear (JSBSim's f16.xml contact points, springs "
+                  "and dampers; stroke an estimate), the effector held at 0 deg, to the last wheel off the ramp; "
+                  "its exit state starts the fly-out (constant psi, default controller). JSBSim has no curved "
+                  "ground: the ramp itself is checked against closed forms in tests/test_ground.py.")
+    checks = []
+    f16 = load_aircraft("F-16")
+    res = fly_rollup(Rollup(GroundRun(f16, arc(12 * DEG, radius_ft=600.0))), [500.0], tw=0.9, record=[0])
+    fig = rollup_figure(res.frame(0), "F-16, T/W 0.9, 500 ft deck, 12 deg arc of 600 ft radius")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    sec.figures.append(("One rollup: brake release, deck, ramp (the dotted line: the last wheel off), fly-out",
+                        buf.getvalue()))
+    ramps, radii, tol = ((12.0,), (600.0, 1000.0), 2e-2) if quick else (RAMPS_DEG, RADII_FT, REL_TOL)
+    frame = tradeoff(ramps, radii, rel_tol=tol)
+    sec.tables.append(("Shortest deck run that flies out, exit state and peak gear loads, by ramp angle and radius",
+                       frame, "ground_tradeoff.csv"))
+    fig = tradeoff_figure(frame)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    sec.figures.append(("Trade-off: gear load against exit speed, deck run against ramp angle", buf.getvalue()))
+    flies = frame["found"].to_numpy(dtype=bool)
+    checks.append(Check("ground", "ground.deck_run_found", "Every ramp of the trade-off: a shortest deck run found "
+                        "(fraction of ramps)", float(flies.mean())))
+    drops = [float(part.sort_values("radius_ft")["peak_load_ratio_main"].diff().max())
+             for _, part in frame[flies].groupby("ramp_deg")]
+    checks.append(Check("ground", "ground.load_falls_with_radius", "Peak main-gear load ratio: largest rise from "
+                        "one radius to the next larger one at the same ramp angle (a larger radius must not load "
+                        "the gear more)", max(drops)))
+    if with_jsbsim:
+        from ..jsbsim.ground import ground_roll, static_comparison
+        static = static_comparison()
+        sec.tables.append(("Stock JSBSim f16 at rest on its gear against the project's static solution",
+                           pd.DataFrame(static.rows()), "ground_jsbsim_static.csv"))
+        rel = max(abs(r["difference"]) / r["jsbsim"] for r in static.rows() if r["quantity"].endswith("_lb"))
+        checks.append(Check("ground", "ground.jsbsim_static_loads", "JSBSim f16 at rest: largest relative "
+                            "difference of the nose and main gear loads", rel))
+        roll = ground_roll()
+        table = pd.DataFrame(roll.rows)
+        sec.tables.append(("Full-afterburner ground roll from brake release: JSBSim's stock f16 (thruster at the CG) "
+                           "against the project with the same gear, JSBSim's thrust and runway coefficients",
+                           table, "ground_jsbsim_roll.csv"))
+        checks.append(Check("ground", "ground.jsbsim_roll_distance", "Ground roll: largest relative difference of "
+                            "the distance to 40-120 kt", float(np.max(np.abs(table["x_project_ft"] /
+                                                                              table["x_jsbsim_ft"] - 1)))))
+        loads = np.concatenate([table["nose_project_lb"] / table["nose_jsbsim_lb"] - 1,
+                                table["main_project_lb"] / table["main_jsbsim_lb"] - 1])
+        checks.append(Check("ground", "ground.jsbsim_roll_loads", "Ground roll: largest relative difference of the "
+                            "nose and main gear loads at 40-120 kt", float(np.max(np.abs(loads)))))
+    return sec, checks, {}
+
+
 # ---- assembling the page -------------------------------------------------------------------------
 
 def _margin_png(curves, p_fail) -> bytes:
@@ -385,7 +452,8 @@ def compute_report(quick: bool = False, workers: int = 2, with_jsbsim: bool = Tr
     builders = [lambda: time_domain_section(quick, workers), report_numbers_section]
     if with_jsbsim:
         builders.append(lambda: jsbsim_section(quick))
-    builders += [lambda: montecarlo_section(quick, workers), lambda: figures_section(quick)]
+    builders += [lambda: ground_section(quick, with_jsbsim), lambda: montecarlo_section(quick, workers),
+                 lambda: figures_section(quick)]
     for build in builders:
         sec, cs, ranges = build()
         sections.append(sec)
