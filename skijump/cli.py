@@ -354,8 +354,9 @@ ROLLUP_LAW = "constant-psi"
 def cmd_rollup(args, outputs: OutputSet):
     """Brake release -> deck -> ramp -> fly-out (ground.rollup), or the shortest deck run that flies out."""
     from ground import GroundRun, Rollup, fly_rollup, profile_of, shortest_deck_run
+    from validation.report.ground_tradeoff import rollup_figure
 
-    from .plots import rollup_figure, save_figure
+    from .plots import save_figure
 
     if args.find_deck_run == (args.deck_run_ft is not None):
         raise InputError("give --deck-run-ft L, or --find-deck-run for the shortest deck run (one of them)")

@@ -102,32 +102,3 @@ def margin_figure(result):
     fig.tight_layout()
     return fig
 
-
-def rollup_figure(frame, title: str):
-    """Brake release to the fly-out's end: height, airspeed, pitch attitude and rate, and the gear loads as a
-    ratio of their static loads, against time."""
-    fig, axes = plt.subplots(3, 2, figsize=(11, 9), sharex=True)
-    ground = frame[frame["phase"] == "ground"]
-    panels = [
-        (axes[0, 0], frame, [("h_ft", "CG height above the deck")], "height (ft)"),
-        (axes[0, 1], frame, [("v_kt", "airspeed")], "airspeed (kt)"),
-        (axes[1, 0], frame, [("theta_deg", "theta"), ("psi_deg", "psi (pitch attitude)"), ("alpha_deg", "alpha")],
-         "angle (deg)"),
-        (axes[1, 1], frame, [("q_deg_s", "pitch rate")], "q (deg/s)"),
-        (axes[2, 0], ground, [("nose_load_ratio", "nose"), ("main_load_ratio", "main")], "gear load / static"),
-        (axes[2, 1], ground, [("nose_stroke_ft", "nose"), ("main_stroke_ft", "main")], "oleo stroke (ft)"),
-    ]
-    t_exit = ground["t_s"].iloc[-1]
-    for ax, data, series, label in panels:
-        for col, name in series:
-            ax.plot(data["t_s"], data[col], label=name)
-        ax.axvline(t_exit, color="k", lw=0.6, ls=":")
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.3)
-        if len(series) > 1:
-            ax.legend(fontsize=8)
-    for ax in axes[2]:
-        ax.set_xlabel("time from brake release (s)")
-    fig.suptitle(title)
-    fig.tight_layout()
-    return fig

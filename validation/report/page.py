@@ -260,9 +260,8 @@ def ground_section(quick: bool, with_jsbsim: bool) -> tuple[Section, list, dict]
     import matplotlib.pyplot as plt
 
     from ground import GroundRun, Rollup, arc, fly_rollup
-    from skijump.plots import rollup_figure
 
-    from .ground_tradeoff import RADII_FT, RAMPS_DEG, REL_TOL, tradeoff, tradeoff_figure
+    from .ground_tradeoff import RADII_FT, RAMPS_DEG, REL_TOL, rollup_figure, tradeoff, tradeoff_figure
 
     sec = Section("ground", "Deck run, ramp and gear loads",
                   "The ground run before the fly-out (skijump rollup): the F-16 from brake release at T/W 0.9 along "
