@@ -2,8 +2,9 @@
 
 ``import skijump`` gives what a researcher uses; the packages behind it stay importable on their own:
 ``aircraft`` (data, aerodynamics, propulsion, atmosphere; errors, defaults, file writing) <- ``qdomain``
-(the exact Q-domain solver and the laws) <- ``sim`` (the time-domain simulator) <- ``montecarlo``
-(errors and margins) <- ``validation`` (JSBSim, the report, benchmarks); ``skijump.cli`` is the command
+(the exact Q-domain solver and the laws) <- ``sim`` (the time-domain simulator) <- ``ground`` (deck, ramp
+and gear before the fly-out) <- ``montecarlo`` (errors and margins) <- ``validation`` (JSBSim, the report,
+benchmarks); ``skijump.cli`` is the command
 line over all of them. Angles are radians in the API (``DEG`` converts), degrees on the command line.
 
 >>> import skijump as sj
@@ -31,6 +32,15 @@ from aircraft import (
     make_propulsion,
     shipped_aircraft_files,
     shipped_aircraft_names,
+)
+from ground import (
+    GroundRun,
+    Rollup,
+    RollupResult,
+    arc,
+    fly_rollup,
+    read_table,
+    shortest_deck_run,
 )
 from montecarlo import (
     ErrorModel,
@@ -106,4 +116,5 @@ __all__ = [
     "make_propulsion", "margin_study", "nominal_study", "run_study", "shipped_aircraft_files", "shipped_aircraft_names",
     "solve",
     "solve_batch", "solve_family",
+    "GroundRun", "Rollup", "RollupResult", "arc", "fly_rollup", "read_table", "shortest_deck_run",
 ]
