@@ -116,3 +116,30 @@ PROGRESS_LINE_EVERY_S = 5.0
 
 FULL_REPORT_MINUTES = 6
 """About how long the full report takes the first time on 2 cores (said by `skijump demo`), min."""
+
+# ---- the ground run (deck and ramp) -------------------------------------------------------------------
+
+RAMP_RADIUS_FT = (20.0, 1.0e5)
+"""Ramp radii of curvature accepted, ft (an arc's radius; the smallest radius of a tabulated profile)."""
+
+DECK_RUN_MAX_FT = 5000.0
+"""Longest deck run accepted, ft."""
+
+GROUND_DT_S = 0.005
+"""Default RK4 step of the ground run on the ramp, s: the gear's modes are 5-9 rad/s and the contact forces
+change with the surface. Against DOP853 (tests/test_ground.py) the F-16's exit speed is then within 1e-5 kt,
+its exit pitch rate within 1e-3 deg/s, its peak gear loads within 0.5 %."""
+
+GROUND_DECK_DT_S = 0.02
+"""Default RK4 step of the ground run on the flat deck, s, until the leading wheel nears the ramp (the struts
+only settle there after brake release)."""
+
+GROUND_T_MAX_S = 120.0
+"""Longest ground run, s (brake release to the last wheel off the ramp)."""
+
+ELEVATOR_HELD_DEG = 0.0
+"""Default effector setting held during the ground run, deg (+ trailing edge down)."""
+
+ROLL_SPEED_FPS = 0.01
+"""Below this rolling speed of a wheel, ft/s, its rolling friction falls linearly to zero (a regularised
+Coulomb friction; at brake release thrust is far above friction, so the aircraft is through it within ms)."""

@@ -116,3 +116,4 @@ def margin_figure(result):
     ax.legend(fontsize=8)
     fig.tight_layout()
     return fig
+

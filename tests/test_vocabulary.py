@@ -47,7 +47,7 @@ def test_readme_table_is_the_vocabulary():
     assert block.group(1).strip() == markdown_table().strip(), "run: python -m aircraft.vocabulary"
 
 
-SUFFIX_UNITS = (("_deg_s", "deg/s"), ("_per_s", "runs/s"), ("_kt", "kt"), ("_deg", "deg"), ("_ft", "ft"),
+SUFFIX_UNITS = (("_ft_lb", "ft lb"), ("_deg_s", "deg/s"), ("_per_s", "runs/s"), ("_kt", "kt"), ("_deg", "deg"), ("_ft", "ft"),
                 ("_s", "s"), ("_lb", "lb"), ("_g", "g"))
 """A name's unit suffix and the unit it promises (the longest suffix first)."""
 WORD_NOT_UNIT = {"earth_sphere_shift_rel_predicted_from_g"}  # "from g": the gravity, not a unit
@@ -71,6 +71,8 @@ COMMANDS = {
     "launch-speed time": ["launch-speed", *F16, "--method", "time", "--json"],
     "montecarlo": ["montecarlo", *F16, "--margin-kt", "3", "--runs", "300", "--seed", "1", "--thrust-error-sigma",
                    "0.03", "--workers", "1", "--json", "--quiet", "--out", "{dir}/mc.csv"],
+    "rollup": ["rollup", "--aircraft", "F-16", "--tw", "0.9", "--ramp", "12", "--radius-ft", "600", "--deck-run-ft",
+               "500", "--json", "--csv", "{dir}/r.csv"],
     "margin": ["margin", *F16, "--p-fail", "0.2", "--runs", "60", "--thrust-error-sigma", "0.03", "--workers", "1",
                "--json", "--quiet", "--csv", "{dir}/m.csv"],
 }

@@ -29,6 +29,12 @@ DEFAULT_TOLERANCES: dict[str, tuple[float | None, float | None]] = {
     "jsbsim.opt_launch_vs_q_low": (0.0, None),  # the Q domain's optimum alpha is a bound JSBSim cannot beat
     "jsbsim.opt_launch_vs_q_high": (None, 0.25),  # as the time domain's controller gap
     "jsbsim.theta_over_own_error": (None, 1.5),
+    # the ground run (validation/jsbsim/ground.py: measured 3e-4 at rest, 1e-5 and 2.5e-3 in the roll)
+    "ground.deck_run_found": (1.0, None),
+    "ground.load_falls_with_radius": (None, 0.0),
+    "ground.jsbsim_static_loads": (None, 1e-3),
+    "ground.jsbsim_roll_distance": (None, 0.02),
+    "ground.jsbsim_roll_loads": (None, 0.02),
     # Monte Carlo (per aircraft keys are added by the section: montecarlo.<aircraft>.*)
     # figures (figures.<n>: plotted data against a fresh solve, relative)
 }
