@@ -47,8 +47,8 @@ def test_readme_table_is_the_vocabulary():
     assert block.group(1).strip() == markdown_table().strip(), "run: python -m aircraft.vocabulary"
 
 
-SUFFIX_UNITS = (("_ft_lb", "ft lb"), ("_deg_s", "deg/s"), ("_per_s", "runs/s"), ("_kt", "kt"), ("_deg", "deg"), ("_ft", "ft"),
-                ("_s", "s"), ("_lb", "lb"), ("_g", "g"))
+SUFFIX_UNITS = (("_ft_lb", "ft lb"), ("_deg_s", "deg/s"), ("_per_s", "runs/s"), ("_kt", "kt"), ("_deg", "deg"),
+                ("_ft", "ft"), ("_s", "s"), ("_lb", "lb"), ("_g", "g"))
 """A name's unit suffix and the unit it promises (the longest suffix first)."""
 WORD_NOT_UNIT = {"earth_sphere_shift_rel_predicted_from_g"}  # "from g": the gravity, not a unit
 
