@@ -123,8 +123,11 @@ class AtomicFolder:
         old = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".old", dir=self.path.parent))
         try:
             for attempt in range(100):  # another writer may put its folder in place between our two renames
-                if self.path.exists():
-                    os.rename(self.path, old / f"previous{attempt}")
+                try:  # the other writer may also move it away between the test and the rename: then go on
+                    if self.path.exists():
+                        os.rename(self.path, old / f"previous{attempt}")
+                except FileNotFoundError:
+                    pass
                 try:
                     os.rename(self.tmp, self.path)
                     return
