@@ -19,6 +19,7 @@ from aircraft import Aircraft, InputError, checks
 from aircraft.constants import DEG, deg_out
 from aircraft.defaults import ALPHA_MAX_DEG
 
+from .effector import Scheduled, StickFixed
 from .equations import path_accels_g
 from .optimum import AlphaChoice, optimum_alpha
 
@@ -28,12 +29,21 @@ class Law(Protocol):
 
     name: ClassVar[str]
     options: ClassVar[tuple[str, ...]]  # the keyword options of ``from_options`` (degrees)
+    pitch_dynamics: ClassVar[bool]  # True: the law sets the effector and the pitching-moment equation (2.28)
+    #                                 decides alpha (qdomain.pitch); False: the law sets alpha itself
 
     @classmethod
     def from_options(cls, **options) -> "Law": ...
 
     def check(self, aircraft: Aircraft, ramp_rad: float) -> None:
         """Raise InputError when the law cannot be flown by this aircraft from this ramp."""
+
+    def bind(self, aircraft: Aircraft) -> "Law":
+        """The law with what it needs from this aircraft resolved (a law set by the effector finds its
+        moment-trim alpha in the aircraft's pitch model); the other laws return themselves."""
+
+    def exit_conditions(self) -> tuple[float, float] | None:
+        """(alpha_exit rad, q_exit rad/s) when they are inputs of the law itself, else None."""
 
     def trim_alpha(self, ramp_rad: float) -> float: ...
 
@@ -76,6 +86,7 @@ class ConstantPitch:
     psi_rad: float | None = None
     name: ClassVar[str] = "constant-psi"
     options: ClassVar[tuple[str, ...]] = ("psi_deg",)
+    pitch_dynamics: ClassVar[bool] = False
 
     @classmethod
     def from_options(cls, psi_deg: float | None = None) -> "ConstantPitch":
@@ -89,6 +100,12 @@ class ConstantPitch:
         unset = " (psi unset flies psi = `ramp_rad`)" if self.psi_rad is None else ""
         checks.angle("psi_rad", self.psi(ramp_rad), aero.alpha_min_rad / DEG, aero.alpha_max_rad / DEG,
                      how_to_ask=f"the pitch attitude must lie inside {aircraft.name}'s aerodynamic data{unset}")
+
+    def bind(self, aircraft: Aircraft) -> "ConstantPitch":
+        return self
+
+    def exit_conditions(self) -> None:
+        return None
 
     def trim_alpha(self, ramp_rad: float) -> float:
         return self.psi(ramp_rad)
@@ -134,6 +151,7 @@ class OptimumAlpha:
     alpha_trim_rad: float | None = None
     name: ClassVar[str] = "optimum-alpha"
     options: ClassVar[tuple[str, ...]] = ("alpha_max_deg", "alpha_trim_deg")
+    pitch_dynamics: ClassVar[bool] = False
 
     @classmethod
     def from_options(cls, alpha_max_deg: float | None = None, alpha_trim_deg: float | None = None) -> "OptimumAlpha":
@@ -149,6 +167,12 @@ class OptimumAlpha:
         if self.trim_alpha() > self.alpha_max_rad:
             raise InputError(f"`alpha_trim_rad` {self.trim_alpha() / DEG:g} deg is above `alpha_max_rad` "
                              f"{self.alpha_max_rad / DEG:g} deg: alpha_trim must be <= alpha_max")
+
+    def bind(self, aircraft: Aircraft) -> "OptimumAlpha":
+        return self
+
+    def exit_conditions(self) -> None:
+        return None
 
     def trim_alpha(self, ramp_rad: float = 0.0) -> float:
         return self.alpha_max_rad if self.alpha_trim_rad is None else self.alpha_trim_rad
@@ -198,7 +222,8 @@ class OptimumAlpha:
         return self.flown_alpha(aero, tau, alpha_e, q, theta, ramp_rad, q_trim) + theta, theta_dot()
 
 
-LAWS: dict[str, type[Law]] = {ConstantPitch.name: ConstantPitch, OptimumAlpha.name: OptimumAlpha}
+LAWS: dict[str, type[Law]] = {ConstantPitch.name: ConstantPitch, OptimumAlpha.name: OptimumAlpha,
+                              StickFixed.name: StickFixed, Scheduled.name: Scheduled}
 """Every law by its name (the command line's ``--law``)."""
 
 

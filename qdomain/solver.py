@@ -76,6 +76,7 @@ class QCase:
         if self.weight_lb is not None:
             checks.number("weight_lb", self.weight_lb, 0.0, WEIGHT_MAX_LB, low_open=True, unit="lb")
         self.law.check(self.aircraft, self.ramp_rad)
+        object.__setattr__(self, "law", self.law.bind(self.aircraft))
 
     @property
     def weight(self) -> float:
@@ -212,6 +213,7 @@ class QSolution:
             "distance_to_trim_ft": self.distance_to_trim_ft,
             "horizontal_distance_to_trim_ft": self.horizontal_distance_to_trim_ft,
             "height_gain_ft": self.height_gain_ft, "time_to_trim_s": self.time_to_trim_s,
+            "psi_launch_deg": deg_out(c.ramp_rad + self.alpha_launch_rad),
             "weight_lb": c.weight, "altitude_ft": c.atmosphere.altitude_ft,
             "temp_offset_c": c.atmosphere.temp_offset_c, "density_slug_ft3": c.rho,
             **c.law.summary(c.ramp_rad),
@@ -342,6 +344,20 @@ def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: b
     """
     cases = list(cases)
     n = len(cases)
+    if any(type(c.law).pitch_dynamics for c in cases):  # the laws set by the effector: eq 2.28 with 2.21
+        from .pitch import solve_pitch_batch
+        pitch = [i for i, c in enumerate(cases) if type(c.law).pitch_dynamics]
+        if theta_stop_rad is not None or q_stop is not None:
+            raise InputError("`theta_stop_rad` and `q_stop` continue the paths of the laws that set alpha only")
+        rest = [i for i in range(n) if i not in set(pitch)]
+        out: list = [None] * n
+        for i, sol in zip(pitch, solve_pitch_batch([cases[i] for i in pitch], rtol=rtol, atol=atol,
+                                                   record_path=record_path), strict=True):
+            out[i] = sol
+        for i, sol in zip(rest, solve_batch([cases[i] for i in rest], rtol=rtol, atol=atol,
+                                            record_path=record_path) if rest else [], strict=True):
+            out[i] = sol
+        return out
     stop_theta = np.broadcast_to(np.asarray(np.nan if theta_stop_rad is None else theta_stop_rad, float), (n,))
     stop_q = np.broadcast_to(np.asarray(np.nan if q_stop is None else q_stop, float), (n,))
     results: list[QSolution | None] = [None] * n

@@ -21,6 +21,7 @@ PSI, QRATE, DELTA = 4, 5, 6
 class Controller(Protocol):
     name: ClassVar[str]
     exact: ClassVar[bool]
+    open_loop: ClassVar[bool]  # True: no pitch controller, the law sets the effector (flies the effector laws)
 
     def alpha(self, flyout, plant, s, tau, q_nd, theta) -> tuple[np.ndarray, np.ndarray]:
         """(alpha, alpha + alpha_e + theta): the angle of attack and the thrust line's angle to the horizon."""
@@ -38,6 +39,7 @@ class Ideal:
 
     name: ClassVar[str] = "ideal"
     exact: ClassVar[bool] = True
+    open_loop: ClassVar[bool] = False
 
     def check(self, aircraft) -> None:
         pass
@@ -71,6 +73,7 @@ class PitchController:
     actuator_tau_s: float = 0.05
     name: ClassVar[str] = "default"
     exact: ClassVar[bool] = False
+    open_loop: ClassVar[bool] = False
 
     def __post_init__(self):
         checks.number("omega_rad_s", self.omega_rad_s, 0.0, 100.0, low_open=True, unit="rad/s")
@@ -111,5 +114,40 @@ class PitchController:
         return delta_cmd, saturated
 
 
-CONTROLLERS: dict[str, type[Controller]] = {Ideal.name: Ideal, PitchController.name: PitchController}
+@dataclass(frozen=True)
+class HeldEffector:
+    """No controller: the effector is where the law puts it, ``law.effector_rad(Q)`` (held at one setting
+    for stick fixed, moved with Q for a schedule), and the aircraft's own pitching moment flies it (eq 2.4).
+    The same effector function as the Q-domain solution of eq 2.28 (qdomain.pitch). The state's delta row
+    records the position: its rate is d delta/dQ times dQ/dt; the moment uses ``effector_rad(Q)`` itself."""
+
+    name: ClassVar[str] = "held-effector"
+    exact: ClassVar[bool] = False
+    open_loop: ClassVar[bool] = True
+
+    def check(self, aircraft) -> None:
+        if aircraft.pitch is None or aircraft.iyy_slug_ft2 is None:
+            raise InputError(f"{aircraft.name} has no pitch data ([pitch] and mass.iyy_slug_ft2): the held "
+                             "effector needs them")
+
+    def alpha(self, flyout, plant, s, tau, q_nd, theta):
+        return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad
+
+    def attitude(self, s, alpha, theta):
+        return s[PSI]
+
+    def pitch_rates(self, flyout, plant, s, d, alpha, theta, theta_dot, q_nd, qbar_s, inv_v, tau, with_point):
+        ac = flyout.aircraft
+        law = flyout.law
+        delta = law.effector_rad(q_nd)
+        cm = ac.pitch.moment.cm(alpha, delta, s[QRATE] * (0.5 * ac.mean_chord_ft) * inv_v)
+        q_dot = 2.0 * plant.rho_s * (s[2] * d[2] + s[3] * d[3]) / plant.weight  # dQ/dt from V dV/dt
+        d[PSI] = s[QRATE]
+        d[QRATE] = cm * (qbar_s * ac.mean_chord_ft) * (1.0 / ac.iyy_slug_ft2)
+        d[DELTA] = law.effector_slope(q_nd) * q_dot
+        return delta, (np.zeros(np.shape(q_nd), dtype=bool) if with_point else None)
+
+
+CONTROLLERS: dict[str, type[Controller]] = {Ideal.name: Ideal, PitchController.name: PitchController,
+                                            HeldEffector.name: HeldEffector}
 """Every controller by its name (the command line's ``--controller``)."""

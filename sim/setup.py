@@ -13,7 +13,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from aircraft import SEA_LEVEL, Aircraft, Atmosphere, ConstantThrust, Propulsion, checks
+from aircraft import SEA_LEVEL, Aircraft, Atmosphere, ConstantThrust, InputError, Propulsion, checks
 from aircraft.constants import DEG, G0_FT_S2, kt_to_fps
 from aircraft.defaults import (
     ALPHA_EXIT_LIMIT_DEG,
@@ -62,11 +62,31 @@ class Flyout:
         checks.number("q_exit_rad_s", self.q_exit_rad_s, -Q_EXIT_LIMIT_DEG_S, Q_EXIT_LIMIT_DEG_S, unit="deg/s",
                       scale=1.0 / DEG)
         self.law.check(ac, self.ramp_rad)
+        object.__setattr__(self, "law", self.law.bind(ac))
+        _check_law_and_controller(self)
 
     @property
     def ideal(self) -> bool:
         """The law is flown exactly (no pitch dynamics)."""
         return self.controller.exact
+
+
+def _check_law_and_controller(flyout: Flyout) -> None:
+    """A law that sets the effector flies with no pitch controller (the held effector), the other laws with a
+    controller; a law's own exit conditions are the fly-out's."""
+    law, ctl = flyout.law, flyout.controller
+    open_loop = getattr(ctl, "open_loop", False)  # a controller without the attribute closes the loop
+    if type(law).pitch_dynamics and not open_loop:
+        raise InputError(f"law {law.name} sets the pitch effector: it flies with no controller (held-effector), "
+                         f"not with controller {ctl.name}")
+    if open_loop and not type(law).pitch_dynamics and ctl.name == "held-effector":
+        raise InputError(f"controller held-effector flies the laws that set the effector (stick-fixed, scheduled), "
+                         f"not law {law.name}")
+    given = law.exit_conditions()
+    if given is not None and (given[0] != flyout.alpha_exit_rad or given[1] != flyout.q_exit_rad_s):
+        raise InputError(f"law {law.name} has alpha_exit {given[0] / DEG:g} deg and q_exit {given[1] / DEG:g} deg/s; "
+                         f"the fly-out has `alpha_exit_rad` {flyout.alpha_exit_rad / DEG:g} deg and `q_exit_rad_s` "
+                         f"{flyout.q_exit_rad_s / DEG:g} deg/s: give the same exit conditions to both")
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,0 +1,278 @@
+"""The report's "most complete solution": the pitching-moment equation (2.28) integrated together with
+(2.21), Q the independent variable (report section 2.4; derivation in validation/notes/pitch-q-domain.md).
+
+For a law that sets the pitch effector (``qdomain.effector``: stick fixed, scheduled), alpha is not
+chosen: it is psi - theta, and psi follows from the moment. With u = sqrt(Q) F dpsi/dQ
+(nondimensional pitch rate: q = u / t*, t* = sqrt(W / (2 rho S)) / g), eps = rho S c g / W and
+r^2 = I_yy g / (W c^2) (the radius of gyration in mean chords, squared):
+
+    dtheta/dQ = N / (2 Q F)                                  (2.21)
+    dpsi/dQ   = u / (sqrt(Q) F)                              (definition of u)
+    du/dQ     = C_m(alpha, delta(Q), qhat) sqrt(Q) / (2 eps r^2 F),  qhat = q c / 2V = eps u / (2 sqrt Q)   (2.28)
+
+with the quadratures of the other laws (ds~/dQ = 1/F, dt~/dQ = 1/(F sqrt Q), dx~, dh~). The problem is an
+initial-value problem from the ramp exit (theta = ramp, psi = ramp + alpha_exit, u = q_exit t*), integrated
+forward in Q by the same batched Dormand-Prince integrator, to the first point past the trim Q where theta
+is no longer falling (N >= 0). Where F falls to zero, dQ/ds = 0 and every right-hand side is infinite: the
+path is infeasible there (the Q and theta where it happened are the reason). Alpha past the stall limit
+ends the path (infeasible, with the Q and theta). The launch Q is the lowest exit Q whose smallest theta
+on the path is >= 0, by the one launch-speed search (``qdomain.search``), over x = Q_exit / Q_trim.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from aircraft import InputError
+from aircraft.constants import DEG, G0_FT_S2
+from aircraft.defaults import SPEEDS_PER_ROUND
+
+from .batch_ivp import SINGULAR, TERMINAL_EVENT, DenseSegments, Event, solve_batch_ivp
+from .equations import dtheta_dq, path_accels_g, trim_q
+from .search import Bracketing, lowest_passing
+from .solver import PATH_SAMPLES, QPath, QSolution, _infeasible, _trim_check
+
+LAUNCH_REL_TOL = 1e-7  # last bracket of the launch search, relative; the margin (smallest theta) is smooth
+#                        there, so the interpolated root is good to about LAUNCH_REL_TOL^2 (see qdomain.search)
+X_LIMITS = (1e-3, 1.0)  # the launch search's range of Q_exit / Q_trim
+Q_END_FACTOR = 4.0  # a path still falling at this multiple of Q_trim has not settled (fails)
+N_STATE = 7  # theta, psi, u, s~, t~, x~, h~
+STALL, THETA_MIN, AT_TRIM, END = range(4)
+
+
+def pitch_constants(case) -> tuple[float, float, float]:
+    """(eps, r^2, t* s) of a case: eps = rho S c g / W, r^2 = I_yy g / (W c^2), t* = sqrt(W / (2 rho S)) / g."""
+    ac = case.aircraft
+    eps = ac.mean_chord_ft / case.distance_scale_ft
+    r2 = ac.iyy_slug_ft2 * G0_FT_S2 / (case.weight * ac.mean_chord_ft ** 2)
+    return eps, r2, case.time_scale_s
+
+
+@dataclass(frozen=True, eq=False)
+class _Group:
+    """Cases sharing an aerodynamic model stack, a pitch model and a law class: per-member arrays."""
+
+    cases: tuple
+    aero: object
+    moment: object
+    law: object
+    tau: np.ndarray
+    alpha_e: np.ndarray
+    stall: np.ndarray
+    ramp: np.ndarray
+    eps: np.ndarray
+    r2: np.ndarray
+    t_star: np.ndarray
+    q_trim: np.ndarray
+
+    @classmethod
+    def of(cls, cases, q_trim):
+        aeros = [c.aircraft.aero for c in cases]
+        consts = np.array([pitch_constants(c) for c in cases])
+        laws = [c.law for c in cases]
+        return cls(tuple(cases), type(aeros[0]).stack(aeros), cases[0].aircraft.pitch.moment,
+                   type(laws[0]).stack(laws, [c.ramp_rad for c in cases]),
+                   np.array([c.tw for c in cases]), np.array([c.aircraft.thrust_angle_rad for c in cases]),
+                   np.array([c.aircraft.alpha_stall_rad for c in cases]), np.array([c.ramp_rad for c in cases]),
+                   consts[:, 0], consts[:, 1], consts[:, 2], np.asarray(q_trim, dtype=float))
+
+    def accels(self, mem, q, theta, alpha):
+        return path_accels_g(self.aero.take(mem), self.tau[mem], self.alpha_e[mem], q, alpha, theta)
+
+    def rhs(self, mem, q, y):
+        theta, psi, u = y[:, 0], y[:, 1], y[:, 2]
+        alpha = psi - theta
+        normal, along = self.accels(mem, q, theta, alpha)
+        sq = np.sqrt(q)
+        eps = self.eps[mem]
+        cm = self.moment.cm(alpha, self.law.take(mem).effector_rad(q), eps * u / (2.0 * sq))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv_f = np.where(along > 0.0, 1.0 / along, np.nan)
+            out = np.stack([normal * inv_f / (2.0 * q), u * inv_f / sq, cm * sq * inv_f / (2.0 * eps * self.r2[mem]),
+                            inv_f, inv_f / sq, np.cos(theta) * inv_f, np.sin(theta) * inv_f], axis=1)
+        out[~np.isfinite(inv_f)] = np.nan
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class _Flight:
+    """Forward Q-domain flights of some members from their exit Q: the batch solution and per-flight
+    results. ``margin``: the smallest theta (rad) of a completed path, -inf otherwise."""
+
+    mem: np.ndarray
+    q_exit: np.ndarray
+    sol: object
+    started_done: np.ndarray
+    margin: np.ndarray
+    min_theta: np.ndarray
+    along_exit_g: np.ndarray
+
+
+def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
+    mem = np.asarray(mem, dtype=int)
+    q_exit = np.asarray(q_exit, dtype=float)
+    n = mem.size
+    alpha_exit = np.broadcast_to(group.law.take(mem).alpha_exit_rad, (n,))
+    q_exit_rate = np.broadcast_to(group.law.take(mem).q_exit_rad_s, (n,))
+    theta0 = group.ramp[mem]
+    y0 = np.zeros((n, N_STATE))
+    y0[:, 0], y0[:, 1], y0[:, 2] = theta0, theta0 + alpha_exit, q_exit_rate * group.t_star[mem]
+
+    def normal(q, y, k):
+        return group.accels(mem[k], q, y[:, 0], y[:, 1] - y[:, 0])[0]
+
+    def end(q, y, k):
+        return np.minimum(normal(q, y, k), (q - group.q_trim[mem[k]]) / group.q_trim[mem[k]])
+
+    events = [
+        Event(lambda q, y, k: (y[:, 1] - y[:, 0]) - group.stall[mem[k]], terminal=True, direction=1.0),
+        Event(normal, terminal=False, direction=1.0),  # N rising through 0: a minimum of theta
+        Event(lambda q, y, k: q - group.q_trim[mem[k]], terminal=False, direction=1.0),
+        Event(end, terminal=True, direction=1.0),  # past trim and theta no longer falling
+    ]
+    started_done = end(q_exit, y0, np.arange(n)) >= 0.0
+    along_exit = group.accels(mem, q_exit, theta0, alpha_exit)[1]
+    slowing = ~(along_exit > 0.0)  # F <= 0 at the exit: Q does not rise from it
+    q_end = np.where(started_done | slowing, q_exit, Q_END_FACTOR * group.q_trim[mem])
+    sol = solve_batch_ivp(lambda q, y, k: group.rhs(mem[k], q, y), q_exit, y0, q_end, events, rtol=rtol, atol=atol,
+                          dense_output=dense)
+    done = ~slowing & (started_done | ((sol.status == TERMINAL_EVENT) & (sol.event == END)))
+    min_theta = np.array([min(theta0[j], sol.y[j, 0], *(sol.y_events[THETA_MIN][j][:, 0])) for j in range(n)])
+    margin = np.where(done, min_theta, -np.inf)
+    return _Flight(mem, q_exit, sol, started_done & ~slowing, margin, min_theta, along_exit)
+
+
+def _failure(group, flight, j) -> str:
+    """Why flight j did not complete, in words with the numbers."""
+    case = group.cases[int(flight.mem[j])]
+    sol = flight.sol
+    q, theta = float(sol.x[j]), float(sol.y[j, 0])
+    alpha = float(sol.y[j, 1] - sol.y[j, 0])
+    where = f"at Q = {q:.4g} (theta = {theta / DEG:.3f} deg, alpha = {alpha / DEG:.3f} deg)"
+    if not flight.along_exit_g[j] > 0:
+        return (f"infeasible: the along-path acceleration F is {flight.along_exit_g[j]:.4g} g <= 0 at the exit "
+                f"{where}, even at the trim speed: the aircraft decelerates off the ramp, and the Q-domain path "
+                "of this law needs dQ/ds > 0")
+    if sol.status[j] == TERMINAL_EVENT and sol.event[j] == STALL:
+        return (f"infeasible: the aircraft pitches past {case.aircraft.name}'s stall limit "
+                f"{case.aircraft.alpha_stall_rad / DEG:g} deg {where}, before it trims")
+    if sol.status[j] == SINGULAR:
+        return (f"infeasible: the along-path acceleration F falls to 0 {where}: the aircraft stops accelerating "
+                "and the Q-domain path ends there (dQ/ds = 0)")
+    if sol.status[j] == TERMINAL_EVENT and sol.event[j] == END:
+        return (f"infeasible: theta falls to {flight.min_theta[j] / DEG:.3f} deg below zero even from an exit "
+                f"at Q = {flight.q_exit[j]:.4g}")
+    return f"infeasible: the path did not settle by Q = {q:.4g} (theta still falling, or the integration stopped)"
+
+
+def _trim_reason(case) -> tuple[float, str]:
+    a = case.law.trim_alpha(case.ramp_rad)
+    if not np.isfinite(a):
+        aero = case.aircraft.aero
+        return math.nan, (f"infeasible: no moment trim: C_m(alpha, delta_trim, 0) of {case.aircraft.name} has no "
+                          f"stable zero for alpha in [{aero.alpha_min_rad / DEG:g}, {aero.alpha_max_rad / DEG:g}] "
+                          "deg at this effector setting")
+    return _trim_check(case)
+
+
+def _check_schedule(group, k, q_launch, q_lo_hi):
+    law = group.cases[k].law
+    if not hasattr(law, "q_range"):
+        return
+    lo, hi = law.q_range
+    q_trim = group.q_trim[k]
+    if lo > q_lo_hi[0] * (1 + 1e-9) or hi < q_trim:
+        raise InputError(f"`elevator_schedule` '{law.source}' covers Q {lo:g} to {hi:g}; the path needs Q from the "
+                         f"launch ({q_launch:.4g}) to trim ({q_trim:.4g}): allowed a table whose q starts at or below "
+                         "the launch Q and ends at or above the trim Q")
+
+
+def solve_pitch_batch(cases, *, rtol: float = 1e-10, atol: float = 1e-12, record_path: bool = False,
+                      rel_tol: float = LAUNCH_REL_TOL) -> list[QSolution]:
+    """Solve cases whose laws set the effector: launch Q (lowest exit Q with theta never below zero),
+    trim, and the path with distance and time, as ``qdomain.solve_batch`` (which calls this)."""
+    cases = list(cases)
+    out: list = [None] * len(cases)
+    groups: dict = {}
+    trims = {}
+    for i, c in enumerate(cases):
+        q_t, reason = _trim_reason(c)
+        if reason:
+            out[i] = _infeasible(c, reason, q_t)
+            continue
+        trims[i] = q_t
+        key = (c.aircraft.aero.stack_key, id(c.aircraft.pitch.moment), type(c.law))
+        groups.setdefault(key, []).append(i)
+    for members in groups.values():
+        group = _Group.of([cases[i] for i in members], [trims[i] for i in members])
+        for i, sol in zip(members, _solve_group(group, rtol, atol, record_path, rel_tol), strict=True):
+            out[i] = sol
+    return out
+
+
+def _solve_group(group, rtol, atol, record_path, rel_tol):
+    n = len(group.cases)
+    q_first = np.array([c.law.q_range[0] if hasattr(c.law, "q_range") else 0.0 for c in group.cases])
+
+    def evaluate(k, x):
+        q_exit = x * group.q_trim[k]
+        m = _fly(group, k, q_exit, rtol, atol, False).margin
+        return np.where(q_exit < q_first[k] * (1 - 1e-12), -np.inf, m)
+
+    found = lowest_passing(evaluate, np.full(n, 0.5), Bracketing(limits=X_LIMITS), rel_tol, SPEEDS_PER_ROUND,
+                           quantity="exit Q / trim Q", unit="")
+    x = np.where(found.found, found.value, X_LIMITS[1])
+    flight = _fly(group, np.arange(n), x * group.q_trim, rtol, atol, True)
+    sols = []
+    for k, case in enumerate(group.cases):
+        if found.found[k]:
+            _check_schedule(group, k, float(flight.q_exit[k]), (found.low[k] * group.q_trim[k],))
+        if not found.found[k] or not flight.margin[k] >= -1e-9:
+            reason = _failure(group, flight, k) if not np.isfinite(flight.margin[k]) or not found.found[k] else \
+                f"infeasible: {found.reason[k]}"
+            sols.append(_infeasible(case, reason, float(group.q_trim[k])))
+            continue
+        sols.append(_solution(group, flight, k, record_path))
+    return sols
+
+
+def _solution(group, flight, k, record_path) -> QSolution:
+    case, sol = group.cases[k], flight.sol
+    q_l = float(flight.q_exit[k])
+    y_trim = np.zeros(N_STATE) if flight.started_done[k] or not sol.y_events[AT_TRIM][k].size \
+        else sol.y_events[AT_TRIM][k][0]
+    mem = np.array([k])
+    theta0 = group.ramp[k]
+    alpha0 = float(np.broadcast_to(group.law.take(mem).alpha_exit_rad, (1,))[0])
+    normal, along = group.accels(mem, np.array([q_l]), np.array([theta0]), np.array([alpha0]))
+    path = _path(group, flight, k, y_trim) if record_path else None
+    return QSolution(case, True, "", float(group.q_trim[k]), q_l, alpha0, float(along[0]), float(normal[0]),
+                     float(dtheta_dq(q_l, normal[0], along[0])), False, *(-float(v) for v in y_trim[3:]), path)
+
+
+def _path(group, flight, k, y_trim) -> QPath:
+    dense: DenseSegments = flight.sol.dense[k]
+    q0, q1 = float(flight.q_exit[k]), float(flight.sol.x[k])
+    if dense.h.size:
+        q = np.unique(np.concatenate([dense.x_nodes, np.linspace(q0, q1, PATH_SAMPLES)]))
+        q = q[(q >= q0) & (q <= q1)]
+        y = dense(q)
+    else:
+        q, y = np.array([q0]), flight.sol.y[[k]]
+    mem = np.full(q.size, k)
+    theta, alpha = y[:, 0], y[:, 1] - y[:, 0]
+    normal, along = group.accels(mem, q, theta, alpha)
+    rel = y[:, 3:] - y_trim[3:]
+    return QPath(q, theta, alpha, along, normal, dtheta_dq(q, normal, along), np.zeros(q.size, dtype=bool),
+                 rel[:, 0], rel[:, 1], rel[:, 2], rel[:, 3], dense)
+
+
+def pitch_rate_rad_s(case, path: QPath) -> np.ndarray:
+    """The pitch rate q = psi' (rad/s) along a recorded path of an effector law (u / t*)."""
+    return path.dense(path.q)[:, 2] / case.time_scale_s
+
+
+def trim_q_of(case) -> float:
+    """The trim Q of an effector law's case (its moment-trim alpha)."""
+    return float(trim_q(case.aircraft.aero, case.tw, case.aircraft.thrust_angle_rad, case.law.trim_alpha()))
