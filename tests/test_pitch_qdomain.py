@@ -128,7 +128,7 @@ def test_short_period_frequency():
     + C_mq q c / 2V)): omega_n^2 = -M_a - a M_q, 2 zeta omega_n = a - M_q with a = g N_alpha / V. A stiffened F-4
     (C_ma x 20, period about 1 s) leaves the ramp at alpha 0 and oscillates about its trim alpha; the period
     between the first two alpha maxima of the Q-domain path (time by quadrature) matches the closed form at
-    the Q of their midpoint to the speed change over one period (its effect measured: < 1 %)."""
+    the Q of their midpoint (measured 0.04 %; allowed 1 %: the speed changes by some 4 % over one period)."""
     ac0 = load_aircraft("F-4")
     lin = ac0.pitch.moment
     cma = 20 * lin.cm_alpha_per_rad
