@@ -31,7 +31,7 @@ from aircraft.propulsion import THRUST_MODELS
 from montecarlo import ErrorModel, margin_study, nominal_study, run_study
 from montecarlo.execute import check_workers
 from qdomain import LAWS, QCase, headline_cases, make_law, solve, solve_batch, solve_family
-from sim import CONTROLLERS, METHODS, Flyout, Runs, fly, launch_speed
+from sim import CONTROLLERS, METHODS, Flyout, HeldEffector, Runs, fly, launch_speed
 
 from . import __version__, output
 
@@ -51,6 +51,8 @@ FLAGS = {
     "margin_kt": "--margin-kt", "thrust_sigma": "--thrust-error-sigma", "weight_sigma": "--weight-error-sigma",
     "speed_sigma_kt": "--speed-error-sigma-kt", "temp_sigma_c": "--temp-offset-sigma-c", "stock": "--stock",
     "vary": "--vary", "values": "--values",
+    "elevator_deg": "--elevator-deg", "delta_rad": "--elevator-deg", "elevator_schedule": "--elevator-schedule",
+    "alpha_exit_deg": "--alpha-exit", "q_exit_deg_s": "--q-exit",
 }
 """Library parameter -> command-line flag: an input error names `parameter`; the command line shows its flag."""
 
@@ -144,8 +146,9 @@ def _add_condition(p):
     p.add_argument("--temp-offset-c", type=finite, default=0.0, help="ISA temperature offset, deg C (default 0)")
 
 
-def _add_law(p, required=True):
+def _add_law(p, required=True, exit_flags=True):
     p.add_argument("--law", choices=list(LAWS), required=required, help="angle-of-attack law")
+    _add_effector_law(p, exit_flags)
     p.add_argument("--psi", type=finite, metavar="DEG",
                    help="constant-psi: pitch attitude, deg (default: the ramp angle)")
     p.add_argument("--alpha-max", type=finite, metavar="DEG",
@@ -154,15 +157,64 @@ def _add_law(p, required=True):
                    help="optimum-alpha: trim alpha, deg (default: alpha-max)")
 
 
-def _law(args):
-    return make_law(args.law, psi_deg=args.psi, alpha_max_deg=args.alpha_max, alpha_trim_deg=args.alpha_trim)
+def _add_effector_law(p, exit_flags):
+    """The options of the laws that set the effector (stick-fixed, scheduled: qdomain.effector)."""
+    p.add_argument("--elevator-deg", metavar="DEG|best",
+                   help="stick-fixed: the effector setting held from the ramp exit, deg, or 'best' (the setting with "
+                        "the lowest launch speed, searched over the travel)")
+    p.add_argument("--elevator-schedule", type=path, metavar="CSV",
+                   help="scheduled: the effector against Q, a CSV file q,delta_deg (q increasing)")
+    if exit_flags:  # the commands that fly have these as time-domain options (_add_flight)
+        p.add_argument("--alpha-exit", type=finite, default=None, metavar="DEG",
+                       help="stick-fixed, scheduled: alpha at the ramp exit, deg (default 0)")
+        p.add_argument("--q-exit", type=finite, default=None, metavar="DEG/S",
+                       help="stick-fixed, scheduled: pitch rate at the ramp exit, deg/s (default 0)")
+
+
+def _elevator(text):
+    """--elevator-deg: None, 'best' or a finite number."""
+    if text is None or text == "best":
+        return text
+    return _number(text, "--elevator-deg")
+
+
+def _law(args, best_case=None):
+    """The law of the command line. ``--elevator-deg best``: ``best_case(law)`` gives the case to search."""
+    options = dict(psi_deg=args.psi, alpha_max_deg=args.alpha_max, alpha_trim_deg=args.alpha_trim)
+    elevator = _elevator(getattr(args, "elevator_deg", None))
+    options["elevator_deg"] = 0.0 if elevator == "best" else elevator
+    options["elevator_schedule"] = getattr(args, "elevator_schedule", None)
+    if LAWS[args.law].pitch_dynamics or not getattr(args, "exit_in_flight", False):
+        options["alpha_exit_deg"] = getattr(args, "alpha_exit", None)
+        options["q_exit_deg_s"] = getattr(args, "q_exit", None)
+    law = make_law(args.law, **options)
+    if elevator != "best":
+        return law
+    if best_case is None:
+        raise InputError("--elevator-deg best is searched for one case (qsolve, simulate, launch-speed): give a "
+                         "number here")
+    from qdomain.pitch import best_stick_fixed
+    best = best_stick_fixed(best_case(law))
+    if not math.isfinite(best.delta_rad):
+        raise InfeasibleError(f"--elevator-deg best: no setting in the travel flies: {best.solution.reason}")
+    args.best_elevator = best
+    return law.with_delta(best.delta_rad)
+
+
+def _best_summary(args) -> dict:
+    best = getattr(args, "best_elevator", None)
+    return {} if best is None else best.summary()
 
 
 def _case(args, tw=None, ramp_deg=None) -> QCase:
     aircraft = load_aircraft(args.aircraft)
     atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
     tw = aircraft.nominal_tw if tw is None else tw
-    return QCase(aircraft, tw, ramp_deg * DEG, _law(args), atmosphere, args.weight_lb)
+
+    def case(law):
+        return QCase(aircraft, tw, ramp_deg * DEG, law, atmosphere, args.weight_lb)
+
+    return case(_law(args, case))
 
 
 def _csv(frame, target) -> None:
@@ -177,7 +229,8 @@ def cmd_qsolve(args, outputs: OutputSet):
         raise InfeasibleError(sol.reason)
     if csv:
         _csv(sol.path_frame(), csv)
-    print(json.dumps(output.jsonable(sol.summary()), indent=2) if args.json else output.qsolve_text(sol))
+    summary = {**sol.summary(), **_best_summary(args)}
+    print(json.dumps(output.jsonable(summary), indent=2) if args.json else output.qsolve_text(sol))
 
 
 def cmd_qfamily(args, outputs: OutputSet):
@@ -188,6 +241,9 @@ def cmd_qfamily(args, outputs: OutputSet):
     if args.vary == "ramp" and args.ramp is not None:
         raise InputError("--vary ramp takes its ramp angles from --values; give --tw, not --ramp")
     # the varied quantity at its default in the base case: solve_family replaces it (and names --values)
+    if _elevator(getattr(args, "elevator_deg", None)) == "best":
+        raise InputError("--elevator-deg best is searched for one case (qsolve, simulate, launch-speed): give a "
+                         "number to qfamily")
     base = (_case(args, None, D.RAMP_DEG if args.ramp is None else args.ramp) if args.vary == "tw"
             else _case(args, args.tw, D.RAMP_DEG))
     family = solve_family(base, args.vary, values)
@@ -213,10 +269,21 @@ def _time(args, name):
 
 def _flyout(args) -> Flyout:
     aircraft = load_aircraft(args.aircraft)
-    controller = CONTROLLERS[_time(args, "controller") or DEFAULT_CONTROLLER]()
-    return Flyout(aircraft, args.ramp * DEG, _law(args), controller, _time(args, "alpha_exit") * DEG,
+    # a law that sets the effector flies with the effector where it puts it (no controller)
+    default = HeldEffector.name if LAWS[args.law].pitch_dynamics else DEFAULT_CONTROLLER
+    controller = CONTROLLERS[_time(args, "controller") or default]()
+    law = _law(args, lambda law: QCase(aircraft, aircraft.nominal_tw if args.tw is None else args.tw, args.ramp * DEG,
+                                       law, Atmosphere(args.altitude_ft, args.temp_offset_c), args.weight_lb))
+    return Flyout(aircraft, args.ramp * DEG, law, controller, _time(args, "alpha_exit") * DEG,
                   _time(args, "q_exit") * DEG, make_propulsion(_time(args, "thrust_model"), aircraft),
                   _time(args, "t_max"), args.max_sink_ft, _time(args, "exit_height_ft"))
+
+
+def _effector_summary(flyout) -> dict:
+    """The keys of a law that sets the effector (elevator_deg, q_exit_deg_s, ...) for the time-domain outputs."""
+    if not type(flyout.law).pitch_dynamics:
+        return {}
+    return {**flyout.law.summary(flyout.ramp_rad), "psi_launch_deg": (flyout.ramp_rad + flyout.alpha_exit_rad) / DEG}
 
 
 def cmd_simulate(args, outputs: OutputSet):
@@ -232,7 +299,7 @@ def cmd_simulate(args, outputs: OutputSet):
     if plot:
         from .plots import flyout_figure, save_figure
         save_figure(flyout_figure(history, output.simulate_title(result)), plot.tmp)
-    summary = output.simulate_summary(result)
+    summary = {**output.simulate_summary(result), **_effector_summary(flyout), **_best_summary(args)}
     print(json.dumps(output.jsonable(summary), indent=2) if args.json else output.simulate_text(result, summary))
 
 
@@ -240,7 +307,8 @@ def cmd_launch_speed(args, outputs: OutputSet):
     if args.method == "q":
         if args.max_sink_ft != 0:
             raise InputError("--method q gives the no-sink launch speed; use --method time with --max-sink-ft")
-        given = [name for name in TIME_DOMAIN if getattr(args, name) is not None]
+        law_owns = ("alpha_exit", "q_exit") if LAWS[args.law].pitch_dynamics else ()  # the law's own inputs
+        given = [name for name in TIME_DOMAIN if getattr(args, name) is not None and name not in law_owns]
         if given:
             flags = ", ".join("--" + n.replace("_", "-") for n in given)
             raise InputError(f"--method q is the law flown exactly (the ideal controller's answer): {flags} "
@@ -248,7 +316,7 @@ def cmd_launch_speed(args, outputs: OutputSet):
         sol = solve(_case(args, args.tw, args.ramp))
         if not sol.feasible:
             raise InfeasibleError(sol.reason)
-        summary = {"method": "q", **sol.summary()}
+        summary = {"method": "q", **sol.summary(), **_best_summary(args)}
     else:
         flyout = _flyout(args)
         atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
@@ -257,7 +325,8 @@ def cmd_launch_speed(args, outputs: OutputSet):
         if not found.found:
             raise InfeasibleError(found.reason)
         summary = {**found.summary(), "ramp_deg": args.ramp, "weight_lb": found.weight_lb,
-                   "altitude_ft": args.altitude_ft, "temp_offset_c": args.temp_offset_c}
+                   "altitude_ft": args.altitude_ft, "temp_offset_c": args.temp_offset_c,
+                   **_effector_summary(flyout), **_best_summary(args)}
     print(json.dumps(output.jsonable(summary), indent=2) if args.json else output.launch_speed_text(summary))
 
 
@@ -347,7 +416,8 @@ def _add_flight(p):
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     p.add_argument("--tw", type=finite, required=True, help="thrust/weight")
     p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
-    _add_law(p)
+    _add_law(p, exit_flags=False)
+    p.set_defaults(exit_in_flight=True)
     p.add_argument("--controller", choices=list(CONTROLLERS), default=None,
                    help=f"pitch control: {DEFAULT_CONTROLLER} (the dynamic-inversion pitch controller with the "
                         f"aircraft's effector limits; the default of every command that flies) or ideal (the law "
@@ -462,7 +532,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     p.add_argument("--tw", type=finite, required=True, help="thrust/weight")
     p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
-    p.add_argument("--law", choices=list(LAWS), required=True)
+    p.add_argument("--law", choices=[n for n, law in LAWS.items() if not law.pitch_dynamics], required=True)
     p.add_argument("--alpha-max", type=finite, metavar="DEG",
                    help=f"optimum-alpha: alpha limit, deg (default {D.ALPHA_MAX_DEG:g})")
     p.add_argument("--stock", action="store_true", help="JSBSim's shipped f16 (at 35,000 lb) instead of a model "

@@ -27,8 +27,11 @@ POINT_COLUMNS = [
 def qsolve_text(sol: QSolution) -> str:
     c = sol.case
     path = sol.path
-    trim = {"point": "trim", "q": sol.q_trim, "v_kt": sol.v_trim_kt, "theta_deg": 0.0,
-            "alpha_deg": c.alpha_trim_rad / DEG, "accel_along_g": float(path.accel_along_g[-1]),
+    at_trim = type(c.law).pitch_dynamics  # effector laws reach the trim Q on their own path, not at theta 0
+    trim = {"point": "trim", "q": sol.q_trim, "v_kt": sol.v_trim_kt,
+            "theta_deg": float(path.theta_rad[-1]) / DEG if at_trim else 0.0,
+            "alpha_deg": (float(path.alpha_rad[-1]) if at_trim else c.alpha_trim_rad) / DEG,
+            "accel_along_g": float(path.accel_along_g[-1]),
             "accel_normal_g": float(path.accel_normal_g[-1]), "dtheta_dq": float(path.dtheta_dq[-1])}
     launch = {"point": "launch", "q": sol.q_launch, "v_kt": sol.v_launch_kt, "theta_deg": c.ramp_rad / DEG,
               "alpha_deg": sol.alpha_launch_rad / DEG, "accel_along_g": sol.accel_along_g,

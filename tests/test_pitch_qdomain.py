@@ -14,7 +14,7 @@ from aircraft.aero import LinearPitch
 from aircraft.constants import G0_FT_S2, kt_to_fps
 from aircraft.model import PitchData
 from qdomain import ConstantPitch, QCase, make_law, solve, solve_batch
-from qdomain.effector import Scheduled, StickFixed, moment_trim_alpha
+from qdomain.effector import StickFixed, moment_trim_alpha
 from sim import Flyout, Runs, fly
 from sim.control import HeldEffector
 

@@ -1,0 +1,59 @@
+"""The command line with the laws that set the effector (stick-fixed, scheduled): keys, the time domain
+flying the same law, and bad input (exit 2) or an infeasible case (exit 3) in one line."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+BASE = ("--aircraft", "F-15", "--tw", "0.71", "--ramp", "15")
+LAW = ("--law", "stick-fixed", "--elevator-deg", "-10", "--q-exit", "3")
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=300)
+
+
+def test_qsolve_and_launch_speed_time_agree():
+    """qsolve --json has the law's keys; launch-speed --method time (the held effector, RK4 at 0.004 s) finds
+    the same launch speed to 1e-6."""
+    r = run("qsolve", *BASE, *LAW, "--json")
+    assert r.returncode == 0, r.stderr
+    q = json.loads(r.stdout)
+    assert q["elevator_deg"] == -10.0 and q["q_exit_deg_s"] == 3.0 and q["psi_launch_deg"] == 15.0
+    assert q["law"] == "stick-fixed" and q["feasible"]
+    r = run("launch-speed", *BASE, *LAW, "--method", "time", "--dt", "0.004", "--json")
+    assert r.returncode == 0, r.stderr
+    t = json.loads(r.stdout)
+    assert t["controller"] == "held-effector" and t["elevator_deg"] == -10.0 and t["q_exit_deg_s"] == 3.0
+    assert t["v_launch_kt"] == pytest.approx(q["v_launch_kt"], rel=1e-6)
+
+
+@pytest.mark.parametrize(("args", "code", "says"), [
+    (("qsolve", *BASE, "--law", "stick-fixed", "--elevator-deg", "30"), 2, "outside F-15's effector travel"),
+    (("qsolve", *BASE, "--law", "stick-fixed"), 2, "needs --elevator-deg"),
+    (("qsolve", *BASE, "--law", "stick-fixed", "--elevator-deg", "nan"), 2, "not a finite number"),
+    (("qsolve", *BASE, "--law", "constant-psi", "--q-exit", "3"), 2, "--q-exit belongs to --law"),
+    (("qsolve", "--aircraft", "F-4", "--tw", "0.52", "--ramp", "15", "--law", "stick-fixed", "--elevator-deg", "-12"),
+     3, "no trim below the stall"),
+    (("qsolve", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "15", "--law", "stick-fixed", "--elevator-deg", "-6"),
+     3, "F falls to 0 at Q = "),
+    (("simulate", *BASE, *LAW, "--controller", "ideal", "--v-exit-kt", "120"), 2, "no controller"),
+    (("qfamily", "--aircraft", "F-15", "--law", "stick-fixed", "--elevator-deg", "best", "--vary", "tw",
+      "--values", "0.7"), 2, "give a number"),
+])
+def test_errors(args, code, says):
+    r = run(*args)
+    assert r.returncode == code, (r.returncode, r.stderr)
+    assert says in r.stderr and len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+
+
+def test_schedule_errors(tmp_path):
+    f = tmp_path / "s.csv"
+    f.write_text("q,delta_deg\n0.5,-10\n0.4,-10\n")
+    r = run("qsolve", *BASE, "--law", "scheduled", "--elevator-schedule", str(f))
+    assert r.returncode == 2 and "strictly increasing" in r.stderr
+    f.write_text("q,delta_deg\n0.3,-10\n0.5,-10\n")
+    r = run("qsolve", *BASE, "--law", "scheduled", "--elevator-schedule", str(f))
+    assert r.returncode == 2 and "covers Q 0.3 to 0.5" in r.stderr
