@@ -193,7 +193,7 @@ def _law(args, best_case=None):
     if best_case is None:
         raise InputError("--elevator-deg best is searched for one case (qsolve, simulate, launch-speed): give a "
                          "number here")
-    from qdomain.pitch import best_stick_fixed
+    from qdomain.best import best_stick_fixed
     best = best_stick_fixed(best_case(law))
     if not math.isfinite(best.delta_rad):
         raise InfeasibleError(f"--elevator-deg best: no setting in the travel flies: {best.solution.reason}")
