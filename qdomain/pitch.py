@@ -33,8 +33,10 @@ from .equations import dtheta_dq, path_accels_g, trim_q
 from .search import Bracketing, lowest_passing
 from .solution import PATH_SAMPLES, QPath, QSolution, _infeasible, _trim_check
 
-LAUNCH_REL_TOL = 1e-7  # last bracket of the launch search, relative; the margin (smallest theta) is smooth
+LAUNCH_REL_TOL = 1e-6  # last bracket of the launch search, relative; the margin (smallest theta) is smooth
 #                        there, so the interpolated root is good to about LAUNCH_REL_TOL^2 (see qdomain.search)
+SEARCH_RTOL = 1e-9  # integration tolerance of the search's flights (the launch path itself: ``rtol``)
+MARGIN_SLACK_RAD = 1e-7  # the launch path's smallest theta may miss zero by the search flights' error
 X_LIMITS = (1e-3, 1.0)  # the launch search's range of Q_exit / Q_trim
 Q_END_FACTOR = 4.0  # a path still falling at this multiple of Q_trim has not settled (fails)
 N_STATE = 7  # theta, psi, u, s~, t~, x~, h~
@@ -55,7 +57,8 @@ class _Group:
 
     cases: tuple
     aero: object
-    moment: object
+    moments: tuple  # the distinct pitch models of the group's aircraft
+    model: np.ndarray  # each member's index into ``moments``
     law: object
     tau: np.ndarray
     alpha_e: np.ndarray
@@ -71,7 +74,9 @@ class _Group:
         aeros = [c.aircraft.aero for c in cases]
         consts = np.array([pitch_constants(c) for c in cases])
         laws = [c.law for c in cases]
-        return cls(tuple(cases), type(aeros[0]).stack(aeros), cases[0].aircraft.pitch.moment,
+        moments = list({id(c.aircraft.pitch.moment): c.aircraft.pitch.moment for c in cases}.values())
+        model = np.array([next(j for j, m in enumerate(moments) if m is c.aircraft.pitch.moment) for c in cases])
+        return cls(tuple(cases), type(aeros[0]).stack(aeros), tuple(moments), model,
                    type(laws[0]).stack(laws, [c.ramp_rad for c in cases]),
                    np.array([c.tw for c in cases]), np.array([c.aircraft.thrust_angle_rad for c in cases]),
                    np.array([c.aircraft.alpha_stall_rad for c in cases]), np.array([c.ramp_rad for c in cases]),
@@ -80,13 +85,25 @@ class _Group:
     def accels(self, mem, q, theta, alpha):
         return path_accels_g(self.aero.take(mem), self.tau[mem], self.alpha_e[mem], q, alpha, theta)
 
+    def cm(self, mem, alpha, delta, qhat):
+        """C_m of members ``mem``, each from its aircraft's pitch model."""
+        if len(self.moments) == 1:
+            return self.moments[0].cm(alpha, delta, qhat)
+        out = np.empty(np.shape(alpha))
+        which = self.model[mem]
+        for j, moment in enumerate(self.moments):
+            sel = which == j
+            if sel.any():
+                out[sel] = moment.cm(alpha[sel], delta[sel], qhat[sel])
+        return out
+
     def rhs(self, mem, q, y):
         theta, psi, u = y[:, 0], y[:, 1], y[:, 2]
         alpha = psi - theta
         normal, along = self.accels(mem, q, theta, alpha)
         sq = np.sqrt(q)
         eps = self.eps[mem]
-        cm = self.moment.cm(alpha, self.law.take(mem).effector_rad(q), eps * u / (2.0 * sq))
+        cm = self.cm(mem, alpha, self.law.take(mem).effector_rad(q), eps * u / (2.0 * sq))
         with np.errstate(divide="ignore", invalid="ignore"):
             inv_f = np.where(along > 0.0, 1.0 / along, np.nan)
             out = np.stack([normal * inv_f / (2.0 * q), u * inv_f / sq, cm * sq * inv_f / (2.0 * eps * self.r2[mem]),
@@ -202,7 +219,7 @@ def solve_pitch_batch(cases, *, rtol: float = 1e-10, atol: float = 1e-12, record
             out[i] = _infeasible(c, reason, q_t)
             continue
         trims[i] = q_t
-        key = (c.aircraft.aero.stack_key, id(c.aircraft.pitch.moment), type(c.law))
+        key = (c.aircraft.aero.stack_key, type(c.law))
         groups.setdefault(key, []).append(i)
     for members in groups.values():
         group = _Group.of([cases[i] for i in members], [trims[i] for i in members])
@@ -217,7 +234,7 @@ def _solve_group(group, rtol, atol, record_path, rel_tol):
 
     def evaluate(k, x):
         q_exit = x * group.q_trim[k]
-        m = _fly(group, k, q_exit, rtol, atol, False).margin
+        m = _fly(group, k, q_exit, max(rtol, SEARCH_RTOL), atol, False).margin
         return np.where(q_exit < q_first[k] * (1 - 1e-12), -np.inf, m)
 
     found = lowest_passing(evaluate, np.full(n, 0.5), Bracketing(limits=X_LIMITS), rel_tol, SPEEDS_PER_ROUND,
@@ -228,7 +245,7 @@ def _solve_group(group, rtol, atol, record_path, rel_tol):
     for k, case in enumerate(group.cases):
         if found.found[k]:
             _check_schedule(group, k, float(flight.q_exit[k]), (found.low[k] * group.q_trim[k],))
-        if not found.found[k] or not flight.margin[k] >= -1e-9:
+        if not found.found[k] or not flight.margin[k] >= -MARGIN_SLACK_RAD:
             reason = _failure(group, flight, k) if not np.isfinite(flight.margin[k]) or not found.found[k] else \
                 f"infeasible: {found.reason[k]}"
             sols.append(_infeasible(case, reason, float(group.q_trim[k])))

@@ -15,6 +15,7 @@ def run(*args):
     return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=300)
 
 
+@pytest.mark.slow
 def test_qsolve_and_launch_speed_time_agree():
     """qsolve --json has the law's keys; launch-speed --method time (the held effector, RK4 at 0.004 s) finds
     the same launch speed to 1e-6."""
