@@ -90,13 +90,13 @@ def test_q_domain_matches_dop853(name):
     law = sol.case.law
     flyout = _flyout(ac, ramp, law)
     v = sol.v_launch_kt
-    res = fly(flyout, Runs.nominal(flyout, [v * (1 - REL), v * (1 + REL)], tw), method="dop853", record=[1])
+    res = fly(flyout, Runs.nominal(flyout, [v * (1 - REL), v * (1 + REL), v], tw), method="dop853", record=[2])
     m = res.metrics
     assert m.min_theta_rad[0] < 0 <= m.min_theta_rad[1] and m.outcome[1] == 0
-    assert m.t_trim_s[1] == pytest.approx(sol.time_to_trim_s, rel=REL)
-    assert m.x_trim_ft[1] == pytest.approx(sol.horizontal_distance_to_trim_ft, rel=REL)
+    assert m.t_trim_s[2] == pytest.approx(sol.time_to_trim_s, rel=REL)
+    assert m.x_trim_ft[2] == pytest.approx(sol.horizontal_distance_to_trim_ft, rel=REL)
     # DOP853 history at its 0.01 s samples; the Q-domain path at the same Q
-    assert max(_along_path_errors(sol, res.histories[1])) < ANGLE_TOL_RAD
+    assert max(_along_path_errors(sol, res.histories[2])) < ANGLE_TOL_RAD
 
 
 def _with_pitch(ac, moment):
