@@ -33,11 +33,26 @@ def ramp_family(base: QCase, ramp_values_rad: Sequence[float], **solve_kwargs) -
 
 def family_frame(solutions: Sequence[QSolution]) -> pd.DataFrame:
     """One row per solution, units in the column names."""
-    rows = [{k: s.summary()[k] for k in FAMILY_COLUMNS} for s in solutions]
-    return pd.DataFrame(rows, columns=FAMILY_COLUMNS)
+    extra = [k for k in EFFECTOR_COLUMNS if solutions and k in solutions[0].summary()]
+    columns = extra + FAMILY_COLUMNS
+    rows = [{k: s.summary()[k] for k in columns} for s in solutions]
+    return pd.DataFrame(rows, columns=columns)
 
 
-VARIES = ("tw", "ramp")
+VARIES = ("tw", "ramp", "elevator", "q-exit")
+EFFECTOR_VARIES = ("elevator", "q-exit")  # of a stick-fixed law: its setting (deg), its exit pitch rate (deg/s)
+EFFECTOR_COLUMNS = ["elevator_deg", "q_exit_deg_s"]
+
+
+def effector_family(base: QCase, vary: str, values: Sequence[float], **solve_kwargs) -> list[QSolution]:
+    """``base`` (a stick-fixed case) with its effector setting (``vary="elevator"``, deg) or its exit pitch rate
+    (``"q-exit"``, deg/s) replaced by each value."""
+    law = base.law
+    if not hasattr(law, "with_delta"):
+        raise InputError(f"`vary` {vary} varies the stick-fixed law's setting or exit rate, not law {law.name}")
+    laws = ([law.with_delta(v * DEG) for v in values] if vary == "elevator"
+            else [replace(law.with_delta(law.delta_rad), q_exit_rad_s=v * DEG) for v in values])
+    return solve_batch([replace(base, law=x) for x in laws], **solve_kwargs)
 
 
 @dataclass(frozen=True)
@@ -62,9 +77,10 @@ def solve_family(base: QCase, vary: str, values: Sequence[float], **solve_kwargs
     ----------
     base : QCase
         The case whose T/W or ramp angle is replaced.
-    vary : {"tw", "ramp"}
+    vary : {"tw", "ramp", "elevator", "q-exit"}
     values : sequence of float
-        T/W values, or ramp angles in degrees.
+        T/W values, ramp angles in degrees, or (a stick-fixed law) effector settings in degrees or exit pitch
+        rates in deg/s.
 
     Returns
     -------
@@ -76,6 +92,7 @@ def solve_family(base: QCase, vary: str, values: Sequence[float], **solve_kwargs
     values = tuple(float(v) for v in values)
     try:
         sols = (tw_family(base, values, **solve_kwargs) if vary == "tw"
+                else effector_family(base, vary, values, **solve_kwargs) if vary in EFFECTOR_VARIES
                 else ramp_family(base, [v * DEG for v in values], **solve_kwargs))
     except InputError as exc:  # a member out of range: say it came from the list of values
         raise InputError(f"`values`: {exc}") from None

@@ -31,6 +31,7 @@ from aircraft.propulsion import THRUST_MODELS
 from montecarlo import ErrorModel, margin_study, nominal_study, run_study
 from montecarlo.execute import check_workers
 from qdomain import LAWS, QCase, headline_cases, make_law, solve, solve_batch, solve_family
+from qdomain.family import VARIES
 from sim import CONTROLLERS, METHODS, Flyout, HeldEffector, Runs, fly, launch_speed
 
 from . import __version__, output
@@ -241,10 +242,17 @@ def cmd_qfamily(args, outputs: OutputSet):
     if args.vary == "ramp" and args.ramp is not None:
         raise InputError("--vary ramp takes its ramp angles from --values; give --tw, not --ramp")
     # the varied quantity at its default in the base case: solve_family replaces it (and names --values)
+    if args.vary in ("elevator", "q-exit") and args.law != "stick-fixed":
+        raise InputError(f"--vary {args.vary} varies the stick-fixed law: give --law stick-fixed")
+    if args.vary == "elevator" and args.elevator_deg is None:
+        args.elevator_deg = "0"  # each member's setting comes from --values
+    if args.vary == "q-exit" and args.q_exit is not None:
+        raise InputError("--vary q-exit takes its exit pitch rates from --values; do not give --q-exit")
     if _elevator(getattr(args, "elevator_deg", None)) == "best":
         raise InputError("--elevator-deg best is searched for one case (qsolve, simulate, launch-speed): give a "
                          "number to qfamily")
     base = (_case(args, None, D.RAMP_DEG if args.ramp is None else args.ramp) if args.vary == "tw"
+            else _case(args, args.tw, D.RAMP_DEG if args.ramp is None else args.ramp) if args.vary != "ramp"
             else _case(args, args.tw, D.RAMP_DEG))
     family = solve_family(base, args.vary, values)
     frame = family.to_frame()
@@ -470,7 +478,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("qfamily", help="a family of Q-domain solutions over T/W or ramp angle")
     p.add_argument("--aircraft", required=True)
     _add_law(p)
-    p.add_argument("--vary", choices=["tw", "ramp"], required=True)
+    p.add_argument("--vary", choices=list(VARIES), required=True,
+                   help="tw, ramp, or for --law stick-fixed its setting (elevator, deg) or exit pitch rate (q-exit, "
+                        "deg/s)")
     p.add_argument("--values", nargs="+", required=True, metavar="V",
                    help="values of T/W or ramp (deg): numbers or START:STOP:STEP")
     p.add_argument("--tw", type=finite, help="fixed T/W for --vary ramp (default: the aircraft's nominal)")

@@ -71,6 +71,12 @@ def _rows(solutions):
 def family_text(family: Family) -> str:
     solutions = family.solutions
     first = solutions[0].case
+    if family.vary in ("elevator", "q-exit"):  # a stick-fixed family: its setting and exit rate in the table
+        head = (f"{first.aircraft.name}: stick fixed, {family.vary} varied; T/W {first.tw:g}, "
+                f"ramp {first.ramp_rad / DEG:g} deg")
+        columns = [Column("elevator_deg", "elevator (deg)", "{:g}"), Column("q_exit_deg_s", "q exit (deg/s)", "{:g}"),
+                   *FAMILY_COLUMNS[2:]]
+        return "\n".join([head, _condition_line(solutions[0]), "", format_table(_rows(solutions), columns)])
     fixed = (f"ramp {first.ramp_rad / DEG:g} deg" if family.vary == "tw" else f"T/W {first.tw:g}")
     law = first.law.describe(first.ramp_rad if family.vary == "tw" else None)
     head = f"{first.aircraft.name}: {law}; {fixed}"

@@ -58,3 +58,19 @@ def test_schedule_errors(tmp_path):
     f.write_text("q,delta_deg\n0.3,-10\n0.5,-10\n")
     r = run("qsolve", *BASE, "--law", "scheduled", "--elevator-schedule", str(f))
     assert r.returncode == 2 and "covers Q 0.3 to 0.5" in r.stderr
+
+
+def test_qfamily_over_exit_rate_and_setting():
+    """qfamily --vary q-exit: a nose-up exit rate lowers the F-4's stick-fixed launch speed (the aircraft starts
+    rotating towards its trim alpha at once); --vary elevator: members as the single solves."""
+    r = run("qfamily", "--aircraft", "F-4", "--law", "stick-fixed", "--elevator-deg", "-7", "--vary", "q-exit",
+            "--values", "0", "3", "--json")
+    assert r.returncode == 0, r.stderr
+    rows = json.loads(r.stdout)
+    assert [row["q_exit_deg_s"] for row in rows] == [0.0, 3.0]
+    assert rows[1]["v_launch_kt"] < rows[0]["v_launch_kt"]
+    r = run("qfamily", "--aircraft", "F-4", "--law", "stick-fixed", "--vary", "elevator", "--values=-7", "--json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)[0]["v_launch_kt"] == pytest.approx(rows[0]["v_launch_kt"], rel=1e-12)
+    r = run("qfamily", "--aircraft", "F-4", "--law", "constant-psi", "--vary", "elevator", "--values", "1")
+    assert r.returncode == 2 and "--law stick-fixed" in r.stderr
