@@ -31,7 +31,8 @@ from aircraft.propulsion import THRUST_MODELS
 from montecarlo import ErrorModel, margin_study, nominal_study, run_study
 from montecarlo.execute import check_workers
 from qdomain import LAWS, QCase, headline_cases, make_law, solve, solve_batch, solve_family
-from sim import CONTROLLERS, METHODS, Flyout, Runs, fly, launch_speed
+from qdomain.family import VARIES
+from sim import CONTROLLERS, METHODS, Flyout, HeldEffector, Runs, fly, launch_speed
 
 from . import __version__, output
 
@@ -51,6 +52,8 @@ FLAGS = {
     "margin_kt": "--margin-kt", "thrust_sigma": "--thrust-error-sigma", "weight_sigma": "--weight-error-sigma",
     "speed_sigma_kt": "--speed-error-sigma-kt", "temp_sigma_c": "--temp-offset-sigma-c", "stock": "--stock",
     "vary": "--vary", "values": "--values",
+    "elevator_deg": "--elevator-deg", "delta_rad": "--elevator-deg", "elevator_schedule": "--elevator-schedule",
+    "alpha_exit_deg": "--alpha-exit", "q_exit_deg_s": "--q-exit",
 }
 """Library parameter -> command-line flag: an input error names `parameter`; the command line shows its flag."""
 
@@ -144,10 +147,12 @@ def _add_condition(p):
     p.add_argument("--temp-offset-c", type=finite, default=0.0, help="ISA temperature offset, deg C (default 0)")
 
 
-def _add_law(p, required=True):
+def _add_law(p, required=True, exit_flags=True):
     p.add_argument("--law", choices=list(LAWS), required=required,
-                   help="angle-of-attack law after the ramp: constant-psi (pitch attitude held) or optimum-alpha "
-                        "(the alpha of greatest climb-angle rate, up to alpha-max)")
+                   help="the law after the ramp: constant-psi (pitch attitude held), optimum-alpha (the alpha of "
+                        "greatest climb-angle rate, up to alpha-max), stick-fixed (the effector held at "
+                        "--elevator-deg, the pitch equation flown) or scheduled (the effector scheduled in Q)")
+    _add_effector_law(p, exit_flags)
     p.add_argument("--psi", type=finite, metavar="DEG",
                    help="constant-psi: pitch attitude, deg (default: the ramp angle)")
     p.add_argument("--alpha-max", type=finite, metavar="DEG",
@@ -156,15 +161,65 @@ def _add_law(p, required=True):
                    help="optimum-alpha: trim alpha, deg (default: alpha-max)")
 
 
-def _law(args):
-    return make_law(args.law, psi_deg=args.psi, alpha_max_deg=args.alpha_max, alpha_trim_deg=args.alpha_trim)
+def _add_effector_law(p, exit_flags):
+    """The options of the laws that set the effector (stick-fixed, scheduled: qdomain.effector)."""
+    p.add_argument("--elevator-deg", metavar="DEG|best",
+                   help="stick-fixed: the effector setting held from the ramp exit, deg (+ trailing edge down), or "
+                        "'best' (the setting with the lowest launch speed, searched over the travel); rollup: the "
+                        f"setting held during the ground run (default {D.ELEVATOR_HELD_DEG:g})")
+    p.add_argument("--elevator-schedule", type=path, metavar="CSV",
+                   help="scheduled: the effector against Q, a CSV file q,delta_deg (q increasing)")
+    if exit_flags:  # the commands that fly have these as time-domain options (_add_flight)
+        p.add_argument("--alpha-exit", type=finite, default=None, metavar="DEG",
+                       help="stick-fixed, scheduled: alpha at the ramp exit, deg (default 0)")
+        p.add_argument("--q-exit", type=finite, default=None, metavar="DEG/S",
+                       help="stick-fixed, scheduled: pitch rate at the ramp exit, deg/s (default 0)")
+
+
+def _elevator(text):
+    """--elevator-deg: None, 'best' or a finite number."""
+    if text is None or text == "best":
+        return text
+    return _number(text, "--elevator-deg")
+
+
+def _law(args, best_case=None):
+    """The law of the command line. ``--elevator-deg best``: ``best_case(law)`` gives the case to search."""
+    options = dict(psi_deg=args.psi, alpha_max_deg=args.alpha_max, alpha_trim_deg=args.alpha_trim)
+    elevator = _elevator(getattr(args, "elevator_deg", None))
+    options["elevator_deg"] = 0.0 if elevator == "best" else elevator
+    options["elevator_schedule"] = getattr(args, "elevator_schedule", None)
+    if LAWS[args.law].pitch_dynamics or not getattr(args, "exit_in_flight", False):
+        options["alpha_exit_deg"] = getattr(args, "alpha_exit", None)
+        options["q_exit_deg_s"] = getattr(args, "q_exit", None)
+    law = make_law(args.law, **options)
+    if elevator != "best":
+        return law
+    if best_case is None:
+        raise InputError("--elevator-deg best is searched for one case (qsolve, simulate, launch-speed): give a "
+                         "number here")
+    from qdomain.best import best_stick_fixed
+    best = best_stick_fixed(best_case(law))
+    if not math.isfinite(best.delta_rad):
+        raise InfeasibleError(f"--elevator-deg best: no setting in the travel flies: {best.solution.reason}")
+    args.best_elevator = best
+    return law.with_delta(best.delta_rad)
+
+
+def _best_summary(args) -> dict:
+    best = getattr(args, "best_elevator", None)
+    return {} if best is None else best.summary()
 
 
 def _case(args, tw=None, ramp_deg=None) -> QCase:
     aircraft = load_aircraft(args.aircraft)
     atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
     tw = aircraft.nominal_tw if tw is None else tw
-    return QCase(aircraft, tw, ramp_deg * DEG, _law(args), atmosphere, args.weight_lb)
+
+    def case(law):
+        return QCase(aircraft, tw, ramp_deg * DEG, law, atmosphere, args.weight_lb)
+
+    return case(_law(args, case))
 
 
 def _csv(frame, target) -> None:
@@ -175,7 +230,8 @@ INPUT_KEYS = {"ramp": "ramp_deg", "psi": "psi_deg", "alpha_max": "alpha_max_deg"
               "alpha_exit": "alpha_exit_deg", "q_exit": "q_exit_deg_s", "t_max": "t_max_s", "dt": "dt_s",
               "p_fail": "p_fail_target"}
 """argparse destination -> the vocabulary's name (aircraft.vocabulary), where the two differ."""
-NOT_INPUTS = {"func", "command", "reference", "json", "quiet"}
+NOT_INPUTS = {"func", "command", "reference", "json", "quiet", "exit_in_flight", "best_elevator"}
+"""What the namespace holds that is not an input (the command's plumbing, results kept on it)."""
 
 
 def _inputs(args) -> dict:
@@ -204,7 +260,8 @@ def cmd_qsolve(args, outputs: OutputSet):
         raise InfeasibleError(sol.reason)
     if csv:
         _csv(sol.path_frame(), csv)
-    _print_json(args, sol.summary()) if args.json else print(output.qsolve_text(sol))
+    summary = {**sol.summary(), **_best_summary(args)}
+    _print_json(args, summary) if args.json else print(output.qsolve_text(sol))
 
 
 def cmd_qfamily(args, outputs: OutputSet):
@@ -215,7 +272,17 @@ def cmd_qfamily(args, outputs: OutputSet):
     if args.vary == "ramp" and args.ramp is not None:
         raise InputError("--vary ramp takes its ramp angles from --values; give --tw, not --ramp")
     # the varied quantity at its default in the base case: solve_family replaces it (and names --values)
+    if args.vary in ("elevator", "q-exit") and args.law != "stick-fixed":
+        raise InputError(f"--vary {args.vary} varies the stick-fixed law: give --law stick-fixed")
+    if args.vary == "elevator" and args.elevator_deg is None:
+        args.elevator_deg = "0"  # each member's setting comes from --values
+    if args.vary == "q-exit" and args.q_exit is not None:
+        raise InputError("--vary q-exit takes its exit pitch rates from --values; do not give --q-exit")
+    if _elevator(getattr(args, "elevator_deg", None)) == "best":
+        raise InputError("--elevator-deg best is searched for one case (qsolve, simulate, launch-speed): give a "
+                         "number to qfamily")
     base = (_case(args, None, D.RAMP_DEG if args.ramp is None else args.ramp) if args.vary == "tw"
+            else _case(args, args.tw, D.RAMP_DEG if args.ramp is None else args.ramp) if args.vary != "ramp"
             else _case(args, args.tw, D.RAMP_DEG))
     family = solve_family(base, args.vary, values)
     frame = family.to_frame()
@@ -237,10 +304,21 @@ def _time(args, name):
 
 def _flyout(args) -> Flyout:
     aircraft = load_aircraft(args.aircraft)
-    controller = CONTROLLERS[_time(args, "controller") or DEFAULT_CONTROLLER]()
-    return Flyout(aircraft, args.ramp * DEG, _law(args), controller, _time(args, "alpha_exit") * DEG,
+    # a law that sets the effector flies with the effector where it puts it (no controller)
+    default = HeldEffector.name if LAWS[args.law].pitch_dynamics else DEFAULT_CONTROLLER
+    controller = CONTROLLERS[_time(args, "controller") or default]()
+    law = _law(args, lambda law: QCase(aircraft, aircraft.nominal_tw if args.tw is None else args.tw, args.ramp * DEG,
+                                       law, Atmosphere(args.altitude_ft, args.temp_offset_c), args.weight_lb))
+    return Flyout(aircraft, args.ramp * DEG, law, controller, _time(args, "alpha_exit") * DEG,
                   _time(args, "q_exit") * DEG, make_propulsion(_time(args, "thrust_model"), aircraft),
                   _time(args, "t_max"), args.max_sink_ft, _time(args, "exit_height_ft"))
+
+
+def _effector_summary(flyout) -> dict:
+    """The keys of a law that sets the effector (elevator_deg, q_exit_deg_s, ...) for the time-domain outputs."""
+    if not type(flyout.law).pitch_dynamics:
+        return {}
+    return {**flyout.law.summary(flyout.ramp_rad), "psi_launch_deg": (flyout.ramp_rad + flyout.alpha_exit_rad) / DEG}
 
 
 def cmd_simulate(args, outputs: OutputSet):
@@ -253,7 +331,7 @@ def cmd_simulate(args, outputs: OutputSet):
     history = result.histories[0]
     if csv:
         _csv(history.frame, csv)
-    summary = output.simulate_summary(result)
+    summary = {**output.simulate_summary(result), **_effector_summary(flyout), **_best_summary(args)}
     if plot:
         from .plots import flyout_figure, save_figure
         title = f"{output.simulate_title(result)}\noutcome: {output.verdict_text(summary)}"
@@ -265,7 +343,8 @@ def cmd_launch_speed(args, outputs: OutputSet):
     if args.method == "q":
         if args.max_sink_ft != 0:
             raise InputError("--method q gives the no-sink launch speed; use --method time with --max-sink-ft")
-        given = [name for name in TIME_DOMAIN if getattr(args, name) is not None]
+        law_owns = ("alpha_exit", "q_exit") if LAWS[args.law].pitch_dynamics else ()  # the law's own inputs
+        given = [name for name in TIME_DOMAIN if getattr(args, name) is not None and name not in law_owns]
         if given:
             flags = ", ".join("--" + n.replace("_", "-") for n in given)
             raise InputError(f"--method q is the law flown exactly (the ideal controller's answer): {flags} "
@@ -273,7 +352,7 @@ def cmd_launch_speed(args, outputs: OutputSet):
         sol = solve(_case(args, args.tw, args.ramp))
         if not sol.feasible:
             raise InfeasibleError(sol.reason)
-        summary = {"method": "q", **sol.summary()}
+        summary = {"method": "q", **sol.summary(), **_best_summary(args)}
     else:
         flyout = _flyout(args)
         atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
@@ -282,7 +361,8 @@ def cmd_launch_speed(args, outputs: OutputSet):
         if not found.found:
             raise InfeasibleError(found.reason)
         summary = {**found.summary(), "ramp_deg": args.ramp, "weight_lb": found.weight_lb,
-                   "altitude_ft": args.altitude_ft, "temp_offset_c": args.temp_offset_c}
+                   "altitude_ft": args.altitude_ft, "temp_offset_c": args.temp_offset_c,
+                   **_effector_summary(flyout), **_best_summary(args)}
     _print_json(args, summary) if args.json else print(output.launch_speed_text(summary))
 
 
@@ -405,10 +485,18 @@ def cmd_rollup(args, outputs: OutputSet):
     aircraft = load_aircraft(args.aircraft)
     profile = profile_of(args.ramp_profile, None if args.ramp is None else args.ramp * DEG, args.radius_ft,
                          args.ramp_length_ft)
-    ground = GroundRun(aircraft, profile, args.elevator_deg * DEG, make_propulsion(args.thrust_model, aircraft))
-    controller = CONTROLLERS[args.controller or DEFAULT_CONTROLLER]()
     args.law = args.law or ROLLUP_LAW
-    rollup = Rollup(ground, _law(args), controller, args.deck_height_ft, args.max_sink_ft)
+    if LAWS[args.law].pitch_dynamics:
+        raise InputError(f"--law {args.law}: rollup flies the fly-out with a controller from the exit state of the "
+                         "ground run; use --law constant-psi or optimum-alpha (--elevator-deg is held on the ground)")
+    elevator = _elevator(args.elevator_deg)
+    if elevator == "best":
+        raise InputError("--elevator-deg best is searched for a Q-domain stick-fixed law; rollup holds a number")
+    args.elevator_deg = D.ELEVATOR_HELD_DEG if elevator is None else elevator
+    ground = GroundRun(aircraft, profile, args.elevator_deg * DEG, make_propulsion(args.thrust_model, aircraft))
+    law_args = argparse.Namespace(**{**vars(args), "elevator_deg": None})  # the setting is the ground run's
+    controller = CONTROLLERS[args.controller or DEFAULT_CONTROLLER]()
+    rollup = Rollup(ground, _law(law_args), controller, args.deck_height_ft, args.max_sink_ft)
     atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
     if args.find_deck_run:
         found = shortest_deck_run(rollup, args.tw, args.weight_lb, atmosphere, args.integrator)
@@ -441,10 +529,7 @@ def _add_rollup(sub):
     p.add_argument("--deck-run-ft", type=finite, metavar="FT",
                    help="deck run from the main wheels at brake release to the ramp's start, ft")
     p.add_argument("--find-deck-run", action="store_true", help="find the shortest deck run that flies out")
-    p.add_argument("--elevator-deg", type=finite, default=D.ELEVATOR_HELD_DEG, metavar="DEG",
-                   help=f"pitch effector held during the ground run, deg, + trailing edge down (default "
-                        f"{D.ELEVATOR_HELD_DEG:g}); the fly-out's controller takes over at the exit")
-    _add_law(p, required=False)
+    _add_law(p, required=False, exit_flags=False)  # the exit state comes from the ground run
     p.add_argument("--controller", choices=list(CONTROLLERS), default=None,
                    help=f"the fly-out's pitch control (default {DEFAULT_CONTROLLER})")
     p.add_argument("--thrust-model", choices=list(THRUST_MODELS), default="constant",
@@ -466,7 +551,8 @@ def _add_flight(p):
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     p.add_argument("--tw", type=finite, required=True, help="thrust/weight at the ramp exit")
     p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
-    _add_law(p)
+    _add_law(p, exit_flags=False)
+    p.set_defaults(exit_in_flight=True)
     p.add_argument("--controller", choices=list(CONTROLLERS), default=None,
                    help=f"pitch control: {DEFAULT_CONTROLLER} (the dynamic-inversion pitch controller with the "
                         f"aircraft's effector limits; the default of every command that flies) or ideal (the law "
@@ -543,7 +629,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("qfamily", help="a family of Q-domain solutions over T/W or ramp angle")
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     _add_law(p)
-    p.add_argument("--vary", choices=["tw", "ramp"], required=True, help="the quantity the family varies")
+    p.add_argument("--vary", choices=list(VARIES), required=True,
+                   help="tw, ramp, or for --law stick-fixed its setting (elevator, deg) or exit pitch rate (q-exit, "
+                        "deg/s)")
     p.add_argument("--values", nargs="+", required=True, metavar="V",
                    help="values of T/W or ramp (deg): numbers or START:STOP:STEP")
     p.add_argument("--tw", type=finite, help="fixed T/W for --vary ramp (default: the aircraft's nominal)")
@@ -611,7 +699,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     p.add_argument("--tw", type=finite, required=True, help="thrust/weight")
     p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
-    p.add_argument("--law", choices=list(LAWS), required=True, help="angle-of-attack law after the ramp")
+    p.add_argument("--law", choices=[n for n, law in LAWS.items() if not law.pitch_dynamics], required=True,
+                   help="the law after the ramp (the two ideal laws: JSBSim does not fly the pitch-equation laws "
+                        "yet)")
     p.add_argument("--alpha-max", type=finite, metavar="DEG",
                    help=f"optimum-alpha: alpha limit, deg (default {D.ALPHA_MAX_DEG:g})")
     p.add_argument("--stock", action="store_true", help="JSBSim's shipped f16 (at 35,000 lb) instead of a model "
