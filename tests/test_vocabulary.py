@@ -71,6 +71,8 @@ COMMANDS = {
     "launch-speed time": ["launch-speed", *F16, "--method", "time", "--json"],
     "montecarlo": ["montecarlo", *F16, "--margin-kt", "3", "--runs", "300", "--seed", "1", "--thrust-error-sigma",
                    "0.03", "--workers", "1", "--json", "--quiet", "--out", "{dir}/mc.csv"],
+    "qsolve stick-fixed best": ["qsolve", "--aircraft", "F-15", "--tw", "0.71", "--ramp", "15", "--law", "stick-fixed",
+                                "--elevator-deg", "best", "--q-exit", "3", "--json", "--csv", "{dir}/p.csv"],
     "rollup": ["rollup", "--aircraft", "F-16", "--tw", "0.9", "--ramp", "12", "--radius-ft", "600", "--deck-run-ft",
                "500", "--json", "--csv", "{dir}/r.csv"],
     "margin": ["margin", *F16, "--p-fail", "0.2", "--runs", "60", "--thrust-error-sigma", "0.03", "--workers", "1",
