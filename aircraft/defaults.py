@@ -110,3 +110,17 @@ WORKERS_PER_CORE_MAX = 4
 
 RHO_RANGE_SLUG_FT3 = (1e-5, 0.01)
 """Air densities accepted, slug/ft^3 (the troposphere model gives 7.1e-4 to 2.5e-3)."""
+
+OPTIMAL_INTERVALS = 60
+"""Default mesh of the optimal-control solver (``skijump optimal --nodes``): uniform intervals in t / t_f,
+3 Radau collocation points each. Doubling it moves the minimum launch speed by < 1e-4 relative
+(tests/test_optimal.py)."""
+
+OPTIMAL_INTERVALS_MAX = 1000
+"""Most mesh intervals allowed (each adds 21 variables and 21 collocation equations)."""
+
+OPTIMAL_MAX_ITER = 3000
+"""IPOPT's iteration limit; reaching it is a failed solve, reported with IPOPT's status."""
+
+OPTIMAL_TOL = 1e-10
+"""IPOPT's convergence tolerance (scaled NLP error)."""

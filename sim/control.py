@@ -113,3 +113,67 @@ class PitchController:
 
 CONTROLLERS: dict[str, type[Controller]] = {Ideal.name: Ideal, PitchController.name: PitchController}
 """Every controller by its name (the command line's ``--controller``)."""
+
+
+@dataclass(frozen=True, eq=False)
+class EffectorHistory:
+    """Open loop: the effector follows a given schedule, no feedback at all (an optimal control's delta(t)).
+
+    The schedule is delta against the horizontal distance from the ramp exit, ``x_ft`` (increasing) and
+    ``delta_rad``, linear between its points and held after the last. The simulator's state carries no
+    clock, and x increases monotonically from 0 during a fly-out, so x is the schedule's clock: on the
+    trajectory the schedule was made from, delta(x(t)) is that trajectory's delta(t) exactly. The effector is
+    a position servo on the schedule, with the schedule's own rate fed forward: rate = d(delta)/dx times the
+    horizontal speed + (delta_schedule - delta) / ``servo_tau_s``, clipped to the aircraft's rate limit
+    (saturated when clipped); its travel is that of the schedule, checked against the aircraft's limits.
+    There is no feedback of the flight (attitude, alpha, speed): the flight is open loop.
+    """
+
+    x_ft: np.ndarray
+    delta_rad: np.ndarray
+    servo_tau_s: float = 0.02
+    name: ClassVar[str] = "effector-history"
+    exact: ClassVar[bool] = False
+
+    def __post_init__(self):
+        x = np.asarray(self.x_ft, dtype=float)
+        d = np.asarray(self.delta_rad, dtype=float)
+        if x.ndim != 1 or x.shape != d.shape or x.size < 2 or not (np.all(np.isfinite(x)) and np.all(np.isfinite(d))):
+            raise InputError("an effector history needs finite, equally long x_ft and delta_rad of at least 2 points")
+        if x[0] != 0.0 or np.any(np.diff(x) <= 0):
+            raise InputError("an effector history's x_ft must start at 0 ft (the ramp exit) and increase strictly")
+        object.__setattr__(self, "x_ft", x)
+        object.__setattr__(self, "delta_rad", d)
+        checks.number("servo_tau_s", self.servo_tau_s, 0.0, 10.0, low_open=True, unit="s")
+
+    def check(self, aircraft) -> None:
+        PitchController.check(self, aircraft)
+        eff = aircraft.pitch.effector
+        tol = 1e-9
+        if self.delta_rad.min() < eff.delta_min_rad - tol or self.delta_rad.max() > eff.delta_max_rad + tol:
+            raise InputError(f"an effector history goes outside {aircraft.name}'s effector travel "
+                             f"[{eff.delta_min_rad:.6g}, {eff.delta_max_rad:.6g}] rad")
+
+    def alpha(self, flyout, plant, s, tau, q_nd, theta):
+        return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad  # alpha + alpha_e + theta
+
+    def attitude(self, s, alpha, theta):
+        return s[PSI]
+
+    def pitch_rates(self, flyout, plant, s, d, alpha, theta, theta_dot, q_nd, qbar_s, inv_v, tau, with_point):
+        ac = flyout.aircraft
+        eff = ac.pitch.effector
+        x, q, delta = s[0], s[QRATE], s[DELTA]
+        slopes = np.diff(self.delta_rad) / np.diff(self.x_ft)
+        seg = np.searchsorted(self.x_ft, x, side="right") - 1
+        slope = np.where((seg >= 0) & (seg < slopes.size), slopes[np.clip(seg, 0, slopes.size - 1)], 0.0)
+        delta_cmd = np.interp(x, self.x_ft, self.delta_rad)
+        wanted_rate = slope * d[0] + (delta_cmd - delta) * (1.0 / self.servo_tau_s)  # d(delta)/dx * dx/dt + servo
+        delta_rate = np.clip(wanted_rate, -eff.rate_max_rad_s, eff.rate_max_rad_s)
+        moment_scale = qbar_s * ac.mean_chord_ft
+        cm_now = ac.pitch.moment.cm(alpha, delta, q * (0.5 * ac.mean_chord_ft) * inv_v)
+        d[PSI] = q
+        d[QRATE] = cm_now * moment_scale * (1.0 / ac.iyy_slug_ft2)
+        d[DELTA] = delta_rate
+        saturated = (delta_rate != wanted_rate) if with_point else None
+        return delta_cmd, saturated

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-LAYERS = ["aircraft", "qdomain", "sim", "montecarlo", "validation", "skijump"]
+LAYERS = ["aircraft", "qdomain", "sim", "optimal", "montecarlo", "validation", "skijump"]
 ALLOWED = {name: set(LAYERS[: i + 1]) for i, name in enumerate(LAYERS)}
 
 
