@@ -22,9 +22,9 @@ import casadi as ca
 import numpy as np
 
 from aircraft import InputError, checks
+from aircraft.defaults import OPTIMAL_INTERVALS_MAX
 
 SCHEME = "radau"
-INTERVALS_MAX = 2000
 
 
 @dataclass(frozen=True)
@@ -35,7 +35,7 @@ class Mesh:
     degree: int = 3
 
     def __post_init__(self):
-        checks.integer("intervals", self.intervals, 2, INTERVALS_MAX)
+        checks.integer("intervals", self.intervals, 4, OPTIMAL_INTERVALS_MAX)
         checks.integer("degree", self.degree, 1, 9)
 
     @property

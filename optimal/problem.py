@@ -16,8 +16,8 @@ aircraft's own lift, drag, pitching-moment and thrust models (``optimal.models``
                alpha_min(aero data) <= alpha <= min(law's alpha_max, alpha_stall),
                theta >= 0 (no sink allowed, the report's criterion) or height lost below the highest point
                so far <= max_sink_ft, height above the surface (h > -exit_height_ft),
-               at t_f (free): Q = Q_trim (the law's trim, as the simulator's completion), theta >= 0,
-               theta' >= 0 (climbing) and F >= 0 (accelerating along the path).
+               at t_f (free): Q = Q_trim (the law's trim, as the simulator's completion; Q >= Q_trim with a
+               sink allowed), theta >= 0, theta' >= 0 (climbing) and F >= 0 (accelerating along the path).
 
 The sink allowance is the running maximum written with one auxiliary variable per point (h_max_i >=
 h_max_{i-1}, h_max_i >= h_i, h_i >= h_max_i - max_sink), which holds exactly when the height never falls
@@ -50,6 +50,7 @@ STATE_NAMES = ("x_ft", "h_ft", "v_fps", "theta_rad", "psi_rad", "q_rad_s", "delt
 HISTORY_COLUMNS = ("t_s", "x_ft", "h_ft", "v_kt", "q_nd", "theta_deg", "alpha_deg", "psi_deg", "q_deg_s", "delta_deg",
                    "delta_rate_deg_s")
 IPOPT_INFEASIBLE = ("Infeasible_Problem_Detected",)
+TF_WEIGHT = 1e-7
 
 
 @dataclass(frozen=True)
@@ -268,14 +269,18 @@ def solve_optimal(case: OptimalCase, warm: WarmStart | None = None) -> OptimalSo
         sub(h_max[1:] >= h_max[:-1])
         sub(h_max >= s[H, :])
         sub(s[H, :] >= h_max - flyout.max_sink_ft)
-    sub(q_nd[-1] == q_trim)
+    # the end: the trim speed reached. With theta >= 0 throughout, its first crossing (a determined t_f); with
+    # a sink allowed the aircraft may pass the trim speed still descending, so t_f is then any time past it
+    sub(q_nd[-1] == q_trim if flyout.max_sink_ft == 0 else q_nd[-1] >= q_trim)
     sub(s[THETA, -1] >= 0)
     sub(theta_dot[-1] >= 0)
     sub(along_g[-1] >= 0)
     sub(opti.bounded(0.05, tr.scaled_t_final, flyout.t_max_s / warm.t_final_s))
     _initial_guess(opti, tr, warm, x_scale, u_scale, case)
     opti.set_initial(tr.scaled_t_final, 1.0)
-    opti.minimize(v0 / v_scale)
+    # With a sink allowed t_f is not determined by the end condition (any time past the trim speed serves):
+    # a weight of 1e-7 on t_f picks the earliest and leaves V(0) unchanged to about 1e-7 relative.
+    opti.minimize(v0 / v_scale + (0.0 if flyout.max_sink_ft == 0 else TF_WEIGHT * tr.scaled_t_final))
     opti.solver("ipopt", {"print_time": False},
                 {"print_level": 0, "sb": "yes", "max_iter": case.max_iter, "tol": case.tol})
     start = time.perf_counter()

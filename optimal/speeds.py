@@ -42,6 +42,7 @@ class FourSpeeds:
             "t_final_s": o.t_final_s if o.found else None,
             "v_launch_kt_q_optimum_alpha": nan(self.v_q_optimum_alpha_kt),
             "v_launch_kt_controller": nan(self.v_controller_kt),
+            "controller_max_alpha_deg": float(self.optimal.warm.frame["alpha_deg"].max()),
             "v_launch_kt_constant_psi": nan(self.v_constant_psi_kt),
             "reachable_share_of_bound": nan(self.reachable_share),
             "reasons": {k: v for k, v in self.reasons.items() if v},

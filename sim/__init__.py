@@ -47,6 +47,6 @@ def fly(flyout: Flyout, runs: Runs, method: str = "rk4", dt: float = DT_S, recor
     raise InputError(f"integrator {method!r}: allowed {', '.join(METHODS)}")
 
 
-__all__ = ["CONTROLLERS", "DT_S", "METHODS", "OUTCOMES", "Controller", "Criteria", "Flyout", "FlyoutMonitor",
-           "EffectorHistory", "FlyoutResult", "History", "Ideal", "LaunchSpeed", "Metrics", "Outcome", "PitchController", "Runs", "Sample",
-           "fly", "fly_dop853", "fly_rk4", "launch_speed", "launch_speeds", "pass_margin"]
+__all__ = ["CONTROLLERS", "DT_S", "METHODS", "OUTCOMES", "Controller", "Criteria", "EffectorHistory", "Flyout",
+           "FlyoutMonitor", "FlyoutResult", "History", "Ideal", "LaunchSpeed", "Metrics", "Outcome", "PitchController",
+           "Runs", "Sample", "fly", "fly_dop853", "fly_rk4", "launch_speed", "launch_speeds", "pass_margin"]

@@ -50,7 +50,7 @@ FLAGS = {
     "csv": "--csv", "plot": "--plot", "chunk_runs": "--chunk-runs", "p_fail": "--p-fail", "v_exit_kt": "--v-exit-kt",
     "margin_kt": "--margin-kt", "thrust_sigma": "--thrust-error-sigma", "weight_sigma": "--weight-error-sigma",
     "speed_sigma_kt": "--speed-error-sigma-kt", "temp_sigma_c": "--temp-offset-sigma-c", "stock": "--stock",
-    "vary": "--vary", "values": "--values",
+    "vary": "--vary", "values": "--values", "intervals": "--nodes",
 }
 """Library parameter -> command-line flag: an input error names `parameter`; the command line shows its flag."""
 
@@ -343,6 +343,57 @@ def cmd_demo(args, outputs: OutputSet):
         print(output.report_text(write_report_into(compute_report(workers=args.workers), folder)))
 
 
+def cmd_optimal(args, outputs: OutputSet):
+    csv = outputs.reserve(args.csv, "csv") if args.csv else None
+    plot = outputs.reserve(args.plot, "plot") if args.plot else None
+    from optimal import Mesh, OptimalCase, four_speeds
+
+    aircraft = load_aircraft(args.aircraft)
+    law = make_law("optimum-alpha", alpha_max_deg=args.alpha_max)
+    flyout = Flyout(aircraft, args.ramp * DEG, law, alpha_exit_rad=args.alpha_exit * DEG,
+                    q_exit_rad_s=args.q_exit * DEG, max_sink_ft=args.max_sink_ft)
+    case = OptimalCase(flyout, aircraft.nominal_tw if args.tw is None else args.tw, Mesh(args.nodes))
+    speeds = four_speeds(case)
+    sol = speeds.optimal
+    if not sol.found:
+        raise (InfeasibleError if sol.infeasible else RuntimeFailure)(
+            f"{aircraft.name}, ramp {args.ramp:g} deg: no optimal launch speed: {sol.reason} "
+            f"after {sol.iterations} iterations")
+    if csv:
+        _csv(sol.frame, csv)
+    summary = speeds.summary()
+    if plot:
+        from .optimal_output import optimal_figure
+        from .plots import save_figure
+        save_figure(optimal_figure(sol, f"{aircraft.name}: T/W {case.tw:g}, ramp {args.ramp:g} deg"), plot.tmp)
+    from .optimal_output import optimal_text
+    print(json.dumps(output.jsonable(summary), indent=2) if args.json else optimal_text(summary))
+
+
+def _add_optimal(sub):
+    p = sub.add_parser("optimal", help="the lowest exit speed over every effector history (optimal control)")
+    p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
+    p.add_argument("--tw", type=finite, help="thrust/weight (default: the aircraft's nominal)")
+    p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
+    p.add_argument("--alpha-max", type=finite, metavar="DEG",
+                   help=f"alpha limit of the optimum and of the optimum-alpha law it is compared with, deg "
+                        f"(default {D.ALPHA_MAX_DEG:g}; at most the aircraft's stall alpha)")
+    p.add_argument("--alpha-exit", type=finite, default=0.0, metavar="DEG",
+                   help="alpha at the ramp exit, deg (default 0)")
+    p.add_argument("--q-exit", type=finite, default=0.0, metavar="DEG/S",
+                   help="pitch rate at the ramp exit, deg/s (default 0)")
+    p.add_argument("--max-sink-ft", type=finite, default=0.0,
+                   help="height it may lose below its highest point, ft (default 0: theta never below zero)")
+    p.add_argument("--nodes", type=whole, default=D.OPTIMAL_INTERVALS,
+                   help=f"mesh intervals, 3 Radau collocation points each (default {D.OPTIMAL_INTERVALS}, at most "
+                        f"{D.OPTIMAL_INTERVALS_MAX})")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--csv", type=path, metavar="PATH", help="write the optimal trajectory (every collocation point)")
+    p.add_argument("--plot", type=path, metavar="PATH.png",
+                   help="alpha, effector, theta and airspeed: optimal control against the default controller")
+    p.set_defaults(func=cmd_optimal)
+
+
 def _add_flight(p):
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     p.add_argument("--tw", type=finite, required=True, help="thrust/weight")
@@ -486,6 +537,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"local worker processes (default {D.REPORT_WORKERS})")
     p.add_argument("--no-report", action="store_true", help="the table only, without the report")
     p.set_defaults(func=cmd_demo)
+    _add_optimal(sub)
     return parser
 
 

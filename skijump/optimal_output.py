@@ -1,0 +1,61 @@
+"""What ``skijump optimal`` prints and draws: the four launch speeds side by side, and the optimal alpha,
+delta and theta histories against the default controller's (the greedy optimum-alpha law, flown at the
+controller's own launch speed)."""
+
+from .tables import Column, format_table
+
+SPEED_COLUMNS = [Column("method", "method"), Column("v_launch_kt", "launch speed (kt)", "{:.3f}"),
+                 Column("vs_bound", "vs Q-domain bound", "{:+.2%}"), Column("note", "note")]
+
+
+def optimal_text(s: dict) -> str:
+    """The table of the four speeds, the solver's status and what share of the bound is reachable."""
+    bound = s["v_launch_kt_q_optimum_alpha"]
+
+    def row(method, key, note=""):
+        v = s[key]
+        return {"method": method, "v_launch_kt": v, "note": note,
+                "vs_bound": None if v is None or bound is None else v / bound - 1}
+
+    rows = [row("Q domain, optimum alpha (unlimited pitch authority)", "v_launch_kt_q_optimum_alpha",
+                "the report's bound"),
+            row("optimal control (effector within travel and rate)", "v_launch_kt_optimal",
+                f"IPOPT: {s['solver_status']}, {s['iterations']} iterations, {s['nodes']} intervals"),
+            row("default controller, optimum-alpha law", "v_launch_kt_controller",
+                f"its alpha reaches {s['controller_max_alpha_deg']:.2f} deg"),
+            row("default controller, constant psi = ramp", "v_launch_kt_constant_psi")]
+    sink = "theta never below 0" if s["max_sink_ft"] == 0 else f"sink <= {s['max_sink_ft']:g} ft"
+    head = (f"{s['aircraft']}: T/W {s['tw']:g}, ramp {s['ramp_deg']:g} deg, alpha_exit {s['alpha_exit_deg']:g} deg, "
+            f"q_exit {s['q_exit_deg_s']:g} deg/s, alpha <= {s['alpha_max_deg']:g} deg, {sink}")
+    lines = [head, "", format_table(rows, SPEED_COLUMNS)]
+    share = s.get("reachable_share_of_bound")
+    if share is not None:
+        lines += ["", f"optimal control closes {share:.1%} of the gap between the default controller and the "
+                      f"report's bound (t_f {s['t_final_s']:.2f} s to the trim speed)"]
+    if s["controller_max_alpha_deg"] > s["alpha_max_deg"] + 1e-6:
+        lines.append(f"(the default controller overshoots the alpha limit of {s['alpha_max_deg']:g} deg, which "
+                     "optimal control keeps: it may then be the faster of the two)")
+    return "\n".join(lines)
+
+
+def optimal_figure(solution, title: str):
+    """alpha, effector, theta and airspeed against time: optimal control and the default controller's fly-out."""
+    from .plots import plt
+
+    opt, ctl = solution.frame, solution.warm.frame
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+    panels = [(axes[0, 0], "alpha_deg", "alpha (deg)"), (axes[0, 1], "delta_deg", "effector (deg, + TE down)"),
+              (axes[1, 0], "theta_deg", "theta (deg)"), (axes[1, 1], "v_kt", "airspeed (kt)")]
+    for ax, col, label in panels:
+        ax.plot(opt["t_s"], opt[col], label=f"optimal control, {solution.v_launch_kt:.2f} kt")
+        ax.plot(ctl["t_s"], ctl[col], "--", label=f"default controller, {solution.warm.v_exit_kt:.2f} kt")
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[1, 0].axhline(0.0, color="k", lw=0.8)
+    axes[0, 0].legend(fontsize=8)
+    for ax in axes[1]:
+        ax.set_xlabel("time from the ramp exit (s)")
+        ax.set_xlim(0, max(opt["t_s"].iloc[-1], 1.0) * 1.2)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
