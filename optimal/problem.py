@@ -39,7 +39,7 @@ import pandas as pd
 from aircraft import SEA_LEVEL, Atmosphere, InputError, checks
 from aircraft.constants import DEG, G0_FT_S2, fps_to_kt, kt_to_fps
 from aircraft.defaults import OPTIMAL_INTERVALS, OPTIMAL_MAX_ITER, OPTIMAL_TOL
-from sim import EffectorHistory, Flyout, PitchController, Runs, fly_rk4, launch_speed
+from sim import EffectorHistory, Flyout, PitchController, ReferenceFollowing, Runs, fly_rk4, launch_speed
 from sim.dynamics import Plant
 
 from .collocation import Mesh, Transcription, collocate
@@ -167,6 +167,17 @@ class OptimalSolution:
         keep = np.append(True, np.diff(x) > 0)
         eff = self.case.flyout.aircraft.pitch.effector
         return EffectorHistory(x[keep] - x[0], np.clip(d[keep], eff.delta_min_rad, eff.delta_max_rad))
+
+    def reference_following(self, **gains) -> ReferenceFollowing:
+        """A controller that follows this optimum: its effector history fed forward, the default controller's
+        dynamic inversion closed on its attitude (``gains``: omega_rad_s, zeta, actuator_tau_s)."""
+        fr = self.frame
+        x = fr["x_ft"].to_numpy()
+        keep = np.append(True, np.diff(x) > 0)
+        eff = self.case.flyout.aircraft.pitch.effector
+        delta = np.clip(fr["delta_deg"].to_numpy()[keep] * DEG, eff.delta_min_rad, eff.delta_max_rad)
+        return ReferenceFollowing(x[keep] - x[0], fr["psi_deg"].to_numpy()[keep] * DEG,
+                                  fr["q_deg_s"].to_numpy()[keep] * DEG, delta, **gains)
 
     def open_loop_flyout(self) -> Flyout:
         """The case's fly-out with the optimal schedule as its (open-loop) controller."""

@@ -1,6 +1,8 @@
 """The four launch speeds side by side: the report's bound (Q domain, optimum alpha, unlimited pitch
 authority), optimal control (the lowest exit speed over every effector history within the limits), the
-default controller flying the optimum-alpha law, and constant psi flown with the default controller."""
+default controller flying the optimum-alpha law, and constant psi flown with the default controller; beside
+them the launch speed of ``sim.ReferenceFollowing`` on the optimal trajectory (feed-forward of its effector
+history, the default controller's dynamic inversion closed on its attitude)."""
 
 import math
 from dataclasses import dataclass, replace
@@ -26,6 +28,7 @@ class FourSpeeds:
     v_q_optimum_alpha_kt: float
     v_controller_kt: float
     v_constant_psi_kt: float
+    v_reference_following_kt: float
     reasons: dict
 
     def summary(self) -> dict:
@@ -44,6 +47,7 @@ class FourSpeeds:
             "v_launch_kt_controller": nan(self.v_controller_kt),
             "controller_max_alpha_deg": float(self.optimal.warm.frame["alpha_deg"].max()),
             "v_launch_kt_constant_psi": nan(self.v_constant_psi_kt),
+            "v_launch_kt_reference_following": nan(self.v_reference_following_kt),
             "reachable_share_of_bound": nan(self.reachable_share),
             "reasons": {k: v for k, v in self.reasons.items() if v},
         }
@@ -74,5 +78,12 @@ def four_speeds(case: OptimalCase) -> FourSpeeds:
                        weight_lb=case.weight_lb, atmosphere=case.atmosphere, max_sink_ft=f.max_sink_ft)
     reasons = {"optimal": sol.reason, "q_optimum_alpha": q.reason, "controller": warm.controller_reason
                if not warm.controller_found else "", "constant_psi": "" if psi.found else psi.reason}
+    v_follow = math.nan
+    if sol.found:  # the optimum made a technique: its reference followed by feed-forward and feedback
+        follow = launch_speed(replace(case.flyout, controller=sol.reference_following()), case.tw,
+                              weight_lb=case.weight_lb, atmosphere=case.atmosphere, max_sink_ft=f.max_sink_ft,
+                              guess_kt=sol.v_launch_kt)
+        v_follow = follow.v_launch_kt if follow.found else math.nan
+        reasons["reference_following"] = "" if follow.found else follow.reason
     return FourSpeeds(case, sol, q.v_launch_kt if q.feasible else math.nan, warm.controller_v_launch_kt,
-                      psi.v_launch_kt if psi.found else math.nan, reasons)
+                      psi.v_launch_kt if psi.found else math.nan, v_follow, reasons)

@@ -12,7 +12,7 @@ which owns the outcome rules.
 from aircraft import InputError
 from aircraft.defaults import DT_S
 
-from .control import CONTROLLERS, Controller, EffectorHistory, Ideal, PitchController
+from .control import CONTROLLERS, Controller, EffectorHistory, Ideal, PitchController, ReferenceFollowing
 from .engine import FlyoutResult, fly_rk4
 from .launch import METHODS, LaunchSpeed, launch_speed, launch_speeds
 from .monitor import Criteria, FlyoutMonitor, Sample, pass_margin
@@ -49,4 +49,5 @@ def fly(flyout: Flyout, runs: Runs, method: str = "rk4", dt: float = DT_S, recor
 
 __all__ = ["CONTROLLERS", "DT_S", "METHODS", "OUTCOMES", "Controller", "Criteria", "EffectorHistory", "Flyout",
            "FlyoutMonitor", "FlyoutResult", "History", "Ideal", "LaunchSpeed", "Metrics", "Outcome", "PitchController",
-           "Runs", "Sample", "fly", "fly_dop853", "fly_rk4", "launch_speed", "launch_speeds", "pass_margin"]
+           "ReferenceFollowing", "Runs", "Sample", "fly", "fly_dop853", "fly_rk4", "launch_speed", "launch_speeds",
+           "pass_margin"]

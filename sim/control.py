@@ -164,10 +164,7 @@ class EffectorHistory:
         ac = flyout.aircraft
         eff = ac.pitch.effector
         x, q, delta = s[0], s[QRATE], s[DELTA]
-        slopes = np.diff(self.delta_rad) / np.diff(self.x_ft)
-        seg = np.searchsorted(self.x_ft, x, side="right") - 1
-        slope = np.where((seg >= 0) & (seg < slopes.size), slopes[np.clip(seg, 0, slopes.size - 1)], 0.0)
-        delta_cmd = np.interp(x, self.x_ft, self.delta_rad)
+        delta_cmd, slope = _schedule(self.x_ft, self.delta_rad, x)
         wanted_rate = slope * d[0] + (delta_cmd - delta) * (1.0 / self.servo_tau_s)  # d(delta)/dx * dx/dt + servo
         delta_rate = np.clip(wanted_rate, -eff.rate_max_rad_s, eff.rate_max_rad_s)
         moment_scale = qbar_s * ac.mean_chord_ft
@@ -176,4 +173,78 @@ class EffectorHistory:
         d[QRATE] = cm_now * moment_scale * (1.0 / ac.iyy_slug_ft2)
         d[DELTA] = delta_rate
         saturated = (delta_rate != wanted_rate) if with_point else None
+        return delta_cmd, saturated
+
+
+def _schedule(x_ft: np.ndarray, values: np.ndarray, x: np.ndarray):
+    """A schedule against distance at x: (value, d(value)/dx), linear between points, held beyond them."""
+    slopes = np.diff(values) / np.diff(x_ft)
+    seg = np.searchsorted(x_ft, x, side="right") - 1
+    slope = np.where((seg >= 0) & (seg < slopes.size), slopes[np.clip(seg, 0, slopes.size - 1)], 0.0)
+    return np.interp(x, x_ft, values), slope
+
+
+@dataclass(frozen=True, eq=False)
+class ReferenceFollowing:
+    """Follows a reference trajectory (an optimal control's): its effector history fed forward, and the
+    dynamic inversion of ``PitchController`` closed on the reference's attitude.
+
+    The reference is a schedule against the horizontal distance from the ramp exit (as ``EffectorHistory``):
+    attitude psi_ref, pitch rate q_ref and effector delta_ref, held after the last point. The pitch
+    acceleration wanted is the reference's own, q_ref' (fed forward), plus omega^2 (psi_ref - psi) +
+    2 zeta omega (q_ref - q); the effector command is the aircraft's pitch model inverted about delta_ref:
+    delta_ref + (I psi''_wanted / (qbar S c) - C_m(alpha, delta_ref, qhat)) / C_m_delta, so that on the
+    reference it is delta_ref exactly. The effector follows its command with the reference's rate fed forward
+    and a first-order lag on the rest, within the aircraft's travel and rate limits (saturation reported).
+    """
+
+    x_ft: np.ndarray
+    psi_rad: np.ndarray
+    q_rad_s: np.ndarray
+    delta_rad: np.ndarray
+    omega_rad_s: float = 3.0
+    zeta: float = 0.9
+    actuator_tau_s: float = 0.05
+    name: ClassVar[str] = "reference-following"
+    exact: ClassVar[bool] = False
+
+    def __post_init__(self):
+        EffectorHistory(self.x_ft, self.delta_rad)  # the same checks of the schedule
+        for f in ("x_ft", "psi_rad", "q_rad_s", "delta_rad"):
+            arr = np.asarray(getattr(self, f), dtype=float)
+            if arr.shape != np.shape(self.x_ft) or not np.all(np.isfinite(arr)):
+                raise InputError(f"a reference's {f} must be finite and as long as its x_ft")
+            object.__setattr__(self, f, arr)
+        PitchController(self.omega_rad_s, self.zeta, self.actuator_tau_s)  # the same checks of the gains
+
+    def check(self, aircraft) -> None:
+        EffectorHistory(self.x_ft, self.delta_rad).check(aircraft)
+
+    def alpha(self, flyout, plant, s, tau, q_nd, theta):
+        return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad
+
+    def attitude(self, s, alpha, theta):
+        return s[PSI]
+
+    def pitch_rates(self, flyout, plant, s, d, alpha, theta, theta_dot, q_nd, qbar_s, inv_v, tau, with_point):
+        ac = flyout.aircraft
+        pitch, eff = ac.pitch, ac.pitch.effector
+        x, psi, q, delta = s[0], s[PSI], s[QRATE], s[DELTA]
+        vx = d[0]
+        psi_ref, _ = _schedule(self.x_ft, self.psi_rad, x)
+        q_ref, dq_dx = _schedule(self.x_ft, self.q_rad_s, x)
+        delta_ref, ddelta_dx = _schedule(self.x_ft, self.delta_rad, x)
+        moment_scale = qbar_s * ac.mean_chord_ft
+        qhat = q * (0.5 * ac.mean_chord_ft) * inv_v
+        w = self.omega_rad_s
+        psi_ddot_wanted = dq_dx * vx + (w * w) * (psi_ref - psi) + (2.0 * self.zeta * w) * (q_ref - q)
+        raw = delta_ref + ((ac.iyy_slug_ft2 * psi_ddot_wanted / moment_scale - pitch.moment.cm(alpha, delta_ref, qhat))
+                           / pitch.moment.cm_delta(alpha, delta_ref))
+        delta_cmd = np.clip(raw, eff.delta_min_rad, eff.delta_max_rad)
+        wanted_rate = ddelta_dx * vx + (delta_cmd - delta) * (1.0 / self.actuator_tau_s)
+        delta_rate = np.clip(wanted_rate, -eff.rate_max_rad_s, eff.rate_max_rad_s)
+        d[PSI] = q
+        d[QRATE] = pitch.moment.cm(alpha, delta, qhat) * moment_scale * (1.0 / ac.iyy_slug_ft2)
+        d[DELTA] = delta_rate
+        saturated = ((raw != delta_cmd) | (delta_rate != wanted_rate)) if with_point else None
         return delta_cmd, saturated

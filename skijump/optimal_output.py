@@ -23,7 +23,9 @@ def optimal_text(s: dict) -> str:
                 f"IPOPT: {s['solver_status']}, {s['iterations']} iterations, {s['nodes']} intervals"),
             row("default controller, optimum-alpha law", "v_launch_kt_controller",
                 f"its alpha reaches {s['controller_max_alpha_deg']:.2f} deg"),
-            row("default controller, constant psi = ramp", "v_launch_kt_constant_psi")]
+            row("default controller, constant psi = ramp", "v_launch_kt_constant_psi"),
+            row("reference following (optimal delta fed forward + attitude feedback)",
+                "v_launch_kt_reference_following", "the optimum as a technique")]
     sink = "theta never below 0" if s["max_sink_ft"] == 0 else f"sink <= {s['max_sink_ft']:g} ft"
     head = (f"{s['aircraft']}: T/W {s['tw']:g}, ramp {s['ramp_deg']:g} deg, alpha_exit {s['alpha_exit_deg']:g} deg, "
             f"q_exit {s['q_exit_deg_s']:g} deg/s, alpha <= {s['alpha_max_deg']:g} deg, {sink}")

@@ -9,21 +9,25 @@ static stability, A-10: a conventional stable aircraft):
 (d) lifting the pitch authority, the minimum tends to the Q-domain optimum-alpha speed.
 """
 
+import json
 import math
+import subprocess
+import sys
 from dataclasses import replace
 
 import casadi as ca
 import numpy as np
+import pandas as pd
 import pytest
 
 from aircraft import DEG, G0_FT_S2, InputError, load_aircraft
-from optimal import Mesh, OptimalCase, collocate, four_speeds, solve_optimal, warm_from, with_authority
-from qdomain import OptimumAlpha
+from optimal import HISTORY_COLUMNS, Mesh, OptimalCase, collocate, four_speeds, solve_optimal, warm_from, with_authority
+from qdomain import OptimumAlpha, QCase, solve
 from sim import EffectorHistory, Flyout, PitchController, fly_rk4, pass_margin
 
 AIRCRAFT = ("F-16", "A-10")
 RAMP_DEG = 12.0
-REPLAY_DT_S = 0.005
+REPLAY_DT_S = 0.001
 
 
 def _opti_solve(opti):
@@ -161,9 +165,51 @@ def test_d_lifting_the_authority_tends_to_the_q_domain_bound(speeds):
 
 
 @pytest.mark.slow
+def test_reference_following_reaches_the_optimum_within_half_a_percent(speeds):
+    """The optimum as a technique: its effector history fed forward and the default controller's dynamic
+    inversion closed on its attitude, searched in the time domain like any controller."""
+    assert abs(speeds.v_reference_following_kt / speeds.optimal.v_launch_kt - 1) < 0.005
+
+
+@pytest.mark.slow
 def test_a_solve_that_does_not_converge_is_a_failed_result_in_words(speeds):
     sol = speeds.optimal
     short = solve_optimal(OptimalCase(sol.case.flyout, sol.case.tw, sol.case.mesh, max_iter=2), sol.warm)
     assert not short.found and math.isnan(short.v_launch_kt)
     assert short.status == "maximum iterations exceeded"
     assert "IPOPT did not converge: maximum iterations exceeded" in short.reason
+
+
+# --- the command line -----------------------------------------------------------------------------------
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=300)
+
+
+OPTIMAL_KEYS = {"v_launch_kt_optimal", "v_launch_kt_q_optimum_alpha", "v_launch_kt_controller",
+                "v_launch_kt_constant_psi", "v_launch_kt_reference_following", "iterations",
+                "solver_status", "nodes", "aircraft", "tw", "ramp_deg",
+                "alpha_exit_deg", "q_exit_deg_s", "max_sink_ft", "alpha_max_deg"}
+
+
+@pytest.mark.slow
+def test_cli_optimal_json_csv_and_plot(tmp_path):
+    csv, png = tmp_path / "opt.csv", tmp_path / "opt.png"
+    r = _cli("optimal", "--aircraft", "F-16", "--ramp", "12", "--nodes", "40", "--json", "--csv", str(csv),
+             "--plot", str(png))
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert OPTIMAL_KEYS <= set(data)
+    assert data["nodes"] == 40 and data["solver_status"] == "solve succeeded" and data["tw"] == 0.57
+    bound = solve(QCase(load_aircraft("F-16"), 0.57, 12 * DEG, OptimumAlpha())).v_launch_kt
+    assert data["v_launch_kt_q_optimum_alpha"] == pytest.approx(bound, rel=1e-12)
+    assert bound < data["v_launch_kt_optimal"] < data["v_launch_kt_constant_psi"]
+    frame = pd.read_csv(csv)
+    assert list(frame.columns) == list(HISTORY_COLUMNS) and len(frame) == 40 * 3 + 1
+    assert png.stat().st_size > 10_000
+
+
+def test_cli_optimal_refuses_a_mesh_out_of_range_before_any_work():
+    r = _cli("optimal", "--aircraft", "F-16", "--ramp", "12", "--nodes", "3")
+    assert r.returncode == 2
+    assert r.stderr.strip() == "skijump: error: --nodes 3 is not allowed: it must be in [4, 1000]"
