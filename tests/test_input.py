@@ -371,10 +371,12 @@ COMMANDS = {  # a good command line of every command; the fuzz puts bad values i
     "figures": ["figures", "--numbers", "3"],
     "report": ["report", "--quick"],
     "demo": ["demo"],
+    "optimal": ["optimal", "--aircraft", "F-16", "--ramp", "12"],
 }
 OUTPUTS = {"qsolve": ["--csv", "o.csv"], "qfamily": ["--csv", "o.csv"], "simulate": ["--csv", "o.csv"],
            "montecarlo": ["--out", "o.csv"], "margin": ["--csv", "o.csv"], "crosscheck jsbsim": ["--plot", "o.png"],
-           "figures": ["--out", "o"], "report": ["--out", "o"], "demo": ["--out", "o"], "launch-speed": []}
+           "figures": ["--out", "o"], "report": ["--out", "o"], "demo": ["--out", "o"], "launch-speed": [],
+           "optimal": ["--csv", "o.csv", "--plot", "o.png"]}
 
 
 def _commands(parser, prefix=""):
