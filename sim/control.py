@@ -124,14 +124,14 @@ class EffectorHistory:
     clock, and x increases monotonically from 0 during a fly-out, so x is the schedule's clock: on the
     trajectory the schedule was made from, delta(x(t)) is that trajectory's delta(t) exactly. The effector is
     a position servo on the schedule, with the schedule's own rate fed forward: rate = d(delta)/dx times the
-    horizontal speed + (delta_schedule - delta) / ``servo_tau_s``, clipped to the aircraft's rate limit
+    horizontal speed + (delta_schedule - delta) / ``actuator_tau_s``, clipped to the aircraft's rate limit
     (saturated when clipped); its travel is that of the schedule, checked against the aircraft's limits.
     There is no feedback of the flight (attitude, alpha, speed): the flight is open loop.
     """
 
     x_ft: np.ndarray
     delta_rad: np.ndarray
-    servo_tau_s: float = 0.02
+    actuator_tau_s: float = 0.02
     name: ClassVar[str] = "effector-history"
     exact: ClassVar[bool] = False
 
@@ -144,7 +144,7 @@ class EffectorHistory:
             raise InputError("an effector history's x_ft must start at 0 ft (the ramp exit) and increase strictly")
         object.__setattr__(self, "x_ft", x)
         object.__setattr__(self, "delta_rad", d)
-        checks.number("servo_tau_s", self.servo_tau_s, 0.0, 10.0, low_open=True, unit="s")
+        checks.number("actuator_tau_s", self.actuator_tau_s, 0.0, 10.0, low_open=True, unit="s")
 
     def check(self, aircraft) -> None:
         PitchController.check(self, aircraft)
@@ -165,7 +165,7 @@ class EffectorHistory:
         eff = ac.pitch.effector
         x, q, delta = s[0], s[QRATE], s[DELTA]
         delta_cmd, slope = _schedule(self.x_ft, self.delta_rad, x)
-        wanted_rate = slope * d[0] + (delta_cmd - delta) * (1.0 / self.servo_tau_s)  # d(delta)/dx * dx/dt + servo
+        wanted_rate = slope * d[0] + (delta_cmd - delta) * (1.0 / self.actuator_tau_s)  # d(delta)/dx * dx/dt + servo
         delta_rate = np.clip(wanted_rate, -eff.rate_max_rad_s, eff.rate_max_rad_s)
         moment_scale = qbar_s * ac.mean_chord_ft
         cm_now = ac.pitch.moment.cm(alpha, delta, q * (0.5 * ac.mean_chord_ft) * inv_v)

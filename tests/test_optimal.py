@@ -28,6 +28,8 @@ from sim import EffectorHistory, Flyout, PitchController, fly_rk4, pass_margin
 AIRCRAFT = ("F-16", "A-10")
 RAMP_DEG = 12.0
 REPLAY_DT_S = 0.001
+JSBSIM_DT_S = 1.0 / 480.0
+JSBSIM_SERVO_S = 0.001
 
 
 def _opti_solve(opti):
@@ -122,6 +124,21 @@ def test_a_optimal_history_flies_open_loop_at_the_optimum_and_fails_half_a_perce
     assert margin[1] < 0, res.to_frame().iloc[1].to_dict()
     # and the simulator followed the optimal trajectory: alpha stays at the limit to within a few hundredths
     assert res.metrics.max_alpha_rad[0] <= sol.case.alpha_limit_rad + 0.05 * DEG
+
+
+@pytest.mark.slow
+@pytest.mark.jsbsim
+def test_a_optimal_history_flies_open_loop_in_jsbsim_too(speeds):
+    """The same schedule in JSBSim's model generated from the aircraft file (its own integrators, the effector
+    stepped from Python at 480 Hz through a 1 ms servo, so the schedule is followed sample by sample)."""
+    from validation.jsbsim.fly import JsbsimSetup, fly
+
+    sol = speeds.optimal
+    flyout = replace(sol.case.flyout, controller=replace(sol.effector_history(), actuator_tau_s=JSBSIM_SERVO_S))
+    at, below = fly(flyout, [sol.v_launch_kt, 0.995 * sol.v_launch_kt], sol.case.tw, JsbsimSetup(dt_s=JSBSIM_DT_S))
+    assert at.min_theta_rad >= -1e-4 and at.outcome.name in ("FLYAWAY", "SINK"), (at.outcome, at.min_theta_rad)
+    assert math.isfinite(at.t_trim_s)  # it reached the trim speed (SINK: theta dipped below 0 by < 1e-4 rad)
+    assert below.min_theta_rad < -1e-4, below.min_theta_rad
 
 
 @pytest.mark.slow
