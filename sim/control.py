@@ -147,7 +147,7 @@ class EffectorHistory:
         checks.number("actuator_tau_s", self.actuator_tau_s, 0.0, 10.0, low_open=True, unit="s")
 
     def check(self, aircraft) -> None:
-        PitchController.check(self, aircraft)
+        PitchController().check(aircraft)
         eff = aircraft.pitch.effector
         tol = 1e-9
         if self.delta_rad.min() < eff.delta_min_rad - tol or self.delta_rad.max() > eff.delta_max_rad + tol:
