@@ -122,5 +122,5 @@ OPTIMAL_INTERVALS_MAX = 1000
 OPTIMAL_MAX_ITER = 3000
 """IPOPT's iteration limit; reaching it is a failed solve, reported with IPOPT's status."""
 
-OPTIMAL_TOL = 1e-10
+OPTIMAL_TOL = 1e-8
 """IPOPT's convergence tolerance (scaled NLP error)."""

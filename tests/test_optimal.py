@@ -142,6 +142,23 @@ def test_a_optimal_history_flies_open_loop_in_jsbsim_too(speeds):
 
 
 @pytest.mark.slow
+def test_a_sink_allowance_lowers_the_optimum_and_the_replay_keeps_to_it(speeds):
+    """With 5 ft of sink allowed (the running maximum of height in the NLP) the optimum is lower, and flown open
+    loop it sinks 5 ft (to the collocation's resolution: the constraint holds at its points) and more than
+    that 0.5 % below."""
+    if speeds.case.flyout.aircraft.name != "A-10":
+        pytest.skip("one aircraft (the F-16's sink solve takes some 1,300 IPOPT iterations)")
+    sol = speeds.optimal
+    case = OptimalCase(replace(sol.case.flyout, max_sink_ft=5.0), sol.case.tw)
+    sink = solve_optimal(case, warm_from(sol))
+    assert sink.found, sink.reason
+    assert sink.v_launch_kt < sol.v_launch_kt
+    res = fly_rk4(sink.open_loop_flyout(), case.runs([sink.v_launch_kt, 0.995 * sink.v_launch_kt]), dt=REPLAY_DT_S)
+    assert abs(res.metrics.max_sink_ft[0] - 5.0) < 0.05
+    assert res.metrics.max_sink_ft[1] > 5.5
+
+
+@pytest.mark.slow
 def test_b_doubling_the_mesh_moves_the_minimum_by_less_than_1e_4(speeds):
     sol = speeds.optimal
     fine = solve_optimal(OptimalCase(sol.case.flyout, sol.case.tw, Mesh(2 * sol.case.mesh.intervals)),
