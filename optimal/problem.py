@@ -36,9 +36,10 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from aircraft import SEA_LEVEL, Atmosphere, InputError, checks
+from aircraft import SEA_LEVEL, Atmosphere, InfeasibleError, InputError, checks
 from aircraft.constants import DEG, G0_FT_S2, fps_to_kt, kt_to_fps
 from aircraft.defaults import OPTIMAL_INTERVALS, OPTIMAL_MAX_ITER, OPTIMAL_TOL
+from qdomain import QCase, solve
 from sim import EffectorHistory, Flyout, PitchController, ReferenceFollowing, Runs, fly_rk4, launch_speed
 from sim.dynamics import Plant
 
@@ -94,7 +95,7 @@ class OptimalCase:
 
 @dataclass(frozen=True, eq=False)
 class WarmStart:
-    """The default controller's fly-out at its own launch speed (or, if it has none, at the Q domain's)."""
+    """The default controller's fly-out at its own launch speed (if it has none: 5 % above the Q domain's)."""
 
     v_exit_kt: float
     t_final_s: float
@@ -125,12 +126,26 @@ def with_authority(aircraft, factor: float):
     return replace(aircraft, pitch=pitch)
 
 
-def warm_start(case: OptimalCase, v_guess_kt: float | None = None) -> WarmStart:
+WARM_ABOVE_BOUND = 1.05
+"""Without a controller launch speed, the warm start flies the default controller this much above the Q
+domain's (where the time domain usually lies: 0-10 % above it)."""
+
+
+def warm_start(case: OptimalCase) -> WarmStart:
     """The initial guess: the default controller's launch speed and its fly-out history to the trim speed."""
     flyout = replace(case.flyout, controller=PitchController())
     ls = launch_speed(flyout, case.tw, weight_lb=case.weight_lb, atmosphere=case.atmosphere,
                       max_sink_ft=case.flyout.max_sink_ft)
-    v = ls.v_launch_kt if ls.found else (v_guess_kt if v_guess_kt is not None else 150.0)
+    if ls.found:
+        v = ls.v_launch_kt
+    else:
+        ac = flyout.aircraft
+        q = solve(QCase(ac, case.tw, flyout.ramp_rad, flyout.law, case.atmosphere,
+                        ac.weight_lb if case.weight_lb is None else case.weight_lb))
+        if not q.feasible:
+            raise InfeasibleError(f"no warm start: the default controller finds no launch speed ({ls.reason}) "
+                                  f"and the Q domain none ({q.reason})")
+        v = WARM_ABOVE_BOUND * q.v_launch_kt
     res = fly_rk4(flyout, case.runs(v), record=[0])
     frame = res.histories[0].frame
     t_trim = float(res.metrics.t_trim_s[0])

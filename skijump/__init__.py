@@ -42,6 +42,7 @@ from montecarlo import (
     nominal_study,
     run_study,
 )
+from optimal import FourSpeeds, Mesh, OptimalCase, OptimalSolution, four_speeds, solve_optimal
 from qdomain import (
     LAWS,
     ConstantPitch,
@@ -57,6 +58,7 @@ from qdomain import (
 )
 from sim import (
     CONTROLLERS,
+    EffectorHistory,
     Flyout,
     FlyoutResult,
     Ideal,
@@ -64,6 +66,7 @@ from sim import (
     Metrics,
     Outcome,
     PitchController,
+    ReferenceFollowing,
     Runs,
     fly,
     launch_speed,
@@ -106,4 +109,7 @@ __all__ = [
     "make_propulsion", "margin_study", "nominal_study", "run_study", "shipped_aircraft_files", "shipped_aircraft_names",
     "solve",
     "solve_batch", "solve_family",
+    # optimal control (optimal/): the lowest exit speed over effector histories, and its controllers
+    "EffectorHistory", "FourSpeeds", "Mesh", "OptimalCase", "OptimalSolution", "ReferenceFollowing", "four_speeds",
+    "solve_optimal",
 ]
