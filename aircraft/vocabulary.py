@@ -127,6 +127,33 @@ TERMS = _terms([
     ("t_end_s", "s", "time the fly-out was decided", "end (s)"),
     ("saturation_s", "s", "time the effector spent at a limit", "effector saturated (s)"),
     ("found", "", "the search found a launch speed", "found"),
+    # optimal control (skijump optimal)
+    ("v_launch_kt_optimal", "kt", "least ramp-exit speed over every effector history within the effector's travel "
+                                  "and rate limits (optimal control, CasADi + IPOPT)",
+     "launch speed, optimal control (kt)"),
+    ("v_launch_kt_q_optimum_alpha", "kt", "the report's bound: the Q-domain optimum-alpha launch speed (unlimited "
+                                          "pitch authority), same alpha limit", "launch speed, Q-domain bound (kt)"),
+    ("v_launch_kt_controller", "kt", "time-domain launch speed of the default controller flying the optimum-alpha law",
+     "launch speed, default controller (kt)"),
+    ("v_launch_kt_constant_psi", "kt", "time-domain launch speed of the default controller flying constant psi = ramp",
+     "launch speed, constant psi (kt)"),
+    ("v_launch_kt_reference_following", "kt", "time-domain launch speed of the reference-following controller on the "
+                                              "optimal trajectory (its effector history fed forward + attitude "
+                                              "feedback)", "launch speed, reference following (kt)"),
+    ("q_launch_optimal", "-", "Q at the optimal-control launch speed", "Q at launch, optimal"),
+    ("controller_max_alpha_deg", "deg", "largest alpha of the default controller's fly-out at its launch speed",
+     "controller's max alpha (deg)"),
+    ("reachable_share_of_bound", "-", "share of the gap between the default controller and the Q-domain bound that "
+                                      "optimal control closes (1: all)", "share of the gap closed"),
+    ("solver_status", "", "IPOPT's return status in words (only 'solve succeeded' is an answer)", "solver status"),
+    ("iterations", "-", "IPOPT iterations", "iterations"),
+    ("solve_time_s", "s", "wall time of the IPOPT solve", "solve time (s)"),
+    ("nodes", "-", "mesh intervals of the collocation (3 Radau points each)", "mesh intervals"),
+    ("collocation_degree", "-", "Radau collocation points per mesh interval", "collocation degree"),
+    ("t_final_s", "s", "optimal control: time from the ramp exit to the end condition (the trim speed)",
+     "final time (s)"),
+    ("delta_rate_deg_s", "deg/s", "effector rate (the optimal control's control, constant over a mesh interval)",
+     "effector rate (deg/s)"),
     ("bracket_kt", "kt", "the search's final bracket [fails, flies] (true airspeed)", "bracket (kt)"),
     ("flyouts", "runs", "fly-outs the search flew", "fly-outs"),
     # Monte Carlo and margin

@@ -49,7 +49,7 @@ class FourSpeeds:
             "v_launch_kt_constant_psi": nan(self.v_constant_psi_kt),
             "v_launch_kt_reference_following": nan(self.v_reference_following_kt),
             "reachable_share_of_bound": nan(self.reachable_share),
-            "reasons": {k: v for k, v in self.reasons.items() if v},
+            "reason": "; ".join(f"{k}: {v}" for k, v in self.reasons.items() if v),
         }
 
     @property

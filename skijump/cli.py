@@ -486,7 +486,11 @@ def cmd_optimal(args, outputs: OutputSet):
         from .plots import save_figure
         save_figure(optimal_figure(sol, f"{aircraft.name}: T/W {case.tw:g}, ramp {args.ramp:g} deg"), plot.tmp)
     from .optimal_output import optimal_text
-    print(json.dumps(output.jsonable(summary), indent=2) if args.json else optimal_text(summary))
+    if args.json:
+        args.tw, args.alpha_max = case.tw, summary["alpha_max_deg"]  # the inputs echoed with their defaults
+        _print_json(args, summary)
+    else:
+        print(optimal_text(summary))
 
 
 def _add_optimal(sub):

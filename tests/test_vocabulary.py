@@ -73,6 +73,7 @@ COMMANDS = {
                    "0.03", "--workers", "1", "--json", "--quiet", "--out", "{dir}/mc.csv"],
     "rollup": ["rollup", "--aircraft", "F-16", "--tw", "0.9", "--ramp", "12", "--radius-ft", "600", "--deck-run-ft",
                "500", "--json", "--csv", "{dir}/r.csv"],
+    "optimal": ["optimal", "--aircraft", "F-16", "--ramp", "15", "--nodes", "30", "--json", "--csv", "{dir}/o.csv"],
     "margin": ["margin", *F16, "--p-fail", "0.2", "--runs", "60", "--thrust-error-sigma", "0.03", "--workers", "1",
                "--json", "--quiet", "--csv", "{dir}/m.csv"],
 }

@@ -37,7 +37,6 @@ def speed_rows(names=None, ramps_deg=RAMPS_DEG) -> pd.DataFrame:
                 s["open_loop_fails_below"] = bool(margin[1] < 0)
                 v_follow = s["v_launch_kt_reference_following"]
                 s["reference_following_vs_optimal"] = None if v_follow is None else v_follow / sol.v_launch_kt - 1
-            s.pop("reasons")
             rows.append(s)
             print(f"{ac.name} ramp {ramp:g}: Q {s['v_launch_kt_q_optimum_alpha']:.3f}, optimal "
                   f"{s['v_launch_kt_optimal']}, controller {s['v_launch_kt_controller']:.3f}, constant psi "
