@@ -143,3 +143,17 @@ ELEVATOR_HELD_DEG = 0.0
 ROLL_SPEED_FPS = 0.01
 """Below this rolling speed of a wheel, ft/s, its rolling friction falls linearly to zero (a regularised
 Coulomb friction; at brake release thrust is far above friction, so the aircraft is through it within ms)."""
+
+OPTIMAL_INTERVALS = 60
+"""Default mesh of the optimal-control solver (``skijump optimal --nodes``): uniform intervals in t / t_f,
+3 Radau collocation points each. Doubling it moves the minimum launch speed by < 1e-4 relative
+(tests/test_optimal.py)."""
+
+OPTIMAL_INTERVALS_MAX = 1000
+"""Most mesh intervals allowed (each adds 21 variables and 21 collocation equations)."""
+
+OPTIMAL_MAX_ITER = 3000
+"""IPOPT's iteration limit; reaching it is a failed solve, reported with IPOPT's status."""
+
+OPTIMAL_TOL = 1e-8
+"""IPOPT's convergence tolerance (scaled NLP error)."""

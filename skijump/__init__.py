@@ -52,6 +52,7 @@ from montecarlo import (
     nominal_study,
     run_study,
 )
+from optimal import FourSpeeds, Mesh, OptimalCase, OptimalSolution, four_speeds, solve_optimal
 from qdomain import (
     LAWS,
     ConstantPitch,
@@ -67,6 +68,7 @@ from qdomain import (
 )
 from sim import (
     CONTROLLERS,
+    EffectorHistory,
     Flyout,
     FlyoutResult,
     Ideal,
@@ -74,6 +76,7 @@ from sim import (
     Metrics,
     Outcome,
     PitchController,
+    ReferenceFollowing,
     Runs,
     fly,
     launch_speed,
@@ -117,4 +120,7 @@ __all__ = [
     "solve",
     "solve_batch", "solve_family",
     "GroundRun", "Rollup", "RollupResult", "arc", "fly_rollup", "read_table", "shortest_deck_run",
+    # optimal control (optimal/): the lowest exit speed over effector histories, and its controllers
+    "EffectorHistory", "FourSpeeds", "Mesh", "OptimalCase", "OptimalSolution", "ReferenceFollowing", "four_speeds",
+    "solve_optimal",
 ]
