@@ -88,7 +88,7 @@ def test_every_key_and_column_is_in_the_vocabulary(name, tmp_path, capsys):
     assert code == 0, err
     doc = json.loads(out)
     assert "inputs" in doc, "every command's JSON echoes its inputs"
-    assert doc["inputs"]["aircraft"] == "F-16"
+    assert doc["inputs"]["aircraft"] == argv[argv.index("--aircraft") + 1]
     unknown = keys_of(doc) - set(TERMS)
     assert not unknown, f"{name}: keys not in aircraft/vocabulary.py: {sorted(unknown)}"
     for csv in tmp_path.glob("*.csv"):
