@@ -522,7 +522,7 @@ def _add_rollup(sub):
     p.add_argument("--tw", type=finite, help="thrust/weight (default: the aircraft's nominal)")
     p.add_argument("--ramp-profile", default="arc", metavar="arc|PATH",
                    help="arc (a circular arc: --ramp and --radius-ft or --ramp-length-ft) or a CSV table "
-                        "distance_ft,height_ft from the ramp's start (a C2 spline through it)")
+                        "distance_ft,height_ft from the ramp's start (a C2 spline through it); default arc")
     p.add_argument("--ramp", type=finite, metavar="DEG", help="ramp exit angle, deg (a table's must match it)")
     p.add_argument("--radius-ft", type=finite, metavar="FT", help="the arc's radius, ft")
     p.add_argument("--ramp-length-ft", type=finite, metavar="FT", help="the arc's length along the ramp, ft")
@@ -540,7 +540,7 @@ def _add_rollup(sub):
     p.add_argument("--max-sink-ft", type=finite, default=0.0, help="allowed height loss after the exit, ft")
     p.add_argument("--integrator", choices=METHODS, default="rk4", help="RK4 (default) or DOP853, both phases")
     _add_condition(p)
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.add_argument("--csv", type=path, metavar="PATH",
                    help="write the history (ground run with gear loads and strokes, then the fly-out)")
     p.add_argument("--plot", type=path, metavar="PATH.png", help="draw the history")
@@ -595,7 +595,7 @@ def _add_optimal(sub):
     p.add_argument("--nodes", type=whole, default=D.OPTIMAL_INTERVALS,
                    help=f"mesh intervals, 3 Radau collocation points each (default {D.OPTIMAL_INTERVALS}, at most "
                         f"{D.OPTIMAL_INTERVALS_MAX})")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the optimal trajectory (every collocation point)")
     p.add_argument("--plot", type=path, metavar="PATH.png",
                    help="alpha, effector, theta and airspeed: optimal control against the default controller")

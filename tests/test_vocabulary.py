@@ -147,3 +147,26 @@ def test_thrust_table_is_what_jsbsim_gives():
     shipped = load_aircraft("F-16").thrust_table
     for v, ratio in zip(measured.airspeed_kt, measured.thrust_ratio, strict=True):
         assert shipped.ratio(v) == pytest.approx(ratio, abs=2e-5), f"{v} kt"
+
+
+def test_every_option_says_what_it_is_and_its_default():
+    """Every option of every command has a help text, and one with a default says it ("default ...")."""
+    import argparse
+
+    from skijump.cli import build_parser
+
+    missing = []
+
+    def walk(parser, name):
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for sub_name, sub in action.choices.items():
+                    walk(sub, f"{name} {sub_name}")
+            elif not isinstance(action, argparse._HelpAction | argparse._VersionAction):
+                text = action.help or ""
+                has_default = action.default not in (None, False) and not action.required
+                if not text or (has_default and "default" not in text):
+                    missing.append(f"{name} {'/'.join(action.option_strings) or action.dest}")
+
+    walk(build_parser(), "skijump")
+    assert not missing, missing
