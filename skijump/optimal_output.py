@@ -4,7 +4,7 @@ controller's own launch speed)."""
 
 from .tables import Column, format_table
 
-SPEED_COLUMNS = [Column("method", "method"), Column("v_launch_kt", "launch speed (kt)", "{:.3f}"),
+SPEED_COLUMNS = [Column("method", "method"), Column("v_launch_kt", "launch speed (kt)", "{:.2f}"),
                  Column("vs_bound", "vs Q-domain bound", "{:+.2%}"), Column("note", "note")]
 
 
