@@ -49,7 +49,7 @@ ENGINE_CHUNK_RUNS = 16384
 STUDY_CHUNK_RUNS = 8192
 """Runs per chunk of a Monte Carlo study (a unit of work for a worker; results do not depend on it)."""
 
-MARGIN_CHUNK_RUNS = 2048
+MARGIN_CHUNK_RUNS = 512
 """Runs per chunk of a margin study (each run is a launch-speed search)."""
 
 MARGIN_SEARCH_REL_TOL = 1e-5
@@ -120,3 +120,50 @@ WORKERS_PER_CORE_MAX = 4
 
 RHO_RANGE_SLUG_FT3 = (1e-5, 0.01)
 """Air densities accepted, slug/ft^3 (the troposphere model gives 7.1e-4 to 2.5e-3)."""
+
+PROGRESS_LINE_EVERY_S = 5.0
+"""Away from a terminal (a log, CI) progress is one line at most this often, s."""
+
+FULL_REPORT_MINUTES = 6
+"""About how long the full report takes the first time on 2 cores (said by `skijump demo`), min."""
+
+# ---- the ground run (deck and ramp) -------------------------------------------------------------------
+
+RAMP_RADIUS_FT = (20.0, 1.0e5)
+"""Ramp radii of curvature accepted, ft (an arc's radius; the smallest radius of a tabulated profile)."""
+
+DECK_RUN_MAX_FT = 5000.0
+"""Longest deck run accepted, ft."""
+
+GROUND_DT_S = 0.005
+"""Default RK4 step of the ground run on the ramp, s: the gear's modes are 5-9 rad/s and the contact forces
+change with the surface. Against DOP853 (tests/test_ground.py) the F-16's exit speed is then within 1e-5 kt,
+its exit pitch rate within 1e-3 deg/s, its peak gear loads within 0.5 %."""
+
+GROUND_DECK_DT_S = 0.02
+"""Default RK4 step of the ground run on the flat deck, s, until the leading wheel nears the ramp (the struts
+only settle there after brake release)."""
+
+GROUND_T_MAX_S = 120.0
+"""Longest ground run, s (brake release to the last wheel off the ramp)."""
+
+ELEVATOR_HELD_DEG = 0.0
+"""Default effector setting held during the ground run, deg (+ trailing edge down)."""
+
+ROLL_SPEED_FPS = 0.01
+"""Below this rolling speed of a wheel, ft/s, its rolling friction falls linearly to zero (a regularised
+Coulomb friction; at brake release thrust is far above friction, so the aircraft is through it within ms)."""
+
+OPTIMAL_INTERVALS = 60
+"""Default mesh of the optimal-control solver (``skijump optimal --nodes``): uniform intervals in t / t_f,
+3 Radau collocation points each. Doubling it moves the minimum launch speed by < 1e-4 relative
+(tests/test_optimal.py)."""
+
+OPTIMAL_INTERVALS_MAX = 1000
+"""Most mesh intervals allowed (each adds 21 variables and 21 collocation equations)."""
+
+OPTIMAL_MAX_ITER = 3000
+"""IPOPT's iteration limit; reaching it is a failed solve, reported with IPOPT's status."""
+
+OPTIMAL_TOL = 1e-8
+"""IPOPT's convergence tolerance (scaled NLP error)."""

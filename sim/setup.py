@@ -13,7 +13,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from aircraft import SEA_LEVEL, Aircraft, Atmosphere, ConstantThrust, Propulsion, checks
+from aircraft import SEA_LEVEL, Aircraft, Atmosphere, ConstantThrust, InputError, Propulsion, checks
 from aircraft.constants import DEG, G0_FT_S2, kt_to_fps
 from aircraft.defaults import (
     ALPHA_EXIT_LIMIT_DEG,
@@ -48,6 +48,8 @@ class Flyout:
     t_max_s: float = T_MAX_S
     max_sink_ft: float = 0.0  # the allowed sink, ft: a run that sinks more fails (outcome sink)
     exit_height_ft: float = EXIT_HEIGHT_FT  # the ramp exit above the surface, ft (impact below it)
+    theta_exit_rad: float | None = None  # flight-path angle at the exit (None: the ramp angle)
+    delta_exit_rad: float | None = None  # effector at the exit (None: the controller's first command)
 
     def __post_init__(self):
         ac = self.aircraft
@@ -61,12 +63,43 @@ class Flyout:
                      low_open=True, high_open=True)
         checks.number("q_exit_rad_s", self.q_exit_rad_s, -Q_EXIT_LIMIT_DEG_S, Q_EXIT_LIMIT_DEG_S, unit="deg/s",
                       scale=1.0 / DEG)
+        if self.theta_exit_rad is not None:
+            checks.angle("theta_exit_rad", self.theta_exit_rad, -RAMP_MAX_DEG, RAMP_MAX_DEG, low_open=True,
+                         high_open=True)
+        if self.delta_exit_rad is not None and ac.pitch is not None:
+            eff = ac.pitch.effector
+            checks.angle("delta_exit_rad", self.delta_exit_rad, eff.delta_min_rad / DEG, eff.delta_max_rad / DEG)
         self.law.check(ac, self.ramp_rad)
+        object.__setattr__(self, "law", self.law.bind(ac))
+        _check_law_and_controller(self)
+
+    @property
+    def theta_start_rad(self) -> float:
+        """The flight-path angle the fly-out starts at: the ramp angle unless the exit state says otherwise."""
+        return self.ramp_rad if self.theta_exit_rad is None else self.theta_exit_rad
 
     @property
     def ideal(self) -> bool:
         """The law is flown exactly (no pitch dynamics)."""
         return self.controller.exact
+
+
+def _check_law_and_controller(flyout: Flyout) -> None:
+    """A law that sets the effector flies with no pitch controller (the held effector), the other laws with a
+    controller; a law's own exit conditions are the fly-out's."""
+    law, ctl = flyout.law, flyout.controller
+    open_loop = getattr(ctl, "open_loop", False)  # a controller without the attribute closes the loop
+    if type(law).pitch_dynamics and not open_loop:
+        raise InputError(f"law {law.name} sets the pitch effector: it flies with no controller (held-effector), "
+                         f"not with controller {ctl.name}")
+    if open_loop and not type(law).pitch_dynamics and ctl.name == "held-effector":
+        raise InputError(f"controller held-effector flies the laws that set the effector (stick-fixed, scheduled), "
+                         f"not law {law.name}")
+    given = law.exit_conditions()
+    if given is not None and (given[0] != flyout.alpha_exit_rad or given[1] != flyout.q_exit_rad_s):
+        raise InputError(f"law {law.name} has alpha_exit {given[0] / DEG:g} deg and q_exit {given[1] / DEG:g} deg/s; "
+                         f"the fly-out has `alpha_exit_rad` {flyout.alpha_exit_rad / DEG:g} deg and `q_exit_rad_s` "
+                         f"{flyout.q_exit_rad_s / DEG:g} deg/s: give the same exit conditions to both")
 
 
 @dataclass(frozen=True, eq=False)
