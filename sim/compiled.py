@@ -38,6 +38,14 @@ def kernel_inputs(flyout: Flyout, runs: Runs, chunk: int = ENGINE_CHUNK_RUNS):
     return init, plant_rows
 
 
+def kernel_supports(flyout: Flyout) -> bool:
+    """Whether the kernel has compiled counterparts of this fly-out's law, controller and models: each describes
+    itself with ``kernel_model`` (sim.kernel.models). Those that do not yet (issue 14's stick-fixed and
+    scheduled laws, the held effector) are flown by the numpy engine."""
+    parts = (flyout.law, flyout.controller, flyout.aircraft.aero, flyout.propulsion)
+    return all(callable(getattr(part, "kernel_model", None)) for part in parts)
+
+
 def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: bool = True,
                  threads: int | None = None, group: int = KERNEL_GROUP_RUNS) -> Metrics:
     """Fly every run from the ramp exit to its outcome (or to t_max) with the compiled RK4 kernel.

@@ -81,6 +81,7 @@ def fly_batch(flyout: Flyout, runs: Runs, dt: float = DT_S, engine: str = ENGINE
     dt : float
         RK4 step, s.
     engine : {"compiled", "numpy"}
+        A fly-out the kernel has no compiled counterparts for (``sim.compiled.kernel_supports``) is flown by numpy.
     stop_when_done : bool
         False flies every run to t_max (outcomes are still those of the first end).
     threads : int, optional
@@ -92,8 +93,9 @@ def fly_batch(flyout: Flyout, runs: Runs, dt: float = DT_S, engine: str = ENGINE
         One element per run (angles in rad, heights in ft, times in s).
     """
     if resolve_engine(engine) == "compiled":
-        from .compiled import fly_compiled
-        return fly_compiled(flyout, runs, dt=dt, stop_when_done=stop_when_done, threads=threads)
+        from .compiled import fly_compiled, kernel_supports
+        if kernel_supports(flyout):
+            return fly_compiled(flyout, runs, dt=dt, stop_when_done=stop_when_done, threads=threads)
     return fly_rk4(flyout, runs, dt=dt, stop_when_done=stop_when_done).metrics
 
 
