@@ -53,6 +53,7 @@ TERMS = _terms([
     ("temp_offset_c", "C", "temperature offset from ISA", "ISA offset (C)"),
     ("density_slug_ft3", "slug/ft^3", "air density", "air density (slug/ft^3)"),
     ("integrator", "", "time-domain integrator: rk4 (fixed step) or dop853 (adaptive reference)", "integrator"),
+    ("engine", "", "RK4 engine: compiled (the numba kernel) or numpy (the reference)", "engine"),
     ("dt_s", "s", "RK4 step", "step (s)"),
     ("t_max_s", "s", "end of simulated time", "end of time (s)"),
     ("exit_height_ft", "ft", "height of the ramp exit above the surface (coming down to it is an impact)",
