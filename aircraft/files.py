@@ -102,13 +102,21 @@ class AtomicFolder:
             raise InputError(f"`{parameter}` '{given}' cannot be written ({exc.strerror})") from None
 
     def _check_replaceable(self, given: Path) -> None:
-        names = {p.name for p in self.path.iterdir()}
+        for _ in range(20):  # another writer may swap the folder while it is read: read it again
+            try:
+                before = os.stat(self.path).st_ino
+                names = {p.name for p in self.path.iterdir()}
+                manifest = self.path / self.MANIFEST
+                listed = set(manifest.read_text(encoding="utf-8").split("\n")) if manifest.is_file() else None
+                if os.stat(self.path).st_ino == before:
+                    break
+            except FileNotFoundError:
+                if not self.path.exists():
+                    return  # gone: nothing to replace
         if not names or (self.earlier is not None and self.earlier(self.path)):
             return
-        manifest = self.path / self.MANIFEST
-        listed = set(manifest.read_text(encoding="utf-8").split("\n")) if manifest.is_file() else set()
-        others = sorted(names - listed - {self.MANIFEST})
-        if not manifest.is_file() or others:
+        others = sorted(names - (listed or set()) - {self.MANIFEST})
+        if listed is None or others:
             shown = ", ".join(others[:3]) + (", ..." if len(others) > 3 else "")
             raise InputError(f"`{self.parameter}` '{given}' holds files skijump did not write ({shown}): give a new "
                              "or empty folder, or one skijump wrote (it is replaced whole)")

@@ -223,7 +223,7 @@ def test_figures_command(tmp_path):
 def test_crosscheck_jsbsim_json_and_errors(tmp_path):
     png = tmp_path / "cc.png"
     r = run("crosscheck", "jsbsim", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi",
-            "--json", "--plot", str(png))
+            "--json", "--plot", str(png), "--quiet")
     assert r.returncode == 0, r.stderr
     data = json.loads(r.stdout)
     assert {"v_launch_kt_q", "v_launch_kt_sim", "v_launch_kt_jsbsim", "max_dtheta_deg", "max_dv_kt",

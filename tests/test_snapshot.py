@@ -41,5 +41,9 @@ def test_differences_sees_a_change():
 @pytest.mark.slow
 @pytest.mark.parametrize("record", RECORDS, ids=[" ".join(a for a in r["argv"] if a != "--json") for r in RECORDS])
 def test_output_unchanged(record):
-    got = strip(run_json(record["argv"]), record["argv"][0])
+    raw = run_json(record["argv"])
+    got = strip(raw, record["argv"][0])
     assert differences(record["output"], got) == []
+    for row in raw.get("rows", [raw]):  # the key added after the recording restates recorded numbers
+        if row.get("psi_launch_deg") is not None:
+            assert row["psi_launch_deg"] == pytest.approx(row["ramp_deg"] + row["alpha_launch_deg"], abs=1e-9)

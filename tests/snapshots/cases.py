@@ -16,7 +16,8 @@ Issue 12 (one vocabulary) renamed keys and did not re-record: the recorded numbe
 renamed in the file (``v_launch_kt`` -> ``v_launch_kt_q`` in the Q domain and ``v_launch_kt_sim`` in the time
 domain; ``q_launch_kt``, ``v_q_launch_kt`` -> ``v_launch_kt_q``; ``v_nominal_kt`` -> ``v_exit_kt_nominal``; a
 family's list under ``rows``), so the test still shows every number unchanged. The keys it added are left out
-of the comparison (``ADDED``): ``inputs`` (the command line echoed) and the margin's case description.
+of the comparison (``ADDED``): ``inputs`` (the command line echoed) and the margin's case description; and
+issue 14's ``psi_launch_deg`` (the ramp angle plus the recorded alpha at launch).
 """
 
 import contextlib
@@ -30,8 +31,9 @@ SNAPSHOT = HERE / "redesign.json"
 
 # Keys that measure the machine, not the answer.
 VOLATILE = {"elapsed_s", "runs_per_s", "model_path", "version", "workers", "out"}
-# Keys added after the recording (issue 12), which describe the inputs rather than compute anything new.
-ADDED = {"inputs"}
+# Keys added after the recording, which describe the inputs or restate a recorded number: ``inputs`` (issue 12)
+# and ``psi_launch_deg`` (issue 14: ramp + alpha at launch, both recorded).
+ADDED = {"inputs", "psi_launch_deg"}
 ADDED_TO_MARGIN = {"ramp_deg", "weight_lb", "altitude_ft", "temp_offset_c", "max_sink_ft", "errors_1sigma"}
 
 NOMINAL_TW = {"F-4": "0.52", "A-10": "0.34", "F-15": "0.71", "F-16": "0.57"}

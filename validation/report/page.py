@@ -40,7 +40,8 @@ from .checks import DEFAULT_TOLERANCES, FAIL, FIGURE_AGAINST_SOLVER, MONTECARLO_
 from .checks import headline as headline
 from .report_numbers import AGREES, REPORT_NUMBERS
 
-LAW_NAMES = tuple(LAWS)
+LAW_NAMES = tuple(name for name, law in LAWS.items() if not law.pitch_dynamics)
+"""The report's two laws (the laws that set alpha; the pitch-equation laws have their own study)."""
 MC_ERRORS = {"thrust_sigma": 0.03, "weight_sigma": 0.02, "speed_sigma_kt": 3.0, "temp_sigma_c": 5.0}
 MC_P_FAIL = 0.01
 FRESH_SEED = 2  # the margin is found on seed 1's runs and checked on seed 2's
