@@ -114,7 +114,7 @@ RHO_RANGE_SLUG_FT3 = (1e-5, 0.01)
 PROGRESS_LINE_EVERY_S = 5.0
 """Away from a terminal (a log, CI) progress is one line at most this often, s."""
 
-FULL_REPORT_MINUTES = 6
+FULL_REPORT_MINUTES = 10
 """About how long the full report takes the first time on 2 cores (said by `skijump demo`), min."""
 
 # ---- the ground run (deck and ramp) -------------------------------------------------------------------

@@ -567,7 +567,8 @@ def cmd_optimal(args, outputs: OutputSet):
         _csv(sol.frame, csv)
     summary = speeds.summary()
     if plot:
-        from .optimal_output import optimal_figure
+        from validation.report.optimal_control import optimal_figure
+
         from .plots import save_figure
         save_figure(optimal_figure(sol, f"{aircraft.name}: T/W {case.tw:g}, ramp {args.ramp:g} deg"), plot.tmp)
     from .optimal_output import optimal_text

@@ -38,26 +38,3 @@ def optimal_text(s: dict) -> str:
         lines.append(f"(the default controller overshoots the alpha limit of {s['alpha_max_deg']:g} deg, which "
                      "optimal control keeps: it may then be the faster of the two)")
     return "\n".join(lines)
-
-
-def optimal_figure(solution, title: str):
-    """alpha, effector, theta and airspeed against time: optimal control and the default controller's fly-out."""
-    from .plots import plt
-
-    opt, ctl = solution.frame, solution.warm.frame
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
-    panels = [(axes[0, 0], "alpha_deg", "alpha (deg)"), (axes[0, 1], "delta_deg", "effector (deg, + TE down)"),
-              (axes[1, 0], "theta_deg", "theta (deg)"), (axes[1, 1], "v_kt", "airspeed (kt)")]
-    for ax, col, label in panels:
-        ax.plot(opt["t_s"], opt[col], label=f"optimal control, {solution.v_launch_kt:.2f} kt")
-        ax.plot(ctl["t_s"], ctl[col], "--", label=f"default controller, {solution.warm.v_exit_kt:.2f} kt")
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.3)
-    axes[1, 0].axhline(0.0, color="k", lw=0.8)
-    axes[0, 0].legend(fontsize=8)
-    for ax in axes[1]:
-        ax.set_xlabel("time from the ramp exit (s)")
-        ax.set_xlim(0, max(opt["t_s"].iloc[-1], 1.0) * 1.2)
-    fig.suptitle(title)
-    fig.tight_layout()
-    return fig

@@ -35,6 +35,13 @@ DEFAULT_TOLERANCES: dict[str, tuple[float | None, float | None]] = {
     "ground.jsbsim_static_loads": (None, 1e-3),
     "ground.jsbsim_roll_distance": (None, 0.02),
     "ground.jsbsim_roll_loads": (None, 0.02),
+    # optimal control (relative launch-speed differences; counts of cases)
+    "optimal.not_found": (0.0, 0.0),
+    "optimal.vs_bound": (-1e-6, None),  # the Q domain's unlimited authority is a bound
+    "optimal.vs_constant_psi": (0.0, None),
+    "optimal.vs_controller": (-1e-3, None),  # seen -8.5e-5 (F-16 12 deg: the controller's alpha 15.6 deg)
+    "optimal.open_loop": (0.0, 0.0),
+    "optimal.reference_following": (None, 5e-3),  # the 0.5 %; seen <= 6e-4
     # Monte Carlo (per aircraft keys are added by the section: montecarlo.<aircraft>.*)
     # figures (figures.<n>: plotted data against a fresh solve, relative)
 }

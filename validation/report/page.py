@@ -199,6 +199,60 @@ def jsbsim_section(quick: bool) -> tuple[Section, list, dict]:
     return sec, checks, {}
 
 
+def optimal_section(quick: bool) -> tuple[Section, list, dict]:
+    """The achievable minimum launch speed by optimal control (optimal/, CasADi + IPOPT) beside the Q domain's
+    bound, the default controller and constant psi; each optimum flown open loop in the RK4 simulator."""
+    from .optimal_control import RAMPS_DEG, optimal_figure, speed_rows
+    solutions = []
+    frame = (speed_rows(["A-10"], (12.0,), solutions=solutions) if quick
+             else speed_rows(None, RAMPS_DEG, solutions=solutions))
+    found = frame["found"].astype(bool).to_numpy()
+    v_opt, v_q = frame["v_launch_kt_optimal"].to_numpy(float), frame["v_launch_kt_q_optimum_alpha"].to_numpy(float)
+    v_psi, v_ctl = frame["v_launch_kt_constant_psi"].to_numpy(float), frame["v_launch_kt_controller"].to_numpy(float)
+    replay = frame.reindex(columns=["open_loop_passes_at_optimum", "open_loop_fails_below"]).fillna(False)
+    open_loop_bad = int(np.sum(~(replay.iloc[:, 0].astype(bool) & replay.iloc[:, 1].astype(bool)).to_numpy()[found]))
+    following = np.abs(frame.reindex(columns=["reference_following_vs_optimal"]).iloc[:, 0].to_numpy(float))
+    shown = ["aircraft", "tw", "ramp_deg", "v_launch_kt_q_optimum_alpha", "v_launch_kt_optimal",
+             "v_launch_kt_controller", "v_launch_kt_constant_psi", "v_launch_kt_reference_following",
+             "reachable_share_of_bound", "controller_max_alpha_deg", "solver_status", "iterations", "nodes"]
+    sec = Section("optimal", "Optimal control: the achievable minimum launch speed",
+                  "The lowest exit speed from which some effector history within the effector's travel and rate "
+                  "flies out (theta >= 0, alpha <= 15 deg, ending at the trim speed climbing): direct collocation "
+                  "(Radau IIA) in CasADi with IPOPT, warm-started from the default controller. Beside it the Q "
+                  "domain's optimum alpha (unlimited pitch authority: a bound), the default controller on the "
+                  "optimum-alpha law and constant psi with the controller. Each optimum is flown open loop in the "
+                  "RK4 simulator at 1 ms: it must fly out at the optimal speed and fail 0.5 % below"
+                  f"{'; the A-10 at 12 deg only on the quick grid' if quick else ''}.")
+    sec.tables.append(("Launch speeds (kt) and the share of the controller's gap to the bound that optimal control "
+                       "closes", frame[[c for c in shown if c in frame.columns]], "optimal_control.csv"))
+    for sol in solutions:  # the histories at 12 deg: optimal control against the default controller
+        if sol.found and abs(sol.case.flyout.ramp_rad / DEG - 12.0) < 1e-9:
+            fig = optimal_figure(sol, f"{sol.case.flyout.aircraft.name}, T/W {sol.case.tw:g}, ramp 12 deg: optimal "
+                                      "control against the default controller")
+            buf = io.BytesIO()
+            fig.savefig(buf, format="png", dpi=110)
+            import matplotlib.pyplot as plt
+            plt.close(fig)
+            sec.figures.append((f"{sol.case.flyout.aircraft.name}, ramp 12 deg: alpha, effector, theta and airspeed, "
+                                "optimal control against the default controller", buf.getvalue()))
+    checks = [
+        Check("optimal", "optimal.not_found", "Cases where IPOPT did not report 'solve succeeded'",
+              float(np.sum(~found)), "cases"),
+        Check("optimal", "optimal.vs_bound", "Optimal control against the Q domain's optimum alpha: smallest relative "
+              "excess (the bound cannot be beaten)", _nan_min((v_opt / v_q - 1)[found])),
+        Check("optimal", "optimal.vs_constant_psi", "Constant psi with the controller over optimal control: smallest "
+              "relative excess", _nan_min((v_psi / v_opt - 1)[found])),
+        Check("optimal", "optimal.vs_controller", "The default controller over optimal control: smallest relative "
+              "excess (it may exceed the 15 deg alpha the optimum keeps, by a little)",
+              _nan_min((v_ctl / v_opt - 1)[found])),
+        Check("optimal", "optimal.open_loop", "Optima that do not fly out open loop at their speed, or do not fail "
+              "0.5 % below", float(open_loop_bad), "cases"),
+        Check("optimal", "optimal.reference_following", "Reference following against optimal control: largest "
+              "|relative difference| of the launch speed", _nan_max(following[found])),
+    ]
+    return sec, checks, {}
+
+
 def _nan_min(values) -> float:
     values = np.asarray(values, float)
     return float(np.nanmin(values)) if values.size else math.nan
@@ -529,11 +583,12 @@ SECTIONS = {
     "jsbsim": lambda quick, workers, with_jsbsim: jsbsim_section(quick),
     "ground": lambda quick, workers, with_jsbsim: ground_section(quick, with_jsbsim),
     "montecarlo": lambda quick, workers, with_jsbsim: montecarlo_section(quick, workers),
+    "optimal": lambda quick, workers, with_jsbsim: optimal_section(quick),
     "figures": lambda quick, workers, with_jsbsim: figures_section(quick),
 }
 """The sections after the headline, in page order: key -> build(quick, workers, with_jsbsim) -> (Section, checks,
 ranges)."""
-LONGEST_FIRST = ("jsbsim", "montecarlo", "time", "ground", "figures", "report")
+LONGEST_FIRST = ("jsbsim", "optimal", "montecarlo", "time", "ground", "figures", "report")
 """The order sections start in when they run side by side (the longest first keeps both cores busy)."""
 
 
