@@ -1,0 +1,57 @@
+"""Compile the kernel ahead of use: ``python -m sim.kernel.warm`` (``make install`` runs it).
+
+numba compiles one kernel per combination of the classes of the law, controller, aerodynamic and pitch models
+and thrust model, and keeps it on disk (``cache=True``); a cold compile takes tens of seconds each. This flies
+one short run of every combination the shipped aircraft use (both laws, both controllers, constant and
+tabulated thrust where the aircraft has a table), so that the first `skijump demo`, `report` or test run of
+an installed checkout starts at once. Already-compiled combinations are read from the cache in milliseconds.
+"""
+
+import sys
+import time
+
+from aircraft import load_aircraft, make_propulsion, shipped_aircraft_names
+from aircraft.constants import DEG
+
+from ..control import CONTROLLERS
+from ..setup import Flyout, Runs
+
+
+def combinations():
+    """(label, Flyout) for every kernel the shipped aircraft use."""
+    from qdomain import LAWS
+    seen = set()
+    for name in shipped_aircraft_names():
+        ac = load_aircraft(name)
+        thrust_models = ["constant"] + (["table"] if ac.thrust_table is not None else [])
+        for law_name, law in LAWS.items():
+            if law.pitch_dynamics:  # the pitch-equation laws fly on the numpy engine (sim.compiled.kernel_supports)
+                continue
+            for controller_name, controller in CONTROLLERS.items():
+                if getattr(controller, "open_loop", False) or controller_name not in ("default", "ideal"):
+                    continue
+                for thrust in thrust_models:
+                    flyout = Flyout(ac, 15 * DEG, law(), controller(), propulsion=make_propulsion(thrust, ac),
+                                    t_max_s=0.5)
+                    # the classes numba specialises on (the pitch model enters through the controller)
+                    key = (law_name, controller_name, type(ac.aero).__name__, type(ac.pitch).__name__, thrust)
+                    if key not in seen:
+                        seen.add(key)
+                        yield f"{name} {law_name} {controller_name} {thrust}", flyout
+
+
+def main() -> int:
+    from ..compiled import fly_compiled
+    t0 = time.perf_counter()
+    count = 0
+    for label, flyout in combinations():
+        t = time.perf_counter()
+        fly_compiled(flyout, Runs.nominal(flyout, [150.0], flyout.aircraft.nominal_tw), threads=1)
+        count += 1
+        print(f"kernel ready: {label} ({time.perf_counter() - t:.1f} s)", file=sys.stderr, flush=True)
+    print(f"{count} kernels ready in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
