@@ -13,6 +13,8 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	# compile the fly-out kernels once (numba keeps them on disk): the first demo and tests start at once
+	$(BIN)/python -m sim.kernel.warm
 	touch $(STAMP)
 
 install: $(STAMP)

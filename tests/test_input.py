@@ -123,9 +123,11 @@ def test_unbounded_work_is_refused_with_how_to_ask_for_more(argv, text):
 # ---- 4. signals ------------------------------------------------------------------------------------
 
 def _start_study(tmp_path, runs=2_000_000):
+    """A long study on two worker *processes* (the numpy engine's pool; the compiled engine flies threads of
+    this process, which end with it: see test_a_signal_stops_a_study_on_threads)."""
     proc = subprocess.Popen([sys.executable, "-m", "skijump.cli", *MC, "--runs", str(runs), "--workers", "2",
-                             "--out", str(tmp_path / "runs.csv")], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+                             "--engine", "numpy", "--out", str(tmp_path / "runs.csv")], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
     for _ in range(600):  # wait for its two workers
         kids = _children(proc.pid)
         if len(kids) >= 2:
@@ -175,6 +177,19 @@ def test_a_signal_stops_the_workers_and_removes_temporaries(tmp_path, sig, statu
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == status and err.strip() == f"skijump: error: {word}", err
     assert _gone(kids) and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.slow
+def test_a_signal_stops_a_study_on_threads(tmp_path):
+    """The compiled engine's workers are threads of the command: SIGTERM ends it (143) with no temporaries."""
+    proc = subprocess.Popen([sys.executable, "-m", "skijump.cli", *MC, "--runs", "20000000", "--workers", "2",
+                             "--out", str(tmp_path / "runs.csv")], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    time.sleep(8.0)  # past the start (numba reads its compiled kernels from the disk cache)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143 and err.strip() == "skijump: error: terminated", err
+    assert list(tmp_path.iterdir()) == []
 
 
 @pytest.mark.slow

@@ -99,7 +99,7 @@ def test_second_report_reads_its_sections_from_the_cache(tmp_path):
     t1 = time.perf_counter()
     second = compute_report(quick=True, workers=2, cache_dir=tmp_path / "cache", with_jsbsim=False)
     t2 = time.perf_counter()
-    assert first.meta["cached"] == [] and sorted(second.meta["cached"]) == sorted(["time", "report", "ground",
-                                                                                    "montecarlo", "figures"])
+    from validation.report.page import SECTIONS
+    assert first.meta["cached"] == [] and sorted(second.meta["cached"]) == sorted(set(SECTIONS) - {"jsbsim"})
     assert [(c.key, c.value) for c in first.checks] == [(c.key, c.value) for c in second.checks]
     assert t2 - t1 < 0.25 * (t1 - t0)

@@ -34,7 +34,7 @@ def combinations():
                     flyout = Flyout(ac, 15 * DEG, law(), controller(), propulsion=make_propulsion(thrust, ac),
                                     t_max_s=0.5)
                     # the classes numba specialises on (the pitch model enters through the controller)
-                    key = (law_name, controller_name, type(ac.aero).__name__, type(ac.pitch).__name__, thrust)
+                    key = (law_name, controller_name, type(ac.aero).__name__, type(ac.pitch.moment).__name__, thrust)
                     if key not in seen:
                         seen.add(key)
                         yield f"{name} {law_name} {controller_name} {thrust}", flyout
