@@ -259,6 +259,11 @@ LAWS: dict[str, type[Law]] = {ConstantPitch.name: ConstantPitch, OptimumAlpha.na
 """Every law by its name (the command line's ``--law``)."""
 
 
+def as_law(law: "Law | str") -> Law:
+    """A law given as an object, or by its name with its default options (the Python API's convenience)."""
+    return make_law(law) if isinstance(law, str) else law
+
+
 def make_law(name: str, **options) -> Law:
     """The law ``name`` (a key of LAWS) from its options (degrees; None: the law's default).
 

@@ -142,12 +142,11 @@ def test_a_optimal_history_flies_open_loop_in_jsbsim_too(speeds):
 
 
 @pytest.mark.slow
-def test_a_sink_allowance_lowers_the_optimum_and_the_replay_keeps_to_it(speeds):
+@pytest.mark.parametrize("speeds", ["A-10"], indirect=True)  # one aircraft: the F-16's sink solve takes ~1,300
+def test_a_sink_allowance_lowers_the_optimum_and_the_replay_keeps_to_it(speeds):  # IPOPT iterations
     """With 5 ft of sink allowed (the running maximum of height in the NLP) the optimum is lower, and flown open
     loop it sinks 5 ft (to the collocation's resolution: the constraint holds at its points) and more than
     that 0.5 % below."""
-    if speeds.case.flyout.aircraft.name != "A-10":
-        pytest.skip("one aircraft (the F-16's sink solve takes some 1,300 IPOPT iterations)")
     sol = speeds.optimal
     case = OptimalCase(replace(sol.case.flyout, max_sink_ft=5.0), sol.case.tw)
     sink = solve_optimal(case, warm_from(sol))

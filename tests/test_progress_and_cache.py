@@ -5,7 +5,6 @@ import json
 import pickle
 import subprocess
 import sys
-import time
 
 import pytest
 
@@ -92,14 +91,12 @@ def test_unwritable_cache_is_skipped(tmp_path):
 
 @pytest.mark.slow
 def test_second_report_reads_its_sections_from_the_cache(tmp_path):
-    """A second quick report from the same code takes its sections from the cache: much faster, same checks."""
+    """A second quick report from the same code takes every section from the cache (none computed again), with
+    the same checks. (How much faster that is belongs to a benchmark, not to an assert.)"""
     from validation.report.page import compute_report
-    t0 = time.perf_counter()
     first = compute_report(quick=True, workers=2, cache_dir=tmp_path / "cache", with_jsbsim=False)
-    t1 = time.perf_counter()
     second = compute_report(quick=True, workers=2, cache_dir=tmp_path / "cache", with_jsbsim=False)
-    t2 = time.perf_counter()
     from validation.report.page import SECTIONS
     assert first.meta["cached"] == [] and sorted(second.meta["cached"]) == sorted(set(SECTIONS) - {"jsbsim"})
     assert [(c.key, c.value) for c in first.checks] == [(c.key, c.value) for c in second.checks]
-    assert t2 - t1 < 0.25 * (t1 - t0)
+    assert all(second.meta["section_seconds"][k] == 0.0 for k in second.meta["cached"])

@@ -29,7 +29,7 @@ import pandas as pd
 from aircraft import DEG, Aircraft, InfeasibleError, InputError, load_aircraft
 from aircraft.constants import G0_FT_S2
 from aircraft.progress import bar as progress_bar
-from qdomain import ConstantPitch, Law, OptimumAlpha, QCase, make_law, solve
+from qdomain import ConstantPitch, Law, OptimumAlpha, QCase, as_law, make_law, solve
 from sim import Flyout, PitchController, launch_speeds
 
 from .fly import (
@@ -109,7 +109,7 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
     if not (dt_s > 0 and dt_s <= 0.05):
         raise InputError(f"JSBSim step {dt_s:g} s is not allowed: it must be in (0, 0.05] s")
     ramp = ramp_deg * DEG
-    law = make_law(law) if isinstance(law, str) else law
+    law = as_law(law)
     if stock:
         if law.held_attitude(ramp) is None:
             raise InputError("`stock` flies the shipped f16 with a pitch-attitude hold: use `law` constant-psi")
