@@ -1,17 +1,14 @@
 """The command line, run as a user runs it: a subprocess, its output, its exit status."""
 
 import json
-import subprocess
-import sys
 
 import pandas as pd
 import pytest
 
 from aircraft import shipped_aircraft_files
+from tests.cli import run_in_process
 
-
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=120)
+run = run_in_process
 
 
 QSOLVE_KEYS = {"aircraft", "law", "tw", "ramp_deg", "q_trim", "q_launch", "v_trim_kt", "v_launch_kt_q",

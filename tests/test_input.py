@@ -3,8 +3,6 @@
 at every numeric flag of every command."""
 
 import argparse
-import contextlib
-import io
 import json
 import signal
 import subprocess
@@ -16,7 +14,8 @@ import pandas as pd
 import pytest
 
 from aircraft import AtomicFile, AtomicFolder, InputError, OutputSet, RuntimeFailure, shipped_aircraft_files
-from skijump.cli import build_parser, finite, main, whole
+from skijump.cli import build_parser, finite, whole
+from tests.cli import run_in_process
 
 
 def run(*args, **kwargs):
@@ -26,14 +25,8 @@ def run(*args, **kwargs):
 
 def run_here(argv):
     """The command in this process: (exit status, stdout, stderr)."""
-    out, err = io.StringIO(), io.StringIO()
-    code = 0
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            code = main(argv) or 0
-        except SystemExit as exc:
-            code = exc.code
-    return code, out.getvalue(), err.getvalue()
+    done = run_in_process(*argv)
+    return done.returncode, done.stdout, done.stderr
 
 
 A = ["--aircraft", "F-15", "--tw", "0.71", "--ramp", "15"]

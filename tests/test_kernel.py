@@ -67,8 +67,10 @@ def agree(flyout, runs, dt=0.02):
 
 
 def around_launch(flyout, tw, n, seed=0):
-    """n runs drawn around the time-domain launch speed (exit speed 3 %, T/W 2 % 1-sigma): about half fail."""
-    v = launch_speed(flyout, tw, rel_tol=1e-6, engine="numpy").v_launch_kt
+    """n runs drawn around the time-domain launch speed (exit speed 3 %, T/W 2 % 1-sigma): about half fail. (The
+    draw's centre is found by the kernel: where it lies does not matter to the comparison, only that it
+    straddles the launch speed, which check_around_launch asserts from the numpy engine's outcomes.)"""
+    v = launch_speed(flyout, tw, rel_tol=1e-4, engine="compiled").v_launch_kt
     rng = np.random.default_rng(seed)
     return Runs.nominal(flyout, v * (1 + 0.03 * rng.standard_normal(n)), tw * (1 + 0.02 * rng.standard_normal(n)))
 

@@ -2,8 +2,6 @@
 
 import json
 import math
-import subprocess
-import sys
 from dataclasses import replace
 
 import numpy as np
@@ -15,6 +13,7 @@ from montecarlo import ErrorModel, Study, failure_curve, margin_study, required_
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve, solve_batch
 from sim import Flyout, Ideal, PitchController, Runs, fly_rk4
 from sim.results import OUTCOMES
+from tests.cli import run_in_process
 
 ERRORS = ErrorModel(thrust_sigma=0.04, weight_sigma=0.03, speed_sigma_kt=4.0, temp_sigma_c=8.0)
 
@@ -112,8 +111,7 @@ def test_required_margin_counts():
     assert m == 0.5
 
 
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=300)
+run_cli = run_in_process
 
 
 MC = ["montecarlo", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"]

@@ -2,17 +2,16 @@
 flying the same law, and bad input (exit 2) or an infeasible case (exit 3) in one line."""
 
 import json
-import subprocess
-import sys
 
 import pytest
+
+from tests.cli import run_in_process
 
 BASE = ("--aircraft", "F-15", "--tw", "0.71", "--ramp", "15")
 LAW = ("--law", "stick-fixed", "--elevator-deg", "-10", "--q-exit", "3")
 
 
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=300)
+run = run_in_process
 
 
 @pytest.mark.slow

@@ -3,12 +3,12 @@ code, a damaged entry recomputed)."""
 
 import json
 import pickle
-import subprocess
 import sys
 
 import pytest
 
 from aircraft.progress import bar
+from tests.cli import run_in_process
 from validation.report import cache as report_cache
 from validation.report.cache import SectionCache, code_digest
 
@@ -16,8 +16,7 @@ MC = ["montecarlo", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law
       "3", "--runs", "2000", "--seed", "1", "--thrust-error-sigma", "0.03", "--workers", "1", "--chunk-runs", "200"]
 
 
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=300)
+run = run_in_process
 
 
 def test_progress_away_from_a_terminal_is_whole_lines_on_stderr():
@@ -90,13 +89,14 @@ def test_unwritable_cache_is_skipped(tmp_path):
 
 
 @pytest.mark.slow
-def test_second_report_reads_its_sections_from_the_cache(tmp_path):
+@pytest.mark.xdist_group("report")
+def test_second_report_reads_its_sections_from_the_cache(quick_report):
     """A second quick report from the same code takes every section from the cache (none computed again), with
-    the same checks. (How much faster that is belongs to a benchmark, not to an assert.)"""
-    from validation.report.page import compute_report
-    first = compute_report(quick=True, workers=2, cache_dir=tmp_path / "cache", with_jsbsim=False)
-    second = compute_report(quick=True, workers=2, cache_dir=tmp_path / "cache", with_jsbsim=False)
-    from validation.report.page import SECTIONS
-    assert first.meta["cached"] == [] and sorted(second.meta["cached"]) == sorted(set(SECTIONS) - {"jsbsim"})
+    the same checks. (How much faster that is belongs to a benchmark, not to an assert.) The first is the
+    session's quick report, computed with an empty cache."""
+    from validation.report.page import SECTIONS, compute_report
+    first, cache_dir = quick_report
+    second = compute_report(quick=True, workers=2, cache_dir=cache_dir)
+    assert first.meta["cached"] == [] and sorted(second.meta["cached"]) == sorted(SECTIONS)
     assert [(c.key, c.value) for c in first.checks] == [(c.key, c.value) for c in second.checks]
     assert all(second.meta["section_seconds"][k] == 0.0 for k in second.meta["cached"])

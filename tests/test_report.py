@@ -8,14 +8,14 @@ import pandas as pd
 import pytest
 
 from validation.report.checks import DIFFERS, FAIL, PASS
-from validation.report.page import compute_report, write_report
+from validation.report.page import write_report
 
-pytestmark = [pytest.mark.slow, pytest.mark.jsbsim]
+pytestmark = [pytest.mark.slow, pytest.mark.jsbsim, pytest.mark.xdist_group("report")]
 
 
 @pytest.fixture(scope="module")
-def data():
-    return compute_report(quick=True, workers=2)
+def data(quick_report):
+    return quick_report[0]
 
 
 def test_page_and_tables(data, tmp_path):

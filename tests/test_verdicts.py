@@ -2,8 +2,6 @@
 point, one default controller). Each numbered case of the issue, from its own command line."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -12,11 +10,10 @@ from aircraft import DEG
 from aircraft.defaults import COMPLETION_HOLD_S, EXIT_HEIGHT_FT
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve, solve_batch
 from sim import OUTCOMES, Flyout, Ideal, PitchController, Runs, fly_rk4, launch_speeds
+from tests.cli import run_in_process
 from tests.reference_q import REPORT_AERO, solve_reference
 
-
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "skijump.cli", *args], capture_output=True, text=True, timeout=600)
+run = run_in_process
 
 
 F4_100KT = ["simulate", "--aircraft", "F-4", "--tw", "0.6", "--ramp", "12", "--law", "constant-psi",
