@@ -42,6 +42,14 @@ DEFAULT_TOLERANCES: dict[str, tuple[float | None, float | None]] = {
     "optimal.vs_controller": (-1e-3, None),  # seen -8.5e-5 (F-16 12 deg: the controller's alpha 15.6 deg)
     "optimal.open_loop": (0.0, 0.0),
     "optimal.reference_following": (None, 5e-3),  # the 0.5 %; seen <= 6e-4
+    # stick fixed: eq 2.28 in the Q domain (relative differences; validation/notes/pitch-q-domain.md)
+    "stick.time_vs_q": (None, 1e-6),  # the 1e-6; seen ~1e-9 at RK4 0.004 s
+    "stick.time_to_trim_vs_q": (None, 1e-6),  # seen ~1e-9
+    "stick.best_vs_family": (-1e-9, None),  # the best setting's launch speed is below every setting of the family
+    "stick.stiff_trend": (None, 0.5),  # each 10x in C_mq cuts the gap to constant psi; seen ratios 0.37, 0.13
+    "stick.stiff_gap": (None, 0.01),  # the gap at C_mq x100; seen 0.47 %
+    "stick.short_period": (None, 0.01),  # frozen speed against a path whose speed changes ~4 % a period; seen 4e-4
+    "stick.jsbsim_vs_q": (None, 5e-4),  # the 0.05 % (shown when JSBSim's stick-fixed rows are given)
     # Monte Carlo (per aircraft keys are added by the section: montecarlo.<aircraft>.*)
     # figures (figures.<n>: plotted data against a fresh solve, relative)
 }

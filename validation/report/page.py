@@ -45,6 +45,7 @@ LAW_NAMES = tuple(name for name, law in LAWS.items() if not law.pitch_dynamics)
 MC_ERRORS = {"thrust_sigma": 0.03, "weight_sigma": 0.02, "speed_sigma_kt": 3.0, "temp_sigma_c": 5.0}
 MC_P_FAIL = 0.01
 FRESH_SEED = 2  # the margin is found on seed 1's runs and checked on seed 2's
+QUICK_FAMILY_SETTINGS = 5  # fixed settings an aircraft in the quick report's stick-fixed family (full: 9)
 
 
 @dataclass
@@ -250,6 +251,102 @@ def optimal_section(quick: bool) -> tuple[Section, list, dict]:
         Check("optimal", "optimal.reference_following", "Reference following against optimal control: largest "
               "|relative difference| of the launch speed", _nan_max(following[found])),
     ]
+    return sec, checks, {}
+
+
+def _figure_png(fig, dpi: int = 110) -> bytes:
+    """A matplotlib figure as PNG bytes (the figure is closed)."""
+    import matplotlib.pyplot as plt
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def stick_fixed_section(quick: bool, jsbsim_rows=None) -> tuple[Section, list, dict]:
+    """The pitching-moment equation (2.28) in the Q domain with the effector held (validation/report/stick_fixed.py):
+    the family against the fixed setting and the exit pitch rate, the best setting per aircraft beside the ideal
+    laws, the moment balance where stick fixed needs more speed than constant psi, and its checks against the
+    time domain, the stiff-pitch limit and the closed-form short period.
+
+    Parameters
+    ----------
+    quick : bool
+        The reduced grid: the time domain flies the F-16's case only, the family 5 settings an aircraft.
+    jsbsim_rows : callable, optional
+        ``jsbsim_rows(quick) -> DataFrame`` of JSBSim flying stick-fixed cases (columns ``aircraft``,
+        ``ramp_deg``, ``elevator_deg``, ``q_exit_deg_s``, ``v_launch_kt_q``, ``v_launch_kt_jsbsim``): shown as a
+        table with the check ``stick.jsbsim_vs_q`` (largest |JSBSim / Q - 1|). None: no JSBSim rows.
+    """
+    from . import stick_fixed as sf
+    from .pitch_family import SETTINGS, best_frame, family_frame, figure, rate_frame
+
+    family = family_frame(settings=QUICK_FAMILY_SETTINGS if quick else SETTINGS)
+    best = best_frame()
+    rates = rate_frame(best)
+    timed = sf.time_domain_rows(sf.QUICK_TIME_CASES if quick else tuple(sf.TIME_CASES))
+    stiff = sf.stiff_limit_rows()
+    period = sf.short_period()
+    balance = sf.moment_balance_rows(family)
+    on_quick = (f"; on the quick grid {QUICK_FAMILY_SETTINGS} settings an aircraft and the F-16 alone in the time "
+                "domain" if quick else "")
+    sec = Section("stick", "Stick fixed: the pitching-moment equation in the Q domain",
+                  "The report's 'most complete solution' (section 2.4): eq 2.28 integrated with eq 2.21, Q the "
+                  "independent variable, alpha = psi - theta decided by the aircraft's own pitching moment "
+                  "C_m(alpha, delta, q c / 2V) with the effector held at a setting from the ramp exit (the Harrier "
+                  "technique: trimmed before the run, the stick not moved until clear). Each aircraft at its "
+                  "nominal T/W, sea level, ramps 12 and 15 deg, exit alpha 0; the ideal laws beside it: constant "
+                  "psi = ramp and optimum alpha (alpha_max 15 deg). The derivation, eps and r: "
+                  f"validation/notes/pitch-q-domain.md{on_quick}.")
+    sec.figures.append(("Stick fixed: launch speed against the fixed elevator setting (top; star: the best setting) "
+                        "and against the exit pitch rate at the best setting (bottom), ramp 12 deg solid and 15 deg "
+                        "dashed, beside constant psi and optimum alpha", _figure_png(figure(family, best, rates))))
+    sec.tables.append(("Best fixed setting per aircraft: launch speed beside the ideal laws (kt), the moment trim it "
+                       "flies to, and how flat the optimum is", best, "stick_fixed_best.csv"))
+    if not balance.empty:
+        sec.tables.append(("Where a fixed setting needs more speed than constant psi (the setting with the largest "
+                           "excess): the moment balance", balance, "stick_fixed_moment_balance.csv"))
+        sec.notes.append(sf.moment_balance_note(balance))
+    sec.notes.append(sf.best_note(best))
+    sec.tables.append(("Launch speed against the exit pitch rate at the best setting", rates, "stick_fixed_rates.csv"))
+    sec.tables.append(("Q domain against the time domain flying the held effector (RK4 at "
+                       f"{sf.DT_S:g} s, launch speed searched to {sf.TIME_SEARCH_REL_TOL:g})", timed,
+                       "stick_fixed_time_vs_q.csv"))
+    sec.tables.append((f"Stiff-pitch limit: {sf.STIFF_AIRCRAFT} with C_m = C_m_alpha (alpha - ramp) + C_mq qhat, "
+                       "C_mq scaled: the gap to constant psi falls as the damping holds psi", stiff,
+                       "stick_fixed_stiff_limit.csv"))
+    sec.tables.append((f"Short period of the linear model at frozen speed ({sf.SHORT_PERIOD_AIRCRAFT}, C_m_alpha x "
+                       f"{sf.SHORT_PERIOD_STIFFNESS:g}, trimmed at {sf.SHORT_PERIOD_TRIM_DEG:g} deg): closed form "
+                       "against the oscillation of the Q-domain path", pd.DataFrame([period.row()]),
+                       "stick_fixed_short_period.csv"))
+    sec.tables.append(("The family: launch speed at each fixed setting", family, "stick_fixed_family.csv"))
+    fam_min = family[family["feasible"].astype(bool)].groupby(["aircraft", "ramp_deg"])["v_launch_kt_q"].min()
+    best_v = best.set_index(["aircraft", "ramp_deg"])["v_launch_kt_q"].reindex(fam_min.index)
+    gaps = stiff["gap_to_constant_psi"].to_numpy(float)
+    checks = [
+        Check("stick", "stick.time_vs_q", "Stick fixed, Q domain against the time domain flying the held effector "
+              "(RK4): largest |relative difference| of the launch speed", _nan_max(np.abs(timed.get(
+                  "launch_rel_diff_sim_vs_q", pd.Series([math.nan]))))),
+        Check("stick", "stick.time_to_trim_vs_q", "Stick fixed, the same fly-out at the Q-domain launch speed: largest "
+              "|relative difference| of the time to trim", _nan_max(np.abs(timed.get(
+                  "time_rel_diff_sim_vs_q", pd.Series([math.nan]))))),
+        Check("stick", "stick.best_vs_family", "Best fixed setting: smallest relative excess of the family's lowest "
+              "launch speed over the best setting's (the search must find the lowest)",
+              _nan_min(fam_min.to_numpy(float) / best_v.to_numpy(float) - 1)),
+        Check("stick", "stick.stiff_trend", "Stiff-pitch limit: largest ratio of the gap to constant psi at one C_mq "
+              "to the gap at a tenth of it (falls as the stiffness grows)", _nan_max(gaps[1:] / gaps[:-1])),
+        Check("stick", "stick.stiff_gap", "Stiff-pitch limit: the gap to constant psi at C_mq x "
+              f"{stiff['cm_q_factor'].max():g}", float(gaps[-1])),
+        Check("stick", "stick.short_period", "Short period: |relative difference| of the Q-domain path's period and "
+              "the closed form at frozen speed", abs(period.period_path_s / period.period_closed_s - 1)),
+    ]
+    if jsbsim_rows is not None:
+        frame = jsbsim_rows(quick)
+        sec.tables.append(("JSBSim flying the stick-fixed law on the generated models against the Q domain", frame,
+                           "stick_fixed_jsbsim.csv"))
+        checks.append(Check("stick", "stick.jsbsim_vs_q", "Stick fixed, JSBSim against the Q domain: largest |relative "
+                            "difference| of the launch speed",
+                            _nan_max(np.abs(frame["v_launch_kt_jsbsim"] / frame["v_launch_kt_q"] - 1))))
     return sec, checks, {}
 
 
@@ -584,11 +681,13 @@ SECTIONS = {
     "ground": lambda quick, workers, with_jsbsim: ground_section(quick, with_jsbsim),
     "montecarlo": lambda quick, workers, with_jsbsim: montecarlo_section(quick, workers),
     "optimal": lambda quick, workers, with_jsbsim: optimal_section(quick),
+    # JSBSim's stick-fixed rows (validation/jsbsim) go in as jsbsim_rows=... when with_jsbsim, once they exist
+    "stick": lambda quick, workers, with_jsbsim: stick_fixed_section(quick),
     "figures": lambda quick, workers, with_jsbsim: figures_section(quick),
 }
 """The sections after the headline, in page order: key -> build(quick, workers, with_jsbsim) -> (Section, checks,
 ranges)."""
-LONGEST_FIRST = ("jsbsim", "optimal", "montecarlo", "time", "ground", "figures", "report")
+LONGEST_FIRST = ("jsbsim", "optimal", "montecarlo", "time", "stick", "ground", "figures", "report")
 """The order sections start in when they run side by side (the longest first keeps both cores busy)."""
 
 

@@ -1,0 +1,237 @@
+"""The report's stick-fixed section (issue 14): the pitching-moment equation (2.28) solved in the Q domain,
+checked against independent evidence, and what it answers.
+
+- the time domain flying the same law with the effector held (``sim.HeldEffector``, RK4 at ``DT_S``): its
+  searched launch speed and time to trim against the Q domain's (``time_domain_rows``);
+- the stiff-pitch limit: a pitch model trimmed at psi = ramp with ever stronger pitch damping tends to the
+  constant-psi law (``stiff_limit_rows``);
+- the short period of the linear model at frozen speed, closed form against the oscillation of the Q-domain
+  path (``short_period``);
+- where stick fixed needs more speed than constant psi, the moment balance that makes it (``moment_balance_rows``).
+
+The derivation and the numbers these repeat: validation/notes/pitch-q-domain.md.
+"""
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+import pandas as pd
+
+from aircraft import DEG, load_aircraft
+from aircraft.constants import G0_FT_S2, kt_to_fps
+from aircraft.model import PitchData
+from qdomain import ConstantPitch, QCase, solve, solve_batch
+from qdomain.effector import StickFixed, moment_trim_alpha
+from sim import Flyout, HeldEffector, Runs, fly, launch_speeds
+
+DT_S = 0.004  # RK4 step: its error in theta is ~1e-9 rad on these fly-outs (tests/test_pitch_qdomain.py)
+TIME_SEARCH_REL_TOL = 1e-8  # last bracket of the time-domain launch search, well inside the 1e-6 compared
+T_MAX_S = 40.0
+
+TIME_CASES = {
+    # aircraft: (T/W, ramp deg, elevator deg, exit pitch rate deg/s): a setting inside the trimmable range that
+    # flies away, with the ramp's nose-up rate. The A-10 decelerates at its nominal T/W 0.34 (F -> 0 on the
+    # way, infeasible in the Q domain): it flies at T/W 0.45 from 12 deg, as in the tests.
+    "F-16": (0.57, 15.0, -2.0, 3.0),
+    "F-4": (0.52, 15.0, -5.0, 3.0),
+    "F-15": (0.71, 15.0, -10.0, 3.0),
+    "A-10": (0.45, 12.0, -3.0, 3.0),
+}
+QUICK_TIME_CASES = ("F-16",)
+
+STIFF_AIRCRAFT, STIFF_TW, STIFF_RAMP_DEG = "F-4", 0.52, 15.0
+STIFF_CM_ALPHA_PER_RAD = -0.3  # about the F-4's own -0.29
+STIFF_FACTORS = (1.0, 10.0, 100.0)  # C_mq x these (seen: gap 9.9 %, 3.7 %, 0.47 %)
+
+SHORT_PERIOD_AIRCRAFT, SHORT_PERIOD_TW, SHORT_PERIOD_RAMP_DEG = "F-4", 0.52, 15.0
+SHORT_PERIOD_STIFFNESS = 20.0  # C_ma x this: a period of about 1 s, several cycles before trim
+SHORT_PERIOD_TRIM_DEG = 8.0
+SHORT_PERIOD_SAMPLES = 20001
+
+
+def _held_flyout(ac, ramp_rad, law) -> Flyout:
+    return Flyout(ac, ramp_rad, law, HeldEffector(), law.alpha_exit_rad, law.q_exit_rad_s, t_max_s=T_MAX_S)
+
+
+def time_domain_rows(names) -> pd.DataFrame:
+    """Each aircraft's case of ``TIME_CASES``: the Q-domain launch speed and time to trim against the RK4
+    fly-out's (effector held, dt ``DT_S``): the launch speed searched in time to ``TIME_SEARCH_REL_TOL``, the
+    time to trim flown at the Q-domain launch speed. Speeds kt, times s, differences relative."""
+    rows = []
+    for name in names:
+        tw, ramp, elevator, q_exit = TIME_CASES[name]
+        ac = load_aircraft(name)
+        law = StickFixed(elevator * DEG, 0.0, q_exit * DEG)
+        sol = solve(QCase(ac, tw, ramp * DEG, law), record_path=False)
+        row = {"aircraft": name, "tw": tw, "ramp_deg": ramp, "elevator_deg": elevator, "q_exit_deg_s": q_exit,
+               "v_launch_kt_q": sol.v_launch_kt if sol.feasible else math.nan, "reason": sol.reason}
+        if sol.feasible:
+            flyout = _held_flyout(ac, ramp * DEG, sol.case.law)
+            found = launch_speeds(flyout, [tw], dt=DT_S, rel_tol=TIME_SEARCH_REL_TOL, guess_kt=[sol.v_launch_kt])[0]
+            met = fly(flyout, Runs.nominal(flyout, [sol.v_launch_kt], tw), dt=DT_S).metrics
+            row.update({"v_launch_kt_sim": found.v_launch_kt, "launch_rel_diff_sim_vs_q":
+                        found.v_launch_kt / sol.v_launch_kt - 1, "time_to_trim_s": sol.time_to_trim_s,
+                        "time_to_trim_s_sim": float(met.t_trim_s[0]),
+                        "time_rel_diff_sim_vs_q": float(met.t_trim_s[0]) / sol.time_to_trim_s - 1})
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _with_pitch(ac, moment):
+    return replace(ac, pitch=PitchData(moment, ac.pitch.effector))
+
+
+def stiff_limit_rows(factors=STIFF_FACTORS) -> pd.DataFrame:
+    """The stiff-pitch limit: the F-4 with C_m = C_ma (alpha - ramp) + C_mq qhat (+ its own C_md delta, held at
+    0), trimmed at alpha = ramp, i.e. at psi = ramp when theta = 0, with its C_mq times each factor. As the
+    damping grows, the pitch rate dies out and psi stays at its exit value ramp + 0: the constant-psi law. One
+    row per factor: the stick-fixed launch speed and its gap to constant psi (relative)."""
+    ac0 = load_aircraft(STIFF_AIRCRAFT)
+    ramp = STIFF_RAMP_DEG * DEG
+    own = ac0.pitch.moment
+    v_cpsi = solve(QCase(ac0, STIFF_TW, ramp, ConstantPitch())).v_launch_kt
+    models = [replace(own, cm0=-STIFF_CM_ALPHA_PER_RAD * ramp, cm_alpha_per_rad=STIFF_CM_ALPHA_PER_RAD,
+                      cm_q_per_rad=own.cm_q_per_rad * f) for f in factors]
+    cases = [QCase(_with_pitch(ac0, m), STIFF_TW, ramp, StickFixed(0.0)) for m in models]
+    rows = []
+    for f, sol in zip(factors, solve_batch(cases), strict=True):
+        v = sol.v_launch_kt if sol.feasible else math.nan
+        rows.append({"aircraft": STIFF_AIRCRAFT, "tw": STIFF_TW, "ramp_deg": STIFF_RAMP_DEG, "cm_q_factor": f,
+                     "cm_q_per_rad": own.cm_q_per_rad * f, "alpha_trim_deg": sol.case.alpha_trim_rad / DEG,
+                     "v_launch_kt_q": v, "v_launch_kt_q_constant_psi": v_cpsi,
+                     "gap_to_constant_psi": abs(v / v_cpsi - 1), "reason": sol.reason})
+    return pd.DataFrame(rows)
+
+
+@dataclass(frozen=True)
+class ShortPeriod:
+    """The period (s) between the first two alpha maxima of the Q-domain path and the closed-form short period
+    at the Q of their midpoint (frozen speed), and where it was taken."""
+
+    period_path_s: float
+    period_closed_s: float
+    q_mid: float
+    v_mid_kt: float
+    damping_ratio: float
+
+    def row(self) -> dict:
+        return {"aircraft": SHORT_PERIOD_AIRCRAFT, "tw": SHORT_PERIOD_TW, "ramp_deg": SHORT_PERIOD_RAMP_DEG,
+                "cm_alpha_factor": SHORT_PERIOD_STIFFNESS, "q": self.q_mid, "v_kt": self.v_mid_kt,
+                "damping_ratio": self.damping_ratio, "period_path_s": self.period_path_s,
+                "period_closed_s": self.period_closed_s,
+                "period_rel_diff": self.period_path_s / self.period_closed_s - 1}
+
+
+def short_period() -> ShortPeriod:
+    """The linear model's short period at frozen speed against the integrated oscillation.
+
+    With the speed frozen, alpha' = q - a alpha and I q' = Q W c (C_ma alpha + C_mq q c / 2V), a = g N_alpha / V
+    (N_alpha: the normal acceleration's slope in alpha, g per rad): omega_n^2 = -M_a - a M_q and
+    2 zeta omega_n = a - M_q, with M_a = Q W c C_ma / I and M_q = Q W c C_mq c / (2 V I). The F-4 with C_ma x
+    ``SHORT_PERIOD_STIFFNESS`` (trimmed at alpha 8 deg) leaves the ramp at alpha 0 and oscillates about its
+    trim; the period is taken between its first two alpha maxima on the Q-domain path (time by quadrature).
+    """
+    ac0 = load_aircraft(SHORT_PERIOD_AIRCRAFT)
+    lin = ac0.pitch.moment
+    cma = SHORT_PERIOD_STIFFNESS * lin.cm_alpha_per_rad
+    ac = _with_pitch(ac0, replace(lin, cm_alpha_per_rad=cma, cm0=-cma * SHORT_PERIOD_TRIM_DEG * DEG))
+    sol = solve(QCase(ac, SHORT_PERIOD_TW, SHORT_PERIOD_RAMP_DEG * DEG, StickFixed(0.0)))
+    if not sol.feasible:
+        return ShortPeriod(math.nan, math.nan, math.nan, math.nan, math.nan)
+    p, case = sol.path, sol.case
+    q = np.linspace(p.q[0], p.q[-1], SHORT_PERIOD_SAMPLES)
+    y = p.dense(q)
+    alpha, t = y[:, 1] - y[:, 0], y[:, 4] * case.time_scale_s
+    peaks = np.nonzero((alpha[1:-1] > alpha[:-2]) & (alpha[1:-1] >= alpha[2:]))[0] + 1
+    if peaks.size < 2:
+        return ShortPeriod(math.nan, math.nan, math.nan, math.nan, math.nan)
+    qm = float(q[(peaks[0] + peaks[1]) // 2])
+    a_m = moment_trim_alpha(ac, 0.0)
+    v = float(kt_to_fps(case.v_kt(qm)))
+    w, c, iyy = case.weight, ac.mean_chord_ft, ac.iyy_slug_ft2
+    m_a = qm * w * c * cma / iyy
+    m_q = qm * w * c * lin.cm_q_per_rad * c / (2 * v * iyy)
+    n_alpha = case.tw * math.cos(a_m + ac.thrust_angle_rad) + float(ac.aero.lift_slope(a_m)) * qm
+    a = G0_FT_S2 * n_alpha / v
+    wn2, zeta_wn = -m_a - a * m_q, 0.5 * (a - m_q)
+    return ShortPeriod(float(t[peaks[1]] - t[peaks[0]]), 2 * math.pi / math.sqrt(wn2 - zeta_wn ** 2), qm,
+                       float(case.v_kt(qm)), zeta_wn / math.sqrt(wn2))
+
+
+def moment_balance_rows(family: pd.DataFrame) -> pd.DataFrame:
+    """For each aircraft and ramp where some fixed setting needs more speed than constant psi: the setting
+    with the largest excess, and the moment balance that makes it. Constant psi holds psi = ramp, so where its
+    theta comes down to 0 (its trim) alpha = ramp; the held setting instead gives C_m(alpha = ramp, delta, 0)
+    != 0 there, and the nose moves until the moment balances (alpha near its moment trim). The lift at the
+    point where the stick-fixed theta bottoms out is that of its alpha there, and the speed it needs there is
+    the one theta = 0 asks for (N = 0); the exit must be fast enough to reach it. Angles deg, speeds kt."""
+    more = family[family["feasible"].astype(bool) & (family["v_launch_kt_q"] > family["v_launch_kt_q_constant_psi"])]
+    if more.empty:
+        return pd.DataFrame()
+    worst = more.loc[(more["v_launch_kt_q"] - more["v_launch_kt_q_constant_psi"]).groupby(
+        [more["aircraft"], more["ramp_deg"]]).idxmax()]
+    cases = [QCase(load_aircraft(r.aircraft), r.tw, r.ramp_deg * DEG, StickFixed(r.elevator_deg * DEG))
+             for r in worst.itertuples()]
+    cpsi = solve_batch([replace(c, law=ConstantPitch()) for c in cases])
+    rows = []
+    for r, sol, ref in zip(worst.itertuples(), solve_batch(cases, record_path=True), cpsi, strict=True):
+        ac, ramp = sol.case.aircraft, r.ramp_deg * DEG
+        k = int(np.argmin(sol.path.theta_rad))
+        alpha_low = float(sol.path.alpha_rad[k])
+        cl_low = float(ac.aero.coefficients(alpha_low)[0])
+        cl_ramp = float(ac.aero.coefficients(ramp)[0])
+        rows.append({"aircraft": r.aircraft, "ramp_deg": r.ramp_deg, "elevator_deg": r.elevator_deg,
+                     "v_launch_kt_q": sol.v_launch_kt, "v_launch_kt_q_constant_psi": ref.v_launch_kt,
+                     "cm_at_ramp_alpha": float(ac.pitch.moment.cm(ramp, r.elevator_deg * DEG, 0.0)),
+                     "alpha_trim_deg": sol.case.alpha_trim_rad / DEG,
+                     "alpha_at_min_theta_deg": alpha_low / DEG, "min_theta_deg": float(sol.path.theta_rad[k]) / DEG,
+                     "cl_at_min_theta": cl_low, "cl_at_ramp_alpha": cl_ramp,
+                     "v_at_min_theta_kt": float(sol.case.v_kt(sol.path.q[k])),
+                     "v_trim_kt_constant_psi": ref.v_trim_kt})
+    return pd.DataFrame(rows)
+
+
+def moment_balance_note(rows: pd.DataFrame) -> str:
+    """The largest excess of ``moment_balance_rows`` in words and numbers."""
+    r = rows.loc[(rows["v_launch_kt_q"] - rows["v_launch_kt_q_constant_psi"]).idxmax()]
+    return (f"Where stick fixed needs more speed than constant psi, the moment balance says why. {r['aircraft']}, "
+            f"ramp {r['ramp_deg']:g} deg, elevator held at {r['elevator_deg']:.4g} deg: {r['v_launch_kt_q']:.4g} kt "
+            f"against {r['v_launch_kt_q_constant_psi']:.4g} kt for constant psi. Constant psi comes down to theta 0 at "
+            f"alpha = psi = {r['ramp_deg']:g} deg; at that alpha the held elevator gives C_m = "
+            f"{r['cm_at_ramp_alpha']:+.4g} (nose {'down' if r['cm_at_ramp_alpha'] < 0 else 'up'}), so the nose "
+            f"moves until the moment balances, at alpha {r['alpha_trim_deg']:.4g} deg (the moment trim). Where its "
+            f"theta bottoms out ({r['min_theta_deg']:.2g} deg) the aircraft is at alpha "
+            f"{r['alpha_at_min_theta_deg']:.4g} deg with C_L {r['cl_at_min_theta']:.4g} against "
+            f"{r['cl_at_ramp_alpha']:.4g} at {r['ramp_deg']:g} deg, "
+            f"and needs {r['v_at_min_theta_kt']:.4g} kt there for theta to stop falling, against constant psi's "
+            f"{r['v_trim_kt_constant_psi']:.4g} kt: the exit must be faster by the difference the path gains.")
+
+
+STALL_NEAR_DEG = 0.5  # a best setting whose moment trim is this close to the stall is bounded by it
+
+
+def best_note(best: pd.DataFrame) -> str:
+    """What bounds each best setting (the effector's travel, or the moment trim reaching the stall), which
+    ideal laws it beats, and which aircraft have no setting that flies, from ``pitch_family.best_frame``."""
+    parts = []
+    for r in best.itertuples():
+        where = f"{r.aircraft} {r.ramp_deg:g} deg"
+        if not np.isfinite(r.v_launch_kt_q):
+            parts.append(f"{where}: no setting flies ({r.reason})")
+            continue
+        ac = load_aircraft(r.aircraft)
+        eff = ac.pitch.effector
+        at_travel = min(abs(r.best_elevator_deg * DEG - eff.delta_min_rad),
+                        abs(r.best_elevator_deg * DEG - eff.delta_max_rad)) < 1e-9
+        stall_deg = ac.alpha_stall_rad / DEG
+        bound = ("at the end of the effector's travel" if at_travel
+                 else f"its moment trim {r.alpha_trim_deg:.4g} deg against the stall at {stall_deg:.4g} deg"
+                 if stall_deg - r.alpha_trim_deg < STALL_NEAR_DEG
+                 else f"an interior optimum, moment trim {r.alpha_trim_deg:.4g} deg")
+        beats = [name for name, v in (("constant psi", r.v_launch_kt_q_constant_psi),
+                                      ("optimum alpha", r.v_launch_kt_q_optimum_alpha)) if r.v_launch_kt_q < v]
+        parts.append(f"{where}: {bound}; {'below ' + ' and '.join(beats) if beats else 'above both ideal laws'}")
+    return ("What bounds the best fixed setting, and which ideal laws it beats: " + "; ".join(parts) + ". A best "
+            "setting bounded by the stall is only as good as the stall margin the operator accepts (these use the "
+            "aircraft files' stall limits); it beats optimum alpha where its moment trim is above that law's 15 deg.")
