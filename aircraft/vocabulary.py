@@ -271,6 +271,10 @@ TERMS = _terms([
     ("v_launch_kt_q_constant_psi", "kt", "Q-domain launch speed of the constant-psi law (psi = the ramp angle), same "
                                          "case", "constant psi, Q domain (kt)"),
     ("launch_rel_diff_sim_vs_q", "-", "the simulator's launch speed over the Q domain's, minus 1", "sim / Q - 1"),
+    ("min_theta_deg_below", "deg", "the RK4 fly-out just below the Q-domain launch speed: its lowest theta",
+     "min theta, just below (deg)"),
+    ("min_theta_deg_above", "deg", "the RK4 fly-out just above it: its lowest theta", "min theta, just above (deg)"),
+    ("completes_above", "", "the RK4 fly-out just above the Q-domain launch speed flies out", "flies out above"),
     ("time_to_trim_s_sim", "s", "the simulator's time from the exit to trim", "to trim, sim (s)"),
     ("time_rel_diff_sim_vs_q", "-", "the simulator's time to trim over the Q domain's, minus 1",
      "sim / Q - 1, time to trim"),

@@ -46,6 +46,7 @@ MC_ERRORS = {"thrust_sigma": 0.03, "weight_sigma": 0.02, "speed_sigma_kt": 3.0, 
 MC_P_FAIL = 0.01
 FRESH_SEED = 2  # the margin is found on seed 1's runs and checked on seed 2's
 QUICK_FAMILY_SETTINGS = 5  # fixed settings an aircraft in the quick report's stick-fixed family (full: 9)
+QUICK_STICK_AIRCRAFT = ("F-16",)  # the quick report's stick-fixed section: its family and its time-domain case
 
 
 @dataclass
@@ -272,24 +273,27 @@ def stick_fixed_section(quick: bool, jsbsim_rows=None) -> tuple[Section, list, d
     Parameters
     ----------
     quick : bool
-        The reduced grid: the time domain flies the F-16's case only, the family 5 settings an aircraft.
+        The reduced grid: the F-16 alone (family, time domain), 5 settings, the best setting the lowest of them
+        (no search), the stiff-pitch limit to C_mq x 10.
     jsbsim_rows : callable, optional
         ``jsbsim_rows(quick) -> DataFrame`` of JSBSim flying stick-fixed cases (columns ``aircraft``,
         ``ramp_deg``, ``elevator_deg``, ``q_exit_deg_s``, ``v_launch_kt_q``, ``v_launch_kt_jsbsim``): shown as a
         table with the check ``stick.jsbsim_vs_q`` (largest |JSBSim / Q - 1|). None: no JSBSim rows.
     """
     from . import stick_fixed as sf
-    from .pitch_family import SETTINGS, best_frame, family_frame, figure, rate_frame
+    from .pitch_family import SETTINGS, best_frame, family_frame, figure, grid_best_frame, rate_frame
 
-    family = family_frame(settings=QUICK_FAMILY_SETTINGS if quick else SETTINGS)
-    best = best_frame()
+    names = QUICK_STICK_AIRCRAFT if quick else tuple(shipped_aircraft_names())
+    family = family_frame(names, settings=QUICK_FAMILY_SETTINGS if quick else SETTINGS)
+    best = grid_best_frame(family) if quick else best_frame(names)
     rates = rate_frame(best)
-    timed = sf.time_domain_rows(sf.QUICK_TIME_CASES if quick else tuple(sf.TIME_CASES))
-    stiff = sf.stiff_limit_rows()
+    timed = sf.time_domain_rows(QUICK_STICK_AIRCRAFT if quick else tuple(sf.TIME_CASES))
+    stiff = sf.stiff_limit_rows(sf.QUICK_STIFF_FACTORS if quick else sf.STIFF_FACTORS)
     period = sf.short_period()
     balance = sf.moment_balance_rows(family)
-    on_quick = (f"; on the quick grid {QUICK_FAMILY_SETTINGS} settings an aircraft and the F-16 alone in the time "
-                "domain" if quick else "")
+    on_quick = (f". On the quick grid the {', '.join(names)} alone, {QUICK_FAMILY_SETTINGS} settings, the best "
+                f"setting the lowest of them (not searched), C_mq x {sf.QUICK_STIFF_FACTORS[-1]:g} at most" if quick
+                else "")
     sec = Section("stick", "Stick fixed: the pitching-moment equation in the Q domain",
                   "The report's 'most complete solution' (section 2.4): eq 2.28 integrated with eq 2.21, Q the "
                   "independent variable, alpha = psi - theta decided by the aircraft's own pitching moment "
@@ -301,16 +305,18 @@ def stick_fixed_section(quick: bool, jsbsim_rows=None) -> tuple[Section, list, d
     sec.figures.append(("Stick fixed: launch speed against the fixed elevator setting (top; star: the best setting) "
                         "and against the exit pitch rate at the best setting (bottom), ramp 12 deg solid and 15 deg "
                         "dashed, beside constant psi and optimum alpha", _figure_png(figure(family, best, rates))))
-    sec.tables.append(("Best fixed setting per aircraft: launch speed beside the ideal laws (kt), the moment trim it "
-                       "flies to, and how flat the optimum is", best, "stick_fixed_best.csv"))
+    sec.tables.append((("Lowest launch speed of the quick grid's settings" if quick else "Best fixed setting "
+                        "(searched over the effector's travel)") + " per aircraft and ramp: launch speed beside the "
+                       "ideal laws, the moment trim it flies to" + ("" if quick else ", and how flat the optimum is"),
+                       best, "stick_fixed_best.csv"))
+    sec.notes.append(sf.best_note(best))
     if not balance.empty:
         sec.tables.append(("Where a fixed setting needs more speed than constant psi (the setting with the largest "
                            "excess): the moment balance", balance, "stick_fixed_moment_balance.csv"))
         sec.notes.append(sf.moment_balance_note(balance))
-    sec.notes.append(sf.best_note(best))
     sec.tables.append(("Launch speed against the exit pitch rate at the best setting", rates, "stick_fixed_rates.csv"))
-    sec.tables.append(("Q domain against the time domain flying the held effector (RK4 at "
-                       f"{sf.DT_S:g} s, launch speed searched to {sf.TIME_SEARCH_REL_TOL:g})", timed,
+    sec.tables.append((f"Q domain against the time domain flying the held effector (RK4 at {sf.DT_S:g} s; its launch "
+                       f"speed interpolated between fly-outs {sf.BRACKET_REL:g} either side of the Q domain's)", timed,
                        "stick_fixed_time_vs_q.csv"))
     sec.tables.append((f"Stiff-pitch limit: {sf.STIFF_AIRCRAFT} with C_m = C_m_alpha (alpha - ramp) + C_mq qhat, "
                        "C_mq scaled: the gap to constant psi falls as the damping holds psi", stiff,
@@ -320,26 +326,27 @@ def stick_fixed_section(quick: bool, jsbsim_rows=None) -> tuple[Section, list, d
                        "against the oscillation of the Q-domain path", pd.DataFrame([period.row()]),
                        "stick_fixed_short_period.csv"))
     sec.tables.append(("The family: launch speed at each fixed setting", family, "stick_fixed_family.csv"))
-    fam_min = family[family["feasible"].astype(bool)].groupby(["aircraft", "ramp_deg"])["v_launch_kt_q"].min()
-    best_v = best.set_index(["aircraft", "ramp_deg"])["v_launch_kt_q"].reindex(fam_min.index)
     gaps = stiff["gap_to_constant_psi"].to_numpy(float)
     checks = [
         Check("stick", "stick.time_vs_q", "Stick fixed, Q domain against the time domain flying the held effector "
-              "(RK4): largest |relative difference| of the launch speed", _nan_max(np.abs(timed.get(
-                  "launch_rel_diff_sim_vs_q", pd.Series([math.nan]))))),
+              "(RK4): largest |relative difference| of the launch speed",
+              _nan_max(np.abs(timed.reindex(columns=["launch_rel_diff_sim_vs_q"]).iloc[:, 0]))),
         Check("stick", "stick.time_to_trim_vs_q", "Stick fixed, the same fly-out at the Q-domain launch speed: largest "
-              "|relative difference| of the time to trim", _nan_max(np.abs(timed.get(
-                  "time_rel_diff_sim_vs_q", pd.Series([math.nan]))))),
-        Check("stick", "stick.best_vs_family", "Best fixed setting: smallest relative excess of the family's lowest "
-              "launch speed over the best setting's (the search must find the lowest)",
-              _nan_min(fam_min.to_numpy(float) / best_v.to_numpy(float) - 1)),
+              "|relative difference| of the time to trim",
+              _nan_max(np.abs(timed.reindex(columns=["time_rel_diff_sim_vs_q"]).iloc[:, 0]))),
         Check("stick", "stick.stiff_trend", "Stiff-pitch limit: largest ratio of the gap to constant psi at one C_mq "
               "to the gap at a tenth of it (falls as the stiffness grows)", _nan_max(gaps[1:] / gaps[:-1])),
-        Check("stick", "stick.stiff_gap", "Stiff-pitch limit: the gap to constant psi at C_mq x "
-              f"{stiff['cm_q_factor'].max():g}", float(gaps[-1])),
         Check("stick", "stick.short_period", "Short period: |relative difference| of the Q-domain path's period and "
               "the closed form at frozen speed", abs(period.period_path_s / period.period_closed_s - 1)),
     ]
+    if not quick:  # the search and the stiffest model (on the quick grid the best is the grid's lowest: no check)
+        fam_min = family[family["feasible"].astype(bool)].groupby(["aircraft", "ramp_deg"])["v_launch_kt_q"].min()
+        best_v = best.set_index(["aircraft", "ramp_deg"])["v_launch_kt_q"].reindex(fam_min.index)
+        checks.append(Check("stick", "stick.best_vs_family", "Best fixed setting: smallest relative excess of the "
+                            "family's lowest launch speed over the searched best's (the search must find the lowest)",
+                            _nan_min(fam_min.to_numpy(float) / best_v.to_numpy(float) - 1)))
+        checks.append(Check("stick", "stick.stiff_gap", "Stiff-pitch limit: the gap to constant psi at C_mq x "
+                            f"{stiff['cm_q_factor'].max():g}", float(gaps[-1])))
     if jsbsim_rows is not None:
         frame = jsbsim_rows(quick)
         sec.tables.append(("JSBSim flying the stick-fixed law on the generated models against the Q domain", frame,

@@ -72,6 +72,21 @@ def best_frame(names=None) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def grid_best_frame(family: pd.DataFrame) -> pd.DataFrame:
+    """The lowest launch speed of ``family_frame`` per aircraft and ramp (the quick report's stand-in for the
+    search of ``best_frame``, same columns but the flatness): the best setting on the grid, not searched."""
+    rows = []
+    for (name, ramp), part in family.groupby(["aircraft", "ramp_deg"], sort=False):
+        flies = part[part["feasible"].astype(bool)]
+        r = part.iloc[len(part) // 2] if flies.empty else flies.loc[flies["v_launch_kt_q"].idxmin()]
+        rows.append({"aircraft": name, "tw": r["tw"], "ramp_deg": ramp,
+                     "best_elevator_deg": np.nan if flies.empty else r["elevator_deg"],
+                     "alpha_trim_deg": r["alpha_trim_deg"], "v_launch_kt_q": r["v_launch_kt_q"],
+                     "v_launch_kt_q_constant_psi": r["v_launch_kt_q_constant_psi"],
+                     "v_launch_kt_q_optimum_alpha": r["v_launch_kt_q_optimum_alpha"], "reason": r["reason"]})
+    return pd.DataFrame(rows)
+
+
 def rate_frame(best: pd.DataFrame, q_exits_deg_s=Q_EXITS_DEG_S) -> pd.DataFrame:
     """Launch speed against the exit pitch rate (deg/s) at each aircraft's best setting, per ramp (kt)."""
     rows = []

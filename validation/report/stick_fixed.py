@@ -23,10 +23,10 @@ from aircraft.constants import G0_FT_S2, kt_to_fps
 from aircraft.model import PitchData
 from qdomain import ConstantPitch, QCase, solve, solve_batch
 from qdomain.effector import StickFixed, moment_trim_alpha
-from sim import Flyout, HeldEffector, Runs, fly, launch_speeds
+from sim import Flyout, HeldEffector, Runs, fly
 
 DT_S = 0.004  # RK4 step: its error in theta is ~1e-9 rad on these fly-outs (tests/test_pitch_qdomain.py)
-TIME_SEARCH_REL_TOL = 1e-8  # last bracket of the time-domain launch search, well inside the 1e-6 compared
+BRACKET_REL = 1e-5  # the RK4 fly-outs either side of the Q-domain launch speed (relative)
 T_MAX_S = 40.0
 
 TIME_CASES = {
@@ -38,11 +38,11 @@ TIME_CASES = {
     "F-15": (0.71, 15.0, -10.0, 3.0),
     "A-10": (0.45, 12.0, -3.0, 3.0),
 }
-QUICK_TIME_CASES = ("F-16",)
 
 STIFF_AIRCRAFT, STIFF_TW, STIFF_RAMP_DEG = "F-4", 0.52, 15.0
 STIFF_CM_ALPHA_PER_RAD = -0.3  # about the F-4's own -0.29
 STIFF_FACTORS = (1.0, 10.0, 100.0)  # C_mq x these (seen: gap 9.9 %, 3.7 %, 0.47 %)
+QUICK_STIFF_FACTORS = (1.0, 10.0)  # x100 takes the explicit integrator ~10 s alone
 
 SHORT_PERIOD_AIRCRAFT, SHORT_PERIOD_TW, SHORT_PERIOD_RAMP_DEG = "F-4", 0.52, 15.0
 SHORT_PERIOD_STIFFNESS = 20.0  # C_ma x this: a period of about 1 s, several cycles before trim
@@ -56,8 +56,11 @@ def _held_flyout(ac, ramp_rad, law) -> Flyout:
 
 def time_domain_rows(names) -> pd.DataFrame:
     """Each aircraft's case of ``TIME_CASES``: the Q-domain launch speed and time to trim against the RK4
-    fly-out's (effector held, dt ``DT_S``): the launch speed searched in time to ``TIME_SEARCH_REL_TOL``, the
-    time to trim flown at the Q-domain launch speed. Speeds kt, times s, differences relative."""
+    fly-out's (effector held, dt ``DT_S``, the numpy engine: the kernel has no held effector yet). The RK4
+    launch speed is where its smallest theta crosses zero, interpolated linearly between fly-outs
+    ``BRACKET_REL`` either side of the Q-domain speed (the smallest theta is smooth in the exit speed there:
+    the interpolation error is ~BRACKET_REL^2); the time to trim is flown at the Q-domain launch speed.
+    Speeds kt, times s, differences relative."""
     rows = []
     for name in names:
         tw, ramp, elevator, q_exit = TIME_CASES[name]
@@ -68,12 +71,16 @@ def time_domain_rows(names) -> pd.DataFrame:
                "v_launch_kt_q": sol.v_launch_kt if sol.feasible else math.nan, "reason": sol.reason}
         if sol.feasible:
             flyout = _held_flyout(ac, ramp * DEG, sol.case.law)
-            found = launch_speeds(flyout, [tw], dt=DT_S, rel_tol=TIME_SEARCH_REL_TOL, guess_kt=[sol.v_launch_kt])[0]
-            met = fly(flyout, Runs.nominal(flyout, [sol.v_launch_kt], tw), dt=DT_S).metrics
-            row.update({"v_launch_kt_sim": found.v_launch_kt, "launch_rel_diff_sim_vs_q":
-                        found.v_launch_kt / sol.v_launch_kt - 1, "time_to_trim_s": sol.time_to_trim_s,
-                        "time_to_trim_s_sim": float(met.t_trim_s[0]),
-                        "time_rel_diff_sim_vs_q": float(met.t_trim_s[0]) / sol.time_to_trim_s - 1})
+            v = sol.v_launch_kt * np.array([1 - BRACKET_REL, 1 + BRACKET_REL, 1.0])
+            met = fly(flyout, Runs.nominal(flyout, v, tw), dt=DT_S).metrics
+            m_lo, m_hi = float(met.min_theta_rad[0]), float(met.min_theta_rad[1])
+            completes = bool(met.outcome[1] == 0)  # the faster fly-out must fly out, or there is no crossing
+            v_sim = v[0] + (v[1] - v[0]) * (-m_lo) / (m_hi - m_lo) if completes else math.nan
+            row.update({"v_launch_kt_sim": v_sim, "launch_rel_diff_sim_vs_q": v_sim / sol.v_launch_kt - 1,
+                        "min_theta_deg_below": m_lo / DEG, "min_theta_deg_above": m_hi / DEG,
+                        "completes_above": completes, "time_to_trim_s": sol.time_to_trim_s,
+                        "time_to_trim_s_sim": float(met.t_trim_s[2]),
+                        "time_rel_diff_sim_vs_q": float(met.t_trim_s[2]) / sol.time_to_trim_s - 1})
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -159,6 +166,19 @@ def short_period() -> ShortPeriod:
                        float(case.v_kt(qm)), zeta_wn / math.sqrt(wn2))
 
 
+LOWEST_THETA_SAMPLES = 401
+
+
+def _lowest_theta(path) -> tuple[float, float, float]:
+    """(Q, theta, alpha) at the lowest theta of a recorded path, from its interpolant between the samples either
+    side of the lowest sample (rad)."""
+    k = int(np.argmin(path.theta_rad))
+    q = np.linspace(path.q[max(k - 1, 0)], path.q[min(k + 1, path.q.size - 1)], LOWEST_THETA_SAMPLES)
+    y = path.dense(q)
+    j = int(np.argmin(y[:, 0]))
+    return float(q[j]), float(y[j, 0]), float(y[j, 1] - y[j, 0])
+
+
 def moment_balance_rows(family: pd.DataFrame) -> pd.DataFrame:
     """For each aircraft and ramp where some fixed setting needs more speed than constant psi: the setting
     with the largest excess, and the moment balance that makes it. Constant psi holds psi = ramp, so where its
@@ -177,17 +197,16 @@ def moment_balance_rows(family: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for r, sol, ref in zip(worst.itertuples(), solve_batch(cases, record_path=True), cpsi, strict=True):
         ac, ramp = sol.case.aircraft, r.ramp_deg * DEG
-        k = int(np.argmin(sol.path.theta_rad))
-        alpha_low = float(sol.path.alpha_rad[k])
+        q_low, theta_low, alpha_low = _lowest_theta(sol.path)
         cl_low = float(ac.aero.coefficients(alpha_low)[0])
         cl_ramp = float(ac.aero.coefficients(ramp)[0])
         rows.append({"aircraft": r.aircraft, "ramp_deg": r.ramp_deg, "elevator_deg": r.elevator_deg,
                      "v_launch_kt_q": sol.v_launch_kt, "v_launch_kt_q_constant_psi": ref.v_launch_kt,
                      "cm_at_ramp_alpha": float(ac.pitch.moment.cm(ramp, r.elevator_deg * DEG, 0.0)),
                      "alpha_trim_deg": sol.case.alpha_trim_rad / DEG,
-                     "alpha_at_min_theta_deg": alpha_low / DEG, "min_theta_deg": float(sol.path.theta_rad[k]) / DEG,
+                     "alpha_at_min_theta_deg": alpha_low / DEG, "min_theta_deg": theta_low / DEG,
                      "cl_at_min_theta": cl_low, "cl_at_ramp_alpha": cl_ramp,
-                     "v_at_min_theta_kt": float(sol.case.v_kt(sol.path.q[k])),
+                     "v_at_min_theta_kt": float(sol.case.v_kt(q_low)),
                      "v_trim_kt_constant_psi": ref.v_trim_kt})
     return pd.DataFrame(rows)
 
@@ -195,17 +214,17 @@ def moment_balance_rows(family: pd.DataFrame) -> pd.DataFrame:
 def moment_balance_note(rows: pd.DataFrame) -> str:
     """The largest excess of ``moment_balance_rows`` in words and numbers."""
     r = rows.loc[(rows["v_launch_kt_q"] - rows["v_launch_kt_q_constant_psi"]).idxmax()]
+    sense = "down" if r["cm_at_ramp_alpha"] < 0 else "up"
     return (f"Where stick fixed needs more speed than constant psi, the moment balance says why. {r['aircraft']}, "
             f"ramp {r['ramp_deg']:g} deg, elevator held at {r['elevator_deg']:.4g} deg: {r['v_launch_kt_q']:.4g} kt "
             f"against {r['v_launch_kt_q_constant_psi']:.4g} kt for constant psi. Constant psi comes down to theta 0 at "
-            f"alpha = psi = {r['ramp_deg']:g} deg; at that alpha the held elevator gives C_m = "
-            f"{r['cm_at_ramp_alpha']:+.4g} (nose {'down' if r['cm_at_ramp_alpha'] < 0 else 'up'}), so the nose "
-            f"moves until the moment balances, at alpha {r['alpha_trim_deg']:.4g} deg (the moment trim). Where its "
-            f"theta bottoms out ({r['min_theta_deg']:.2g} deg) the aircraft is at alpha "
-            f"{r['alpha_at_min_theta_deg']:.4g} deg with C_L {r['cl_at_min_theta']:.4g} against "
-            f"{r['cl_at_ramp_alpha']:.4g} at {r['ramp_deg']:g} deg, "
-            f"and needs {r['v_at_min_theta_kt']:.4g} kt there for theta to stop falling, against constant psi's "
-            f"{r['v_trim_kt_constant_psi']:.4g} kt: the exit must be faster by the difference the path gains.")
+            f"alpha = psi = {r['ramp_deg']:g} deg, C_L {r['cl_at_ramp_alpha']:.4g}; at that alpha the held elevator "
+            f"gives C_m = {r['cm_at_ramp_alpha']:+.4g} (nose {sense}), so the nose moves until the moment balances, "
+            f"near the moment trim at alpha {r['alpha_trim_deg']:.4g} deg. Where its theta stops falling (at "
+            f"{r['min_theta_deg']:.2g} deg, N = 0) it flies at alpha {r['alpha_at_min_theta_deg']:.4g} deg, C_L "
+            f"{r['cl_at_min_theta']:.4g}, and lift balances weight only at {r['v_at_min_theta_kt']:.4g} kt, against "
+            f"{r['v_trim_kt_constant_psi']:.4g} kt for constant psi: the path accelerates from the exit to that "
+            "point, so its exit speed must be higher too.")
 
 
 STALL_NEAR_DEG = 0.5  # a best setting whose moment trim is this close to the stall is bounded by it
