@@ -26,7 +26,7 @@ def test_page_and_tables(data, tmp_path):
     assert page.count("data:image/png;base64,") >= 5
     for section in ("Q domain against time domain", "Time domain against JSBSim", "own numbers against the solver",
                     "Stock JSBSim F-16", "Monte Carlo", "figures, from the Q-domain solver", "Versions", "numpy",
-                    "scipy", "jsbsim", "turning point"):
+                    "scipy", "jsbsim", "turning point", "Stick fixed: the pitching-moment equation"):
         assert section in page
     for path in res.csv_paths:
         assert len(pd.read_csv(path)) > 0, path.name

@@ -284,13 +284,13 @@ def stick_fixed_section(quick: bool, jsbsim_rows=None) -> tuple[Section, list, d
     from .pitch_family import SETTINGS, best_frame, family_frame, figure, grid_best_frame, rate_frame
 
     names = QUICK_STICK_AIRCRAFT if quick else tuple(shipped_aircraft_names())
-    family = family_frame(names, settings=QUICK_FAMILY_SETTINGS if quick else SETTINGS)
+    solutions = []
+    family = family_frame(names, settings=QUICK_FAMILY_SETTINGS if quick else SETTINGS, solutions=solutions)
     best = grid_best_frame(family) if quick else best_frame(names)
     rates = rate_frame(best)
     timed = sf.time_domain_rows(QUICK_STICK_AIRCRAFT if quick else tuple(sf.TIME_CASES))
-    stiff = sf.stiff_limit_rows(sf.QUICK_STIFF_FACTORS if quick else sf.STIFF_FACTORS)
-    period = sf.short_period()
-    balance = sf.moment_balance_rows(family)
+    stiff, period = sf.pitch_model_checks(sf.QUICK_STIFF_FACTORS if quick else sf.STIFF_FACTORS)
+    balance = sf.moment_balance_rows(family, solutions)
     on_quick = (f". On the quick grid the {', '.join(names)} alone, {QUICK_FAMILY_SETTINGS} settings, the best "
                 f"setting the lowest of them (not searched), C_mq x {sf.QUICK_STIFF_FACTORS[-1]:g} at most" if quick
                 else "")
@@ -309,7 +309,7 @@ def stick_fixed_section(quick: bool, jsbsim_rows=None) -> tuple[Section, list, d
                         "(searched over the effector's travel)") + " per aircraft and ramp: launch speed beside the "
                        "ideal laws, the moment trim it flies to" + ("" if quick else ", and how flat the optimum is"),
                        best, "stick_fixed_best.csv"))
-    sec.notes.append(sf.best_note(best))
+    sec.notes.append(sf.best_note(best, searched=not quick))
     if not balance.empty:
         sec.tables.append(("Where a fixed setting needs more speed than constant psi (the setting with the largest "
                            "excess): the moment balance", balance, "stick_fixed_moment_balance.csv"))

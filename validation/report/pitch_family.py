@@ -39,9 +39,10 @@ def ideal_speeds(ac, ramp_deg: float) -> dict:
     return {"v_launch_kt_q_constant_psi": _v(cpsi), "v_launch_kt_q_optimum_alpha": _v(opt)}
 
 
-def family_frame(names=None, settings: int = SETTINGS) -> pd.DataFrame:
+def family_frame(names=None, settings: int = SETTINGS, solutions: list | None = None) -> pd.DataFrame:
     """One row per aircraft, ramp and setting (deg, kt), with the ideal laws' launch speeds beside; ``settings``
-    evenly across each aircraft's trimmable range."""
+    evenly across each aircraft's trimmable range; ``solutions``: a list that receives each row's solution, with
+    its path."""
     rows = []
     for name in names or shipped_aircraft_names():
         ac = load_aircraft(name)
@@ -49,7 +50,10 @@ def family_frame(names=None, settings: int = SETTINGS) -> pd.DataFrame:
         for ramp in RAMPS_DEG:
             cases = [QCase(ac, ac.nominal_tw, ramp * DEG, StickFixed(float(d))) for d in deltas]
             ideal = ideal_speeds(ac, ramp)
-            for d, sol in zip(deltas, solve_batch(cases), strict=True):
+            sols = solve_batch(cases, record_path=solutions is not None)
+            if solutions is not None:
+                solutions.extend(sols)
+            for d, sol in zip(deltas, sols, strict=True):
                 rows.append({"aircraft": ac.name, "tw": ac.nominal_tw, "ramp_deg": ramp, "elevator_deg": d / DEG,
                              "feasible": sol.feasible, "v_launch_kt_q": _v(sol),
                              "alpha_trim_deg": sol.case.alpha_trim_rad / DEG, **ideal, "reason": sol.reason})

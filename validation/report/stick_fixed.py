@@ -23,6 +23,7 @@ from aircraft.constants import G0_FT_S2, kt_to_fps
 from aircraft.model import PitchData
 from qdomain import ConstantPitch, QCase, solve, solve_batch
 from qdomain.effector import StickFixed, moment_trim_alpha
+from qdomain.equations import trim_q
 from sim import Flyout, HeldEffector, Runs, fly
 
 DT_S = 0.004  # RK4 step: its error in theta is ~1e-9 rad on these fly-outs (tests/test_pitch_qdomain.py)
@@ -89,20 +90,25 @@ def _with_pitch(ac, moment):
     return replace(ac, pitch=PitchData(moment, ac.pitch.effector))
 
 
-def stiff_limit_rows(factors=STIFF_FACTORS) -> pd.DataFrame:
-    """The stiff-pitch limit: the F-4 with C_m = C_ma (alpha - ramp) + C_mq qhat (+ its own C_md delta, held at
-    0), trimmed at alpha = ramp, i.e. at psi = ramp when theta = 0, with its C_mq times each factor. As the
-    damping grows, the pitch rate dies out and psi stays at its exit value ramp + 0: the constant-psi law. One
-    row per factor: the stick-fixed launch speed and its gap to constant psi (relative)."""
+def stiff_cases(factors) -> list[QCase]:
+    """The stiff-pitch limit's cases: the F-4 with C_m = C_ma (alpha - ramp) + C_mq qhat (+ its own C_md delta,
+    held at 0), trimmed at alpha = ramp, i.e. at psi = ramp when theta = 0, its C_mq times each factor."""
     ac0 = load_aircraft(STIFF_AIRCRAFT)
     ramp = STIFF_RAMP_DEG * DEG
     own = ac0.pitch.moment
-    v_cpsi = solve(QCase(ac0, STIFF_TW, ramp, ConstantPitch())).v_launch_kt
     models = [replace(own, cm0=-STIFF_CM_ALPHA_PER_RAD * ramp, cm_alpha_per_rad=STIFF_CM_ALPHA_PER_RAD,
                       cm_q_per_rad=own.cm_q_per_rad * f) for f in factors]
-    cases = [QCase(_with_pitch(ac0, m), STIFF_TW, ramp, StickFixed(0.0)) for m in models]
+    return [QCase(_with_pitch(ac0, m), STIFF_TW, ramp, StickFixed(0.0)) for m in models]
+
+
+def stiff_limit_rows(factors, solutions) -> pd.DataFrame:
+    """As the damping grows, the pitch rate dies out and psi stays at its exit value ramp + 0: the constant-psi
+    law. One row per factor (``solutions``: of ``stiff_cases(factors)``): the stick-fixed launch speed and its
+    gap to constant psi (relative)."""
+    own = load_aircraft(STIFF_AIRCRAFT).pitch.moment
+    v_cpsi = solve(QCase(load_aircraft(STIFF_AIRCRAFT), STIFF_TW, STIFF_RAMP_DEG * DEG, ConstantPitch())).v_launch_kt
     rows = []
-    for f, sol in zip(factors, solve_batch(cases), strict=True):
+    for f, sol in zip(factors, solutions, strict=True):
         v = sol.v_launch_kt if sol.feasible else math.nan
         rows.append({"aircraft": STIFF_AIRCRAFT, "tw": STIFF_TW, "ramp_deg": STIFF_RAMP_DEG, "cm_q_factor": f,
                      "cm_q_per_rad": own.cm_q_per_rad * f, "alpha_trim_deg": sol.case.alpha_trim_rad / DEG,
@@ -130,40 +136,58 @@ class ShortPeriod:
                 "period_rel_diff": self.period_path_s / self.period_closed_s - 1}
 
 
-def short_period() -> ShortPeriod:
-    """The linear model's short period at frozen speed against the integrated oscillation.
+NO_PERIOD = ShortPeriod(math.nan, math.nan, math.nan, math.nan, math.nan)
 
-    With the speed frozen, alpha' = q - a alpha and I q' = Q W c (C_ma alpha + C_mq q c / 2V), a = g N_alpha / V
-    (N_alpha: the normal acceleration's slope in alpha, g per rad): omega_n^2 = -M_a - a M_q and
-    2 zeta omega_n = a - M_q, with M_a = Q W c C_ma / I and M_q = Q W c C_mq c / (2 V I). The F-4 with C_ma x
-    ``SHORT_PERIOD_STIFFNESS`` (trimmed at alpha 8 deg) leaves the ramp at alpha 0 and oscillates about its
-    trim; the period is taken between its first two alpha maxima on the Q-domain path (time by quadrature).
-    """
+
+def short_period_case() -> QCase:
+    """The F-4 with C_ma x ``SHORT_PERIOD_STIFFNESS`` trimmed at ``SHORT_PERIOD_TRIM_DEG`` (a period of about 1 s:
+    several cycles before trim), the effector held at 0."""
     ac0 = load_aircraft(SHORT_PERIOD_AIRCRAFT)
     lin = ac0.pitch.moment
     cma = SHORT_PERIOD_STIFFNESS * lin.cm_alpha_per_rad
     ac = _with_pitch(ac0, replace(lin, cm_alpha_per_rad=cma, cm0=-cma * SHORT_PERIOD_TRIM_DEG * DEG))
-    sol = solve(QCase(ac, SHORT_PERIOD_TW, SHORT_PERIOD_RAMP_DEG * DEG, StickFixed(0.0)))
+    return QCase(ac, SHORT_PERIOD_TW, SHORT_PERIOD_RAMP_DEG * DEG, StickFixed(0.0))
+
+
+def short_period(sol) -> ShortPeriod:
+    """The linear model's short period at frozen speed against the oscillation of ``sol`` (the solution of
+    ``short_period_case()`` with its path).
+
+    With the speed frozen, alpha' = q - a alpha and I q' = Q W c (C_ma alpha + C_mq q c / 2V), a = g N_alpha / V
+    (N_alpha: the normal acceleration's slope in alpha, g per rad): omega_n^2 = -M_a - a M_q and
+    2 zeta omega_n = a - M_q, with M_a = Q W c C_ma / I and M_q = Q W c C_mq c / (2 V I). The aircraft leaves the
+    ramp at alpha 0 and oscillates about its trim; the period is taken between its first two alpha maxima on the
+    Q-domain path (time by quadrature), the closed form at the Q of their midpoint.
+    """
     if not sol.feasible:
-        return ShortPeriod(math.nan, math.nan, math.nan, math.nan, math.nan)
+        return NO_PERIOD
     p, case = sol.path, sol.case
+    ac, lin = case.aircraft, case.aircraft.pitch.moment
     q = np.linspace(p.q[0], p.q[-1], SHORT_PERIOD_SAMPLES)
     y = p.dense(q)
     alpha, t = y[:, 1] - y[:, 0], y[:, 4] * case.time_scale_s
     peaks = np.nonzero((alpha[1:-1] > alpha[:-2]) & (alpha[1:-1] >= alpha[2:]))[0] + 1
     if peaks.size < 2:
-        return ShortPeriod(math.nan, math.nan, math.nan, math.nan, math.nan)
+        return NO_PERIOD
     qm = float(q[(peaks[0] + peaks[1]) // 2])
     a_m = moment_trim_alpha(ac, 0.0)
     v = float(kt_to_fps(case.v_kt(qm)))
     w, c, iyy = case.weight, ac.mean_chord_ft, ac.iyy_slug_ft2
-    m_a = qm * w * c * cma / iyy
+    m_a = qm * w * c * lin.cm_alpha_per_rad / iyy
     m_q = qm * w * c * lin.cm_q_per_rad * c / (2 * v * iyy)
     n_alpha = case.tw * math.cos(a_m + ac.thrust_angle_rad) + float(ac.aero.lift_slope(a_m)) * qm
     a = G0_FT_S2 * n_alpha / v
     wn2, zeta_wn = -m_a - a * m_q, 0.5 * (a - m_q)
     return ShortPeriod(float(t[peaks[1]] - t[peaks[0]]), 2 * math.pi / math.sqrt(wn2 - zeta_wn ** 2), qm,
                        float(case.v_kt(qm)), zeta_wn / math.sqrt(wn2))
+
+
+def pitch_model_checks(factors=STIFF_FACTORS) -> tuple[pd.DataFrame, ShortPeriod]:
+    """The stiff-pitch limit's rows and the short period, their cases solved in one batch (they share the F-4's
+    aerodynamics: the batch integrates them side by side, in about the time of the slowest)."""
+    stiff = stiff_cases(factors)
+    sols = solve_batch([*stiff, short_period_case()], record_path=True)
+    return stiff_limit_rows(factors, sols[:-1]), short_period(sols[-1])
 
 
 LOWEST_THETA_SAMPLES = 401
@@ -179,35 +203,34 @@ def _lowest_theta(path) -> tuple[float, float, float]:
     return float(q[j]), float(y[j, 0]), float(y[j, 1] - y[j, 0])
 
 
-def moment_balance_rows(family: pd.DataFrame) -> pd.DataFrame:
+def moment_balance_rows(family: pd.DataFrame, solutions) -> pd.DataFrame:
     """For each aircraft and ramp where some fixed setting needs more speed than constant psi: the setting
     with the largest excess, and the moment balance that makes it. Constant psi holds psi = ramp, so where its
     theta comes down to 0 (its trim) alpha = ramp; the held setting instead gives C_m(alpha = ramp, delta, 0)
     != 0 there, and the nose moves until the moment balances (alpha near its moment trim). The lift at the
     point where the stick-fixed theta bottoms out is that of its alpha there, and the speed it needs there is
-    the one theta = 0 asks for (N = 0); the exit must be fast enough to reach it. Angles deg, speeds kt."""
+    the one theta = 0 asks for (N = 0); the exit must be fast enough to reach it. ``family``: rows of
+    ``pitch_family.family_frame``, ``solutions`` its solutions with their paths, in its order. Angles deg,
+    speeds kt."""
     more = family[family["feasible"].astype(bool) & (family["v_launch_kt_q"] > family["v_launch_kt_q_constant_psi"])]
     if more.empty:
         return pd.DataFrame()
-    worst = more.loc[(more["v_launch_kt_q"] - more["v_launch_kt_q_constant_psi"]).groupby(
-        [more["aircraft"], more["ramp_deg"]]).idxmax()]
-    cases = [QCase(load_aircraft(r.aircraft), r.tw, r.ramp_deg * DEG, StickFixed(r.elevator_deg * DEG))
-             for r in worst.itertuples()]
-    cpsi = solve_batch([replace(c, law=ConstantPitch()) for c in cases])
+    excess = more["v_launch_kt_q"] - more["v_launch_kt_q_constant_psi"]
     rows = []
-    for r, sol, ref in zip(worst.itertuples(), solve_batch(cases, record_path=True), cpsi, strict=True):
-        ac, ramp = sol.case.aircraft, r.ramp_deg * DEG
+    for i in excess.groupby([more["aircraft"], more["ramp_deg"]], sort=False).idxmax():
+        r, sol = family.loc[i], solutions[family.index.get_loc(i)]
+        ac, ramp, delta = sol.case.aircraft, r["ramp_deg"] * DEG, r["elevator_deg"] * DEG
         q_low, theta_low, alpha_low = _lowest_theta(sol.path)
-        cl_low = float(ac.aero.coefficients(alpha_low)[0])
-        cl_ramp = float(ac.aero.coefficients(ramp)[0])
-        rows.append({"aircraft": r.aircraft, "ramp_deg": r.ramp_deg, "elevator_deg": r.elevator_deg,
-                     "v_launch_kt_q": sol.v_launch_kt, "v_launch_kt_q_constant_psi": ref.v_launch_kt,
-                     "cm_at_ramp_alpha": float(ac.pitch.moment.cm(ramp, r.elevator_deg * DEG, 0.0)),
+        q_trim_cpsi = float(trim_q(ac.aero, sol.case.tw, ac.thrust_angle_rad, ramp))  # constant psi: alpha = ramp
+        rows.append({"aircraft": r["aircraft"], "ramp_deg": r["ramp_deg"], "elevator_deg": r["elevator_deg"],
+                     "v_launch_kt_q": sol.v_launch_kt, "v_launch_kt_q_constant_psi": r["v_launch_kt_q_constant_psi"],
+                     "cm_at_ramp_alpha": float(ac.pitch.moment.cm(ramp, delta, 0.0)),
                      "alpha_trim_deg": sol.case.alpha_trim_rad / DEG,
                      "alpha_at_min_theta_deg": alpha_low / DEG, "min_theta_deg": theta_low / DEG,
-                     "cl_at_min_theta": cl_low, "cl_at_ramp_alpha": cl_ramp,
+                     "cl_at_min_theta": float(ac.aero.coefficients(alpha_low)[0]),
+                     "cl_at_ramp_alpha": float(ac.aero.coefficients(ramp)[0]),
                      "v_at_min_theta_kt": float(sol.case.v_kt(q_low)),
-                     "v_trim_kt_constant_psi": ref.v_trim_kt})
+                     "v_trim_kt_constant_psi": float(sol.case.v_kt(q_trim_cpsi))})
     return pd.DataFrame(rows)
 
 
@@ -227,12 +250,11 @@ def moment_balance_note(rows: pd.DataFrame) -> str:
             "point, so its exit speed must be higher too.")
 
 
-STALL_NEAR_DEG = 0.5  # a best setting whose moment trim is this close to the stall is bounded by it
-
-
-def best_note(best: pd.DataFrame) -> str:
-    """What bounds each best setting (the effector's travel, or the moment trim reaching the stall), which
-    ideal laws it beats, and which aircraft have no setting that flies, from ``pitch_family.best_frame``."""
+def best_note(best: pd.DataFrame, searched: bool = True) -> str:
+    """What bounds each best setting of ``pitch_family.best_frame`` (the effector's travel; a setting 1 deg more
+    nose-up that does not fly: its trim is past the stall or its path overshoots it; or neither: an interior
+    optimum), which ideal laws it beats, and which aircraft have no setting that flies. ``searched`` False: the
+    rows are the lowest of a grid (``grid_best_frame``), and nothing is said of what bounds them."""
     parts = []
     for r in best.itertuples():
         where = f"{r.aircraft} {r.ramp_deg:g} deg"
@@ -240,17 +262,18 @@ def best_note(best: pd.DataFrame) -> str:
             parts.append(f"{where}: no setting flies ({r.reason})")
             continue
         ac = load_aircraft(r.aircraft)
-        eff = ac.pitch.effector
-        at_travel = min(abs(r.best_elevator_deg * DEG - eff.delta_min_rad),
-                        abs(r.best_elevator_deg * DEG - eff.delta_max_rad)) < 1e-9
-        stall_deg = ac.alpha_stall_rad / DEG
-        bound = ("at the end of the effector's travel" if at_travel
-                 else f"its moment trim {r.alpha_trim_deg:.4g} deg against the stall at {stall_deg:.4g} deg"
-                 if stall_deg - r.alpha_trim_deg < STALL_NEAR_DEG
-                 else f"an interior optimum, moment trim {r.alpha_trim_deg:.4g} deg")
+        eff, delta = ac.pitch.effector, r.best_elevator_deg * DEG
+        nose_up = -1.0 if float(ac.pitch.moment.cm_delta(r.alpha_trim_deg * DEG, delta)) < 0 else 1.0  # d delta
+        at_travel = min(abs(delta - eff.delta_min_rad), abs(delta - eff.delta_max_rad)) < 1e-9
+        rise_up = getattr(r, "launch_rise_1deg_below_kt" if nose_up < 0 else "launch_rise_1deg_above_kt", math.nan)
+        trim = f"moment trim {r.alpha_trim_deg:.4g} deg, stall {ac.alpha_stall_rad / DEG:.4g} deg"
+        bound = (f"lowest of the grid at {r.best_elevator_deg:.4g} deg ({trim})" if not searched
+                 else f"at the end of the effector's travel ({trim})" if at_travel
+                 else f"1 deg more nose-up does not fly ({trim})" if not np.isfinite(rise_up)
+                 else f"an interior optimum ({trim})")
         beats = [name for name, v in (("constant psi", r.v_launch_kt_q_constant_psi),
                                       ("optimum alpha", r.v_launch_kt_q_optimum_alpha)) if r.v_launch_kt_q < v]
         parts.append(f"{where}: {bound}; {'below ' + ' and '.join(beats) if beats else 'above both ideal laws'}")
     return ("What bounds the best fixed setting, and which ideal laws it beats: " + "; ".join(parts) + ". A best "
             "setting bounded by the stall is only as good as the stall margin the operator accepts (these use the "
-            "aircraft files' stall limits); it beats optimum alpha where its moment trim is above that law's 15 deg.")
+            "aircraft files' stall limits).")
