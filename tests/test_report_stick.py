@@ -128,7 +128,7 @@ def test_checks_pass_and_each_mark_flips(built):
 def test_check_values_are_the_tables(built):
     sec, checks, _, _ = built
     value = {c.key: c.value for c in checks}
-    stiff = _table(sec, "stick_fixed_stiff_limit.csv")["gap_to_constant_psi"].to_numpy()
+    stiff = np.abs(_table(sec, "stick_fixed_stiff_limit.csv")["gap_to_constant_psi"].to_numpy())
     assert np.all(np.diff(stiff) < 0)  # the trend, shown
     assert value["stick.stiff_trend"] == pytest.approx(np.max(stiff[1:] / stiff[:-1]), rel=1e-12)
     assert value["stick.jsbsim_vs_q"] == pytest.approx(JSBSIM_EXCESS, rel=1e-9)

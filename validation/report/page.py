@@ -302,9 +302,9 @@ def stick_fixed_section(quick: bool, jsbsim_rows=None) -> tuple[Section, list, d
                   "nominal T/W, sea level, ramps 12 and 15 deg, exit alpha 0; the ideal laws beside it: constant "
                   "psi = ramp and optimum alpha (alpha_max 15 deg). The derivation, eps and r: "
                   f"validation/notes/pitch-q-domain.md{on_quick}.")
-    sec.figures.append(("Stick fixed: launch speed against the fixed elevator setting (top; star: the best setting) "
-                        "and against the exit pitch rate at the best setting (bottom), ramp 12 deg solid and 15 deg "
-                        "dashed, beside constant psi and optimum alpha", _figure_png(figure(family, best, rates))))
+    sec.figures.append(("Stick fixed: launch speed against the fixed elevator setting (star: the best setting) and "
+                        "against the exit pitch rate at the best setting, ramp 12 deg solid and 15 deg dashed, beside "
+                        "constant psi and optimum alpha", _figure_png(figure(family, best, rates))))
     sec.tables.append((("Lowest launch speed of the quick grid's settings" if quick else "Best fixed setting "
                         "(searched over the effector's travel)") + " per aircraft and ramp: launch speed beside the "
                        "ideal laws, the moment trim it flies to" + ("" if quick else ", and how flat the optimum is"),
@@ -326,7 +326,7 @@ def stick_fixed_section(quick: bool, jsbsim_rows=None) -> tuple[Section, list, d
                        "against the oscillation of the Q-domain path", pd.DataFrame([period.row()]),
                        "stick_fixed_short_period.csv"))
     sec.tables.append(("The family: launch speed at each fixed setting", family, "stick_fixed_family.csv"))
-    gaps = stiff["gap_to_constant_psi"].to_numpy(float)
+    gaps = np.abs(stiff["gap_to_constant_psi"].to_numpy(float))
     checks = [
         Check("stick", "stick.time_vs_q", "Stick fixed, Q domain against the time domain flying the held effector "
               "(RK4): largest |relative difference| of the launch speed",

@@ -115,8 +115,12 @@ def figure(frame: pd.DataFrame, best: pd.DataFrame, rates: pd.DataFrame | None =
 
     names = list(dict.fromkeys(frame["aircraft"]))
     n_rows = 1 if rates is None else 2
-    fig, axes = plt.subplots(n_rows, len(names), figsize=(4 * len(names), 3.6 * n_rows), constrained_layout=True,
-                             squeeze=False)
+    if len(names) == 1 and rates is not None:  # one aircraft: its two panels side by side, not stacked
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+        axes = axes.reshape(2, 1)
+    else:
+        fig, axes = plt.subplots(n_rows, len(names), figsize=(4 * len(names), 3.6 * n_rows), constrained_layout=True,
+                                 squeeze=False)
     for col, name in enumerate(names):
         ax = axes[0, col]
         for ramp, style in zip(RAMPS_DEG, ("-", "--"), strict=True):
@@ -140,6 +144,7 @@ def figure(frame: pd.DataFrame, best: pd.DataFrame, rates: pd.DataFrame | None =
                 _ideal_lines(ax, frame[(frame.aircraft == name) & (frame.ramp_deg == ramp)], ramp, style)
             if not len(rates[rates.aircraft == name]):
                 ax.text(0.5, 0.5, "no setting flies", transform=ax.transAxes, ha="center", fontsize=8)
+            ax.set_title(f"{name}: exit pitch rate at the best setting")
             ax.set_xlabel("exit pitch rate (deg/s, nose up)")
             ax.legend(fontsize=6)
     for ax in axes.flat:

@@ -69,7 +69,7 @@ def time_domain_rows(names) -> pd.DataFrame:
         law = StickFixed(elevator * DEG, 0.0, q_exit * DEG)
         sol = solve(QCase(ac, tw, ramp * DEG, law), record_path=False)
         row = {"aircraft": name, "tw": tw, "ramp_deg": ramp, "elevator_deg": elevator, "q_exit_deg_s": q_exit,
-               "v_launch_kt_q": sol.v_launch_kt if sol.feasible else math.nan, "reason": sol.reason}
+               "v_launch_kt_q": sol.v_launch_kt if sol.feasible else math.nan}
         if sol.feasible:
             flyout = _held_flyout(ac, ramp * DEG, sol.case.law)
             v = sol.v_launch_kt * np.array([1 - BRACKET_REL, 1 + BRACKET_REL, 1.0])
@@ -82,7 +82,7 @@ def time_domain_rows(names) -> pd.DataFrame:
                         "completes_above": completes, "time_to_trim_s": sol.time_to_trim_s,
                         "time_to_trim_s_sim": float(met.t_trim_s[2]),
                         "time_rel_diff_sim_vs_q": float(met.t_trim_s[2]) / sol.time_to_trim_s - 1})
-        rows.append(row)
+        rows.append({**row, "reason": sol.reason})
     return pd.DataFrame(rows)
 
 
@@ -104,7 +104,7 @@ def stiff_cases(factors) -> list[QCase]:
 def stiff_limit_rows(factors, solutions) -> pd.DataFrame:
     """As the damping grows, the pitch rate dies out and psi stays at its exit value ramp + 0: the constant-psi
     law. One row per factor (``solutions``: of ``stiff_cases(factors)``): the stick-fixed launch speed and its
-    gap to constant psi (relative)."""
+    gap to constant psi (relative, signed: below it is negative)."""
     own = load_aircraft(STIFF_AIRCRAFT).pitch.moment
     v_cpsi = solve(QCase(load_aircraft(STIFF_AIRCRAFT), STIFF_TW, STIFF_RAMP_DEG * DEG, ConstantPitch())).v_launch_kt
     rows = []
@@ -113,7 +113,7 @@ def stiff_limit_rows(factors, solutions) -> pd.DataFrame:
         rows.append({"aircraft": STIFF_AIRCRAFT, "tw": STIFF_TW, "ramp_deg": STIFF_RAMP_DEG, "cm_q_factor": f,
                      "cm_q_per_rad": own.cm_q_per_rad * f, "alpha_trim_deg": sol.case.alpha_trim_rad / DEG,
                      "v_launch_kt_q": v, "v_launch_kt_q_constant_psi": v_cpsi,
-                     "gap_to_constant_psi": abs(v / v_cpsi - 1), "reason": sol.reason})
+                     "gap_to_constant_psi": v / v_cpsi - 1, "reason": sol.reason})
     return pd.DataFrame(rows)
 
 
