@@ -2,11 +2,12 @@
 checked against independent evidence, and what it answers.
 
 - the time domain flying the same law with the effector held (``sim.HeldEffector``, RK4 at ``DT_S``): its
-  searched launch speed and time to trim against the Q domain's (``time_domain_rows``);
+  launch speed (the zero of its smallest theta between fly-outs either side) and time to trim against the
+  Q domain's (``time_domain_rows``);
 - the stiff-pitch limit: a pitch model trimmed at psi = ramp with ever stronger pitch damping tends to the
-  constant-psi law (``stiff_limit_rows``);
-- the short period of the linear model at frozen speed, closed form against the oscillation of the Q-domain
-  path (``short_period``);
+  constant-psi law (``stiff_limit_rows``), and the short period of the linear model at frozen speed, closed
+  form against the oscillation of the Q-domain path (``short_period``), solved together
+  (``pitch_model_checks``);
 - where stick fixed needs more speed than constant psi, the moment balance that makes it (``moment_balance_rows``).
 
 The derivation and the numbers these repeat: validation/notes/pitch-q-domain.md.
