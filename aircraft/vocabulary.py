@@ -266,6 +266,8 @@ TERMS = _terms([
      "rise 1 deg above (kt)"),
     ("launch_rise_1deg_below_kt", "kt", "how much it rises 1 deg below the best setting", "rise 1 deg below (kt)"),
     ("psi_launch_deg", "deg", "pitch attitude at the launch point", "psi at launch (deg)"),
+    ("elevator_trim_deg", "deg", "the effector setting that trims: scheduled law, the schedule's last setting; stock "
+                                 "f16, one per alpha of the extracted polar", "trim elevator (deg)"),
     ("ramp_profile", "", "rollup: arc, or the path of a (distance, height) profile", "ramp profile"),
     ("ramp_source", "", "rollup: where the ramp profile comes from", "ramp source"),
     ("radius_ft", "ft", "rollup: the arc's radius", "radius (ft)"),

@@ -431,7 +431,7 @@ def cmd_crosscheck(args, outputs: OutputSet):
 
         from .plots import save_figure
         save_figure(crosscheck_figure(result), plot.tmp)
-    _print_json(args, dict(result)) if args.json else print(output.crosscheck_text(result))
+    _print_json(args, {**result, **_best_summary(args)}) if args.json else print(output.crosscheck_text(result))
 
 
 def _cache_dir(args):
@@ -761,9 +761,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--aircraft", required=True, help="F-4, A-10, F-15, F-16 or the path of an aircraft .toml file")
     p.add_argument("--tw", type=finite, required=True, help="thrust/weight")
     p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
-    p.add_argument("--law", choices=[n for n, law in LAWS.items() if not law.pitch_dynamics], required=True,
-                   help="the law after the ramp (the two ideal laws: JSBSim does not fly the pitch-equation laws "
-                        "yet)")
+    p.add_argument("--law", choices=list(LAWS), required=True,
+                   help="the law after the ramp: constant-psi, optimum-alpha (flown by the default pitch controller, "
+                        "closed every JSBSim step), stick-fixed (the effector held at --elevator-deg) or scheduled "
+                        "(the effector against Q); the last two are held in the JSBSim model, no controller")
+    _add_effector_law(p, exit_flags=True)
     p.add_argument("--alpha-max", type=finite, metavar="DEG",
                    help=f"optimum-alpha: alpha limit, deg (default {D.ALPHA_MAX_DEG:g})")
     p.add_argument("--stock", action="store_true", help="JSBSim's shipped f16 (at 35,000 lb) instead of a model "

@@ -258,7 +258,13 @@ def report_text(result) -> str:
 def crosscheck_text(r) -> str:
     """The JSBSim cross-check for a person: launch speeds three ways, and the same fly-out compared."""
     name = r.get("aircraft", "F-16")  # the stock f16's name already says so
-    head = (f"{name}: {r['law']}, T/W {r['tw']:g}, ramp {r['ramp_deg']:g} deg; JSBSim step "
+    law = r["law"]
+    if r.get("q_exit_deg_s") is not None:  # a law that sets the effector: its setting and exit state
+        held = (f"elevator {r['elevator_deg']:g} deg" if r.get("elevator_deg") is not None
+                else f"schedule {r.get('elevator_schedule')}")
+        law += (f" ({held}, alpha_exit {r['alpha_exit_deg']:g} deg, q_exit {r['q_exit_deg_s']:g} deg/s; the effector "
+                "held in the JSBSim model)")
+    head = (f"{name}: {law}, T/W {r['tw']:g}, ramp {r['ramp_deg']:g} deg; JSBSim step "
             f"{r['jsbsim_dt_s']:.5g} s; speeds are true airspeeds")
     speed = "{:.2f}"  # one format for every launch speed; their differences are shown relative, below
     rows = [{"what": "launch speed, Q domain", "value": speed.format(r["v_launch_kt_q"]), "unit": "kt"},

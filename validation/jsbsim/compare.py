@@ -21,6 +21,7 @@ With ``stock=True`` the comparison is the shipped JSBSim f16 against the Q domai
 """
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -29,24 +30,30 @@ import pandas as pd
 from aircraft import DEG, Aircraft, InfeasibleError, InputError, load_aircraft
 from aircraft.constants import G0_FT_S2
 from aircraft.progress import bar as progress_bar
-from qdomain import ConstantPitch, Law, OptimumAlpha, QCase, as_law, make_law, solve
-from sim import Flyout, PitchController, launch_speeds
+from qdomain import ConstantPitch, Law, OptimumAlpha, QCase, as_law, make_law, solve, solve_batch
+from qdomain.effector import StickFixed
+from sim import Flyout, HeldEffector, PitchController, launch_speeds
 
 from .fly import (
     COMPARED,
     DT_S,
+    JSBSIM_NEAR_BRACKETING,
     JsbsimLaunchSpeed,
     JsbsimSetup,
+    SessionPool,
     compare_histories,
     fly,
     launch_speed,
+    model_files,
+    open_loop,
     sim_history,
 )
 from .model import Planet, model_name
-from .session import JsbsimError, write_aircraft
+from .session import JsbsimError
 from .stock_f16 import gap_study
 
-__all__ = ["CrosscheckResult", "JsbsimError", "compare_histories", "crosscheck", "crosscheck_figure"]
+__all__ = ["CrosscheckResult", "JsbsimError", "StickFixedCase", "compare_histories", "crosscheck",
+           "crosscheck_figure", "flyout_of", "stick_fixed_rows"]
 
 
 class CrosscheckResult(dict):
@@ -74,6 +81,33 @@ def gravity_prediction(ac: Aircraft, tw: float, ramp_rad: float, law, g_ft_s2: f
     return float(other / base - 1.0)
 
 
+def flyout_of(ac: Aircraft, ramp_rad: float, law: Law) -> Flyout:
+    """The fly-out sim and JSBSim fly for ``law``: a law that sets the effector with no controller (the held
+    effector; the law's exit alpha and pitch rate are the fly-out's exit state), the other laws with the
+    default pitch controller."""
+    exit_state = law.exit_conditions()
+    if type(law).pitch_dynamics:
+        return Flyout(ac, ramp_rad, law, HeldEffector(), *exit_state)
+    return Flyout(ac, ramp_rad, law, PitchController())
+
+
+def _law_keys(flyout: Flyout) -> dict:
+    """A law that sets the effector: its own parameters (elevator_deg, alpha_exit_deg, q_exit_deg_s, ...) and
+    the pitch attitude at the exit; the other laws: their alpha limit (None for constant psi)."""
+    if not type(flyout.law).pitch_dynamics:
+        return {"alpha_max_deg": flyout.law.summary(flyout.ramp_rad).get("alpha_max_deg")}
+    return {**flyout.law.summary(flyout.ramp_rad),
+            "psi_launch_deg": (flyout.theta_start_rad + flyout.alpha_exit_rad) / DEG}
+
+
+def _controller_text(flyout: Flyout) -> str:
+    if open_loop(flyout):
+        return (f"none: the effector held in the JSBSim model ({flyout.law.name}; nothing writes it during the run), "
+                "the aircraft's own pitching moment flies it")
+    return ("default (dynamic inversion, 3 rad/s, zeta 0.9, 0.05 s effector lag), closed from Python every JSBSim "
+            "step")
+
+
 def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law: Law | str = "constant-psi",
                stock: bool = False, verbose: bool = False, dt_s: float = DT_S, rel_tol: float = 1e-5,
                world_studies: bool = True, progress: bool = False) -> CrosscheckResult:
@@ -89,7 +123,9 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
     ramp_deg : float
         Ramp exit angle, deg.
     law : Law or str
-        The law, or a law's name with its default options.
+        The law, or a law's name with its default options. A law that sets the effector (stick fixed,
+        scheduled) is flown with the effector held in the JSBSim model and sim's held effector, from its own
+        exit alpha and pitch rate.
     dt_s : float
         JSBSim's step, s (also flown at half of it).
     rel_tol : float
@@ -121,8 +157,8 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
         histories = values.pop("histories")
         return CrosscheckResult(values, histories)
     ac = aircraft if isinstance(aircraft, Aircraft) else load_aircraft(aircraft)
-    flyout = Flyout(ac, ramp, law, PitchController())
-    q = solve(QCase(ac, tw, ramp, law))
+    flyout = flyout_of(ac, ramp, law)
+    q = solve(QCase(ac, tw, ramp, flyout.law))
     if not q.feasible:
         raise InfeasibleError(f"{ac.name}: the Q-domain case is {q.reason}")
     bar = progress_bar(3 + 2 * world_studies, f"crosscheck {ac.name} {law.name}", "searches", progress)
@@ -134,11 +170,12 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
     ref = sim_history(flyout, v_sim, tw)
     bar.update(1)
     study, histories = [], {}
+    pool = SessionPool()
     for step in (dt_s, dt_s / 2):
         bar.set_postfix_str(f"JSBSim at {step:.4g} s")
-        setup = JsbsimSetup(dt_s=step, verbose=verbose)
-        flight = fly(flyout, [v_sim], tw, setup, record=True)[0]
-        found = launch_speed(flyout, tw, v_sim, setup, rel_tol=rel_tol)
+        setup = JsbsimSetup.of(flyout, step, verbose)
+        flight = fly(flyout, [v_sim], tw, setup, record=True, pool=pool)[0]
+        found = launch_speed(flyout, tw, v_sim, setup, rel_tol=rel_tol, bracketing=JSBSIM_NEAR_BRACKETING, pool=pool)
         v_js = _need(found, f"{ac.name}: JSBSim launch-speed search at dt {step:g} s")
         study.append({"dt_s": step, **compare_histories(ref, flight.history), "v_launch_kt_jsbsim": v_js,
                       "launch_rel_diff_vs_sim": v_js / v_sim - 1.0,
@@ -154,9 +191,7 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
     histories["sim"] = ref
     result = {
         "aircraft": ac.name, "law": law.name, "tw": tw, "ramp_deg": ramp_deg, "stock": False,
-        "alpha_max_deg": law.summary(ramp).get("alpha_max_deg"),
-        "controller": "default (dynamic inversion, 3 rad/s, zeta 0.9, 0.05 s effector lag), closed from Python "
-                      "every JSBSim step",
+        **_law_keys(flyout), "controller": _controller_text(flyout),
         "v_launch_kt_q": float(q.v_launch_kt), "v_launch_kt_sim": v_sim, "v_launch_kt_jsbsim": coarse[
             "v_launch_kt_jsbsim"],
         "v_exit_kt": v_sim, "jsbsim_dt_s": dt_s,
@@ -165,8 +200,8 @@ def crosscheck(aircraft: str | Path | Aircraft, tw: float, ramp_deg: float, law:
         "launch_rel_diff_jsbsim_vs_q": coarse["v_launch_kt_jsbsim"] / q.v_launch_kt - 1.0,
         "dt_study": study, "observed_order": order, "v_launch_kt_jsbsim_dt0": v_extrapolated,
         "launch_rel_diff_jsbsim_dt0_vs_sim": v_extrapolated / v_sim - 1.0,
-        "jsbsim": {**JsbsimSetup(dt_s=dt_s).describe(), "model": model_name(ac),
-                   "model_path": str(write_aircraft(ac, Planet.flat()).model_path), "version": _jsbsim_version()},
+        "jsbsim": {**JsbsimSetup.of(flyout, dt_s).describe(), "model": model_name(ac),
+                   "model_path": str(model_files(flyout, Planet.flat()).model_path), "version": _jsbsim_version()},
     }
     if world_studies:
         bar.set_postfix_str("JSBSim's Earth sphere and standard atmosphere")
@@ -196,9 +231,11 @@ def _order(coarse: float, fine: float) -> float:
 
 def _world_studies(ac, flyout, tw, ramp, law, dt_s, v_flat, rel_tol, verbose) -> dict:
     earth = Planet.jsbsim_earth()
-    sphere = launch_speed(flyout, tw, v_flat, JsbsimSetup(dt_s=dt_s, planet=earth, verbose=verbose), rel_tol=rel_tol)
-    lapse = launch_speed(flyout, tw, v_flat, JsbsimSetup(dt_s=dt_s, constant_density=False, verbose=verbose),
-                         rel_tol=rel_tol)
+    near = JSBSIM_NEAR_BRACKETING  # both shifts are about 0.1 %
+    sphere = launch_speed(flyout, tw, v_flat, JsbsimSetup.of(flyout, dt_s, verbose, planet=earth), rel_tol=rel_tol,
+                          bracketing=near)
+    lapse = launch_speed(flyout, tw, v_flat, JsbsimSetup.of(flyout, dt_s, verbose, constant_density=False),
+                         rel_tol=rel_tol, bracketing=near)
     v_sphere = _need(sphere, f"{ac.name}: JSBSim launch speed on the Earth sphere")
     v_lapse = _need(lapse, f"{ac.name}: JSBSim launch speed in the standard atmosphere")
     measured = v_sphere / v_flat - 1.0
@@ -313,6 +350,92 @@ def report_rows(quick: bool = False) -> tuple[pd.DataFrame, pd.DataFrame, list[s
         f"predicted from its own trimmed polar; attitude held to {s['flight']['max_psi_error_deg']:.4f} deg.",
     ]
     return pd.DataFrame(rows), stock, notes
+
+
+@dataclass(frozen=True)
+class StickFixedCase:
+    """One stick-fixed comparison: the aircraft (a shipped name, a file or an ``Aircraft``), the effector
+    setting held (deg), the exit pitch rate (deg/s), T/W (None: the aircraft's nominal), ramp (deg) and the exit
+    alpha (deg)."""
+
+    aircraft: str | Path | Aircraft
+    elevator_deg: float
+    q_exit_deg_s: float = 0.0
+    tw: float | None = None
+    ramp_deg: float = 15.0
+    alpha_exit_deg: float = 0.0
+
+
+STICK_FIXED_JSBSIM_REL_TOL = 1e-4
+"""The JSBSim searches' last bracket, relative: 5 times inside the 0.05 % the comparison is held to; the
+answer, interpolated linearly in the smallest theta inside it, is much closer than that (at 1e-5 the six
+cases of tests/test_jsbsim_pitch.py move by less than 1e-7)."""
+
+
+def stick_fixed_rows(cases, dt_s: float = DT_S, rel_tol: float = STICK_FIXED_JSBSIM_REL_TOL,
+                     speeds_per_round: int = 4, verbose: bool = False, progress: bool = False) -> pd.DataFrame:
+    """The stick-fixed law flown by JSBSim (the effector held in the generated model, sim's world) beside the
+    Q domain, one row per case.
+
+    Parameters
+    ----------
+    cases : iterable of StickFixedCase or tuple
+        Each ``(aircraft, elevator_deg, q_exit_deg_s[, tw, ramp_deg, alpha_exit_deg])`` (the fields of
+        ``StickFixedCase``; deg, deg/s).
+    dt_s : float
+        JSBSim's step, s.
+    rel_tol : float
+        Last bracket of each JSBSim launch-speed search, relative (the answer interpolated inside it).
+    speeds_per_round : int
+        Exit speeds flown together in each round of a search (one JSBSim instance each, reused).
+    progress : bool
+        Cases done, on stderr.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns aircraft, tw, ramp_deg, elevator_deg, alpha_exit_deg, q_exit_deg_s, psi_launch_deg,
+        v_launch_kt_q, v_launch_kt_jsbsim (kt, true airspeed), launch_rel_diff_jsbsim_vs_q (JSBSim / Q - 1),
+        jsbsim_dt_s, flyouts (JSBSim fly-outs of the search) and reason (why a case has no launch speed: the
+        speeds are then NaN).
+
+    Raises InputError for a case the law cannot fly (no pitch data, a setting outside the travel); JsbsimError
+    for a failure of JSBSim."""
+    if not (dt_s > 0 and dt_s <= 0.05):
+        raise InputError(f"JSBSim step {dt_s:g} s is not allowed: it must be in (0, 0.05] s")
+    cases = [c if isinstance(c, StickFixedCase) else StickFixedCase(*c) for c in cases]
+    loaded: dict = {}
+    qcases = []
+    for c in cases:
+        key = c.aircraft if isinstance(c.aircraft, Aircraft) else str(c.aircraft)
+        ac = c.aircraft if isinstance(c.aircraft, Aircraft) else loaded.setdefault(key, load_aircraft(key))
+        law = StickFixed(c.elevator_deg * DEG, c.alpha_exit_deg * DEG, c.q_exit_deg_s * DEG)
+        qcases.append(QCase(ac, ac.nominal_tw if c.tw is None else c.tw, c.ramp_deg * DEG, law))
+    sols = solve_batch(qcases)
+    pool, rows = SessionPool(), []
+    with progress_bar(len(cases), "JSBSim stick fixed", "cases", progress) as bar:
+        for c, qc, sol in zip(cases, qcases, sols, strict=True):
+            flyout = flyout_of(qc.aircraft, qc.ramp_rad, sol.case.law)
+            row = {"aircraft": qc.aircraft.name, "tw": qc.tw, "ramp_deg": c.ramp_deg, "elevator_deg": c.elevator_deg,
+                   "alpha_exit_deg": c.alpha_exit_deg, "q_exit_deg_s": c.q_exit_deg_s,
+                   "psi_launch_deg": _law_keys(flyout)["psi_launch_deg"], "v_launch_kt_q": math.nan,
+                   "v_launch_kt_jsbsim": math.nan, "launch_rel_diff_jsbsim_vs_q": math.nan, "jsbsim_dt_s": dt_s,
+                   "flyouts": 0, "reason": ""}
+            if not sol.feasible:
+                row["reason"] = f"Q domain: {sol.reason}"
+            else:
+                found = launch_speed(flyout, qc.tw, float(sol.v_launch_kt), JsbsimSetup.of(flyout, dt_s, verbose),
+                                     rel_tol, speeds_per_round,
+                                     bracketing=JSBSIM_NEAR_BRACKETING, pool=pool)
+                row.update(v_launch_kt_q=float(sol.v_launch_kt), flyouts=found.flyouts)
+                if found.found:
+                    row.update(v_launch_kt_jsbsim=found.v_launch_kt,
+                               launch_rel_diff_jsbsim_vs_q=found.v_launch_kt / float(sol.v_launch_kt) - 1.0)
+                else:
+                    row["reason"] = f"JSBSim: {found.reason}"
+            rows.append(row)
+            bar.update(1)
+    return pd.DataFrame(rows)
 
 
 def main():

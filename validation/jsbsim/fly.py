@@ -11,7 +11,10 @@ from ``sim/`` is JSBSim's integration at its dt and the command held over a step
 loop): both vanish as dt -> 0, and the cross-check measures how fast.
 
 The ideal controller (``sim.Ideal``) is flown for laws that hold an attitude (constant psi), by the model's
-exact attitude hold (``pitch="hold"``). Several fly-outs advance together, one JSBSim instance each, so the
+exact attitude hold (``pitch="hold"``). A law that sets the effector (stick fixed, scheduled; flown with
+``sim.HeldEffector``, no controller) is written into the model (``model_xml(..., effector=law)``): the
+setting is written once before the run, or the schedule is evaluated by JSBSim from its own Q; nothing is
+written to the effector during the run, so only JSBSim's integration differs from ``sim/``. Several fly-outs advance together, one JSBSim instance each, so the
 controller's numpy work is shared. Every step's samples go to ``sim``'s fly-out monitor (the same outcome
 rules as every engine), and the launch speed is found by the project's one search
 (``qdomain.search.lowest_passing``) on the same pass margin (``sim.monitor.pass_margin``).
@@ -29,13 +32,19 @@ from qdomain import Bracketing, ConstantPitch, lowest_passing
 from sim import Criteria, Flyout, FlyoutMonitor, Ideal, Metrics, Outcome, Runs, Sample, fly_dop853, pass_margin
 from sim.dynamics import DELTA, PSI, QRATE, VX, VY, H, Plant, X, initial_state, rates
 
-from .model import DELTA_PROPERTY, PSI_CMD_PROPERTY, THRUST_PROPERTY, Planet
+from .model import DELTA_PROPERTY, PSI_CMD_PROPERTY, THRUST_PROPERTY, Planet, effector_property
 from .session import JsbsimError, ModelFiles, Session, constant_atmosphere, write_aircraft
 
 DT_S = 1.0 / 120.0
 """JSBSim's default step, s."""
 
 GROUND_BELOW_FT = 1000.0  # the terrain this far below the ramp exit: no contact, no ground effect
+
+PITCH_DYNAMICS_INTEGRATORS = (("rate/rotational", 3), ("position/rotational", 3))
+"""For the laws that set the effector (the aircraft's own pitch dynamics, no controller): Adams-Bashforth 2
+(JSBSim's code 3) for the angular rates and the attitude instead of JSBSim's default rectangular Euler. With
+Euler, JSBSim's stick-fixed launch speed is first order in its step (F-15 at -15 deg, 3 deg/s: +5.4e-4 at
+1/120 s, +2.7e-4 at 1/240 s against the Q domain); with AB2, -3.2e-6 and -1.3e-6 (validation/notes/jsbsim.md)."""
 
 JSBSIM_INTEGRATORS = {"rate/rotational": 1, "rate/translational": 3, "position/rotational": 1,
                       "position/translational": 4}
@@ -56,6 +65,13 @@ class JsbsimSetup:
     constant_density: bool = True
     integrators: tuple[tuple[str, int], ...] | None = None  # e.g. (("rate/rotational", 5),): JSBSim's codes
     verbose: bool = False
+
+    @classmethod
+    def of(cls, flyout: Flyout, dt_s: float = DT_S, verbose: bool = False, **options) -> "JsbsimSetup":
+        """The setup a fly-out is flown with: JSBSim's default integrators, except for a law that sets the
+        effector (no controller: the aircraft's own pitch dynamics), PITCH_DYNAMICS_INTEGRATORS."""
+        integrators = PITCH_DYNAMICS_INTEGRATORS if open_loop(flyout) else None
+        return cls(dt_s=dt_s, verbose=verbose, integrators=integrators, **options)
 
     def describe(self) -> dict:
         return {"dt_s": self.dt_s, "planet": self.planet.name, "planet_radius_ft": self.planet.radius_ft,
@@ -126,14 +142,42 @@ STATE_PROPERTIES = ("position/lat-gc-rad", "position/h-sl-ft", "velocities/v-nor
                     "attitude/theta-rad", "velocities/q-rad_sec")
 
 
+class SessionPool:
+    """JSBSim instances kept between the fly-outs of a search (a launch-speed search flies a model 20-30 times):
+    ``take`` gives instances of a model at a setup, to be initialised anew (``open_sessions`` sets every
+    initial condition and input each time), ``give`` puts them back. Not thread-safe, as JSBSim."""
+
+    def __init__(self):
+        self._free: dict = {}
+        self.created = 0
+
+    def take(self, files: ModelFiles, setup: "JsbsimSetup", n: int) -> list[Session]:
+        free = self._free.setdefault((files, setup), [])
+        out = []
+        for _ in range(n):
+            if free:
+                out.append(free.pop())
+                continue
+            ses = Session(files, setup.dt_s, setup.verbose)
+            ses.pool_key = (files, setup)
+            self.created += 1
+            out.append(ses)
+        return out
+
+    def give(self, sessions: list[Session]) -> None:
+        for ses in sessions:
+            self._free[ses.pool_key].append(ses)
+
+
 def open_sessions(flyout: Flyout, runs: Runs, setup: JsbsimSetup, files: ModelFiles,
-                  atmosphere: Atmosphere) -> list[Session]:
-    """One initialised JSBSim instance per run, at the ramp exit, with the effector at sim's first command."""
+                  atmosphere: Atmosphere, pool: SessionPool | None = None) -> list[Session]:
+    """One initialised JSBSim instance per run, at the ramp exit, with the effector at sim's first command
+    (for a law that sets the effector: where the law puts it at the exit). ``pool``: instances to reuse."""
     plant = Plant.of(flyout, runs)
     s0 = initial_state(flyout, plant)
-    sessions = []
-    for j in range(len(runs)):
-        ses = Session(files, setup.dt_s, setup.verbose)
+    made = pool.take(files, setup, len(runs)) if pool is not None else \
+        [Session(files, setup.dt_s, setup.verbose) for _ in range(len(runs))]
+    for j, ses in enumerate(made):
         for name, value in setup.integrators or ():
             ses.set(f"simulation/integrator/{name}", value)
         if setup.constant_density:
@@ -145,40 +189,60 @@ def open_sessions(flyout: Flyout, runs: Runs, setup: JsbsimSetup, files: ModelFi
             ses.set(PSI_CMD_PROPERTY, flyout.law.held_attitude(flyout.ramp_rad))
         ses.run_ic()
         _check_start(ses, flyout, float(runs.v_exit_fps[j]))
-        sessions.append(ses)
-    return sessions
+    return made
 
 
 def _check_start(ses: Session, flyout: Flyout, v_fps: float) -> None:
     """JSBSim's initial state is the ramp exit (its IC solver could otherwise quietly differ)."""
     got = {"velocities/vt-fps": (ses.get("velocities/vt-fps"), v_fps, 1e-9 * v_fps),
            "flight-path/gamma-rad": (ses.get("flight-path/gamma-rad"), flyout.ramp_rad, 1e-9),
-           "attitude/theta-rad": (ses.get("attitude/theta-rad"), flyout.ramp_rad + flyout.alpha_exit_rad, 1e-9)}
+           "attitude/theta-rad": (ses.get("attitude/theta-rad"), flyout.ramp_rad + flyout.alpha_exit_rad, 1e-9),
+           "velocities/q-rad_sec": (ses.get("velocities/q-rad_sec"), flyout.q_exit_rad_s, 1e-12)}
     for name, (value, want, tol) in got.items():
         if not abs(value - want) <= tol:
             raise JsbsimError(f"JSBSim model {ses.model}: run_ic gave {name} = {value!r}, not {want!r}")
 
 
+def open_loop(flyout: Flyout) -> bool:
+    """The law sets the effector and no controller flies (``sim.HeldEffector``): the model holds the effector."""
+    return bool(getattr(flyout.controller, "open_loop", False))
+
+
+def model_files(flyout: Flyout, planet: Planet) -> ModelFiles:
+    """The generated model a fly-out flies: the exact attitude hold for the ideal controller; else the
+    aircraft's pitch model, with the law's effector written into it when the law sets the effector."""
+    if flyout.ideal:
+        return write_aircraft(flyout.aircraft, planet, "hold")
+    return write_aircraft(flyout.aircraft, planet, "model", effector=flyout.law if open_loop(flyout) else None)
+
+
 def fly(flyout: Flyout, v_exit_kt, tw: float, setup: JsbsimSetup = JsbsimSetup(), record: bool = False,
         weight_lb: float | None = None, atmosphere: Atmosphere = SEA_LEVEL,
-        files: ModelFiles | None = None) -> list[JsbsimFlight]:
+        files: ModelFiles | None = None, pool: SessionPool | None = None) -> list[JsbsimFlight]:
     """Fly ``flyout`` in JSBSim at each exit speed (kt), at T/W ``tw``; all together, one instance each.
-    ``files``: a model already written (default: ``write_aircraft`` of the fly-out's aircraft)."""
+    ``files``: a model already written (default: ``model_files`` of the fly-out); ``pool``: JSBSim
+    instances to reuse (and to return them to)."""
     if flyout.ideal and flyout.law.held_attitude(flyout.ramp_rad) is None:
         raise InputError(f"the ideal controller is flown in JSBSim for laws that hold an attitude (an exact "
                          f"attitude hold), not for {flyout.law.name}; use the default controller")
     runs = Runs.nominal(flyout, v_exit_kt, tw, weight_lb, atmosphere)
-    files = files or write_aircraft(flyout.aircraft, setup.planet, "hold" if flyout.ideal else "model")
-    sessions = open_sessions(flyout, runs, setup, files, atmosphere)
-    return _advance(flyout, runs, setup, sessions, atmosphere.altitude_ft, record)
+    files = files or model_files(flyout, setup.planet)
+    sessions = open_sessions(flyout, runs, setup, files, atmosphere, pool)
+    flights = _advance(flyout, runs, setup, sessions, atmosphere.altitude_ft, record)
+    if pool is not None:
+        pool.give(sessions)
+    return flights
 
 
 def _advance(flyout, runs, setup, sessions, h0_ft, record):
     ac, dt, n = flyout.aircraft, setup.dt_s, len(runs)
     plant = Plant.of(flyout, runs)
     radius = setup.planet.radius_ft + h0_ft
-    eff = None if flyout.ideal else ac.pitch.effector
-    tau = None if flyout.ideal else flyout.controller.actuator_tau_s
+    held = open_loop(flyout)  # the model holds the effector: nothing computed or written for it here
+    closed = not (flyout.ideal or held)  # sim's controller, closed from here every step
+    eff = ac.pitch.effector if closed else None
+    tau = flyout.controller.actuator_tau_s if closed else None
+    effector_at = effector_property(flyout.law) if held else DELTA_PROPERTY
     delta = np.array([s.get(DELTA_PROPERTY) for s in sessions])
     lat0 = np.array([s.get("position/lat-gc-rad") for s in sessions])
     steps = int(math.ceil(flyout.t_max_s / dt - 1e-9))
@@ -195,13 +259,14 @@ def _advance(flyout, runs, setup, sessions, h0_ft, record):
         s[X] = (raw[0] - lat0[act]) * radius
         s[H] = raw[1] - h0_ft
         s[VX], s[VY] = raw[2], -raw[3]
-        s[PSI], s[QRATE], s[DELTA] = raw[4], raw[5], delta[act]
+        s[PSI], s[QRATE] = raw[4], raw[5]
+        s[DELTA] = [sessions[j].get(effector_at) for j in act] if held and record else delta[act]
         theta = np.arctan2(s[VY], s[VX])
         v2 = s[VX] ** 2 + s[VY] ** 2
         alpha = s[PSI] - theta
         q_nd = sub.rho_s * v2 / sub.weight
         cmd, nz, saturated = np.full(act.size, np.nan), np.full(act.size, np.nan), np.zeros(act.size, dtype=bool)
-        if not flyout.ideal:
+        if closed:
             _, p = rates(flyout, sub, s, with_point=True)
             cmd, nz, saturated = p.delta_cmd, p.load_factor_g, p.saturated
         t = k * dt
@@ -219,11 +284,12 @@ def _advance(flyout, runs, setup, sessions, h0_ft, record):
         if not keep.all():
             met.put(act[~keep], monitor.release(~keep))
             act, sub, cmd, v2 = act[keep], sub.take(keep), cmd[keep], v2[keep]
-        if not flyout.ideal:
+        if closed:
             delta[act] = actuator_step(delta[act], cmd, dt, tau, eff.rate_max_rad_s)
         thrust = flyout.propulsion.thrust_lb(sub.thrust, np.sqrt(v2))
         for c, j in enumerate(act):
-            sessions[j].set(DELTA_PROPERTY, delta[j])
+            if closed:
+                sessions[j].set(DELTA_PROPERTY, delta[j])
             sessions[j].set(THRUST_PROPERTY, float(np.broadcast_to(thrust, act.shape)[c]))
             sessions[j].step()
     met.put(act, monitor.finish(steps * dt))
@@ -250,11 +316,17 @@ class JsbsimLaunchSpeed:
     reason: str = ""
 
 
-def search_launch_speed(fly_fn, v_guess_kt: float, rel_tol: float = 1e-5, speeds_per_round: int = 4) -> \
-        JsbsimLaunchSpeed:
+JSBSIM_NEAR_BRACKETING = Bracketing(below=1 - 0.002, above=1 + 0.002, widen_below=1 - 2 * 0.002,
+                                    widen_above=1 + 2 * 0.002, slide=True, max_rounds=60)
+"""For a guess known to be close (the Q domain's launch speed of a law JSBSim flies exactly as the Q domain
+solves it): +-0.2 %, slid by 0.4 % while it holds no sign change."""
+
+
+def search_launch_speed(fly_fn, v_guess_kt: float, rel_tol: float = 1e-5, speeds_per_round: int = 4,
+                        bracketing: Bracketing = JSBSIM_BRACKETING) -> JsbsimLaunchSpeed:
     """Smallest exit speed whose flight-path angle never goes below zero, with ``fly_fn(list of exit speeds,
     kt) -> list of JsbsimFlight`` (one case; each round's speeds flown together): the project's one search
-    (``qdomain.lowest_passing``) from ``v_guess_kt`` with JSBSIM_BRACKETING, on ``sim.pass_margin``."""
+    (``qdomain.lowest_passing``) from ``v_guess_kt`` with ``bracketing``, on ``sim.pass_margin``."""
     if not (v_guess_kt > 0 and math.isfinite(v_guess_kt)):
         raise InputError(f"launch-speed search needs a positive first guess, got {v_guess_kt!r} kt")
 
@@ -262,17 +334,22 @@ def search_launch_speed(fly_fn, v_guess_kt: float, rel_tol: float = 1e-5, speeds
         flights = fly_fn([float(x) for x in v])
         return np.array([float(pass_margin(f.metrics, 0.0)[0]) for f in flights])
 
-    r = lowest_passing(evaluate, [v_guess_kt], JSBSIM_BRACKETING, rel_tol, speeds_per_round)
+    r = lowest_passing(evaluate, [v_guess_kt], bracketing, rel_tol, speeds_per_round)
     return JsbsimLaunchSpeed(bool(r.found[0]), float(r.value[0]), (float(r.low[0]), float(r.high[0])),
                              r.evaluations, r.reason[0])
 
 
 def launch_speed(flyout: Flyout, tw: float, v_guess_kt: float, setup: JsbsimSetup = JsbsimSetup(),
                  rel_tol: float = 1e-5, speeds_per_round: int = 4, weight_lb: float | None = None,
-                 atmosphere: Atmosphere = SEA_LEVEL) -> JsbsimLaunchSpeed:
-    """The JSBSim launch speed of ``flyout`` at T/W ``tw`` (see ``search_launch_speed``)."""
-    return search_launch_speed(lambda v: fly(flyout, v, tw, setup, weight_lb=weight_lb, atmosphere=atmosphere),
-                               v_guess_kt, rel_tol, speeds_per_round)
+                 atmosphere: Atmosphere = SEA_LEVEL, bracketing: Bracketing = JSBSIM_BRACKETING,
+                 pool: SessionPool | None = None) -> JsbsimLaunchSpeed:
+    """The JSBSim launch speed of ``flyout`` at T/W ``tw`` (see ``search_launch_speed``); the JSBSim instances
+    are reused from round to round (``pool``: also from another search)."""
+    pool = SessionPool() if pool is None else pool
+    files = model_files(flyout, setup.planet)
+    return search_launch_speed(lambda v: fly(flyout, v, tw, setup, weight_lb=weight_lb, atmosphere=atmosphere,
+                                             files=files, pool=pool),
+                               v_guess_kt, rel_tol, speeds_per_round, bracketing)
 
 
 def generated_launch_speed(ac, tw: float, ramp_rad: float, dt_s: float, v_guess_kt: float,

@@ -15,8 +15,15 @@ centrifugal relief are 100 times smaller than the Earth's (below 1e-6 g here). `
 is a non-rotating sphere of the Earth's equatorial radius with JSBSim's own GM: g = 32.147 ft/s^2 there,
 the sphere a like-for-like check would fly over by default; the cross-check measures its effect.
 
-The aerodynamic and pitch models are written by functions chosen by the model's class
-(``functools.singledispatch``): a new model class registers its writer here.
+A law that sets the effector (``qdomain.effector``) can be written into the model too (``effector=law``):
+the model then holds the effector itself and nothing writes it during the run. Stick fixed: the setting is
+``DELTA_PROPERTY``, written once before the run and never again. Scheduled: the effector is a function of
+the model's own Q = qbar S / W (``Q_PROPERTY``), the law's table with JSBSim's linear interpolation, held at
+its ends as ``numpy.interp`` holds them, evaluated in the aerodynamics before C_m (JSBSim computes qbar from
+the step's state before the aerodynamics, so the effector is that of the state's own Q, as in ``sim/``).
+
+The aerodynamic and pitch models and the effector laws are written by functions chosen by their class
+(``functools.singledispatch``): a new model class or law registers its writer here.
 """
 
 
@@ -29,6 +36,7 @@ import numpy as np
 
 from aircraft import Aircraft, AnalyticAero, InputError, LinearPitch, TabulatedAero, TabulatedPitch
 from aircraft.constants import DEG, G0_FT_S2
+from qdomain.effector import Scheduled
 
 JSBSIM_SLUG_LB = 32.174049
 """JSBSim's pounds per slug (FGJSBBase::slugtolb): it takes the mass as emptywt / 32.174049, not / 32.174."""
@@ -44,6 +52,8 @@ FLAT_RADIUS_FACTOR = 100.0
 
 DELTA_PROPERTY = "fcs/skijump-delta-rad"
 PSI_CMD_PROPERTY = "fcs/skijump-psi-cmd-rad"
+Q_PROPERTY = "aero/function/skijump-q-nd"  # Q = qbar S / W, the Q domain's variable (scheduled effector)
+SCHEDULED_DELTA_PROPERTY = "aero/function/skijump-delta-rad"  # the scheduled effector position, rad
 THRUST_PROPERTY = "external_reactions/thrust/magnitude"
 HOLD_OMEGA_RAD_S = 20.0  # attitude hold of pitch="hold" (only acts if the attitude leaves its command)
 HOLD_ZETA = 1.0
@@ -148,59 +158,99 @@ def _(aero: TabulatedAero) -> list[str]:
             _function("aero/function/skijump-cd", "drag coefficient, table against alpha", _table_1d(alpha, cd))]
 
 
-def _qhat() -> str:
-    return "<property>velocities/q-aero-rad_sec</property><property>aero/ci2vel</property>"
+def _qhat(half_chord_ft: float) -> str:
+    """qhat = q c / 2V from the step's own pitch rate and airspeed. Not JSBSim's aero/ci2vel: FGAerodynamics
+    updates it after it has run these functions, so they would read the previous step's c / 2V (measured: a
+    first-order error, 3e-5 of the F-16's stick-fixed launch speed at 1/120 s, whatever the integrator)."""
+    return (f"<quotient><product><value>{_num(half_chord_ft)}</value><property>velocities/q-aero-rad_sec</property>"
+            "</product><property>velocities/vt-fps</property></quotient>")
 
 
-def _pitch_function(aircraft: Aircraft) -> str:
-    """C_m(alpha, delta, qhat) about the CG as in ``aircraft.pitch.moment`` (radians)."""
-    return _pitch_body(aircraft.pitch.moment)
+def _pitch_function(aircraft: Aircraft, delta_var: str = DELTA_PROPERTY) -> str:
+    """C_m(alpha, delta, qhat) about the CG as in ``aircraft.pitch.moment`` (radians), the effector position
+    read from the property ``delta_var``."""
+    return _pitch_body(aircraft.pitch.moment, delta_var, 0.5 * aircraft.mean_chord_ft)
 
 
 @singledispatch
-def _pitch_body(moment) -> str:
+def _pitch_body(moment, delta_var: str, half_chord_ft: float) -> str:
     raise InputError(f"cannot write a JSBSim model for a pitch model of type {type(moment).__name__}")
 
 
 @_pitch_body.register
-def _(moment: LinearPitch) -> str:
+def _(moment: LinearPitch, delta_var: str, half_chord_ft: float) -> str:
     body = (f"    <sum>\n      <value>{_num(moment.cm0)}</value>\n"
             f"      <product><value>{_num(moment.cm_alpha_per_rad)}</value><property>aero/alpha-rad</property>"
             "</product>\n"
-            f"      <product><value>{_num(moment.cm_q_per_rad)}</value>{_qhat()}</product>\n"
-            f"      <product><value>{_num(moment.cm_delta_per_rad)}</value><property>{DELTA_PROPERTY}</property>"
+            f"      <product><value>{_num(moment.cm_q_per_rad)}</value>{_qhat(half_chord_ft)}</product>\n"
+            f"      <product><value>{_num(moment.cm_delta_per_rad)}</value><property>{delta_var}</property>"
             "</product>\n    </sum>")
     return _function("aero/function/skijump-cm", "pitching moment coefficient about the CG, linear", body)
 
 
 @_pitch_body.register
-def _(moment: TabulatedPitch) -> str:
-    table = _table_2d(moment.alpha_rad, moment.delta_rad, moment.cm_grid, "aero/alpha-rad", DELTA_PROPERTY,
+def _(moment: TabulatedPitch, delta_var: str, half_chord_ft: float) -> str:
+    table = _table_2d(moment.alpha_rad, moment.delta_rad, moment.cm_grid, "aero/alpha-rad", delta_var,
                       indent="      ")
-    body = (f"    <sum>\n{table}\n      <product><value>{_num(moment.cm_q_per_rad)}</value>{_qhat()}</product>\n"
+    body = (f"    <sum>\n{table}\n      <product><value>{_num(moment.cm_q_per_rad)}</value>{_qhat(half_chord_ft)}</product>\n"
             "    </sum>")
     return _function("aero/function/skijump-cm", "pitching moment coefficient about the CG, "
                      "table C_m(alpha, delta) + C_mq q c/2V", body)
 
 
-def model_xml(aircraft: Aircraft, pitch: str = "model") -> str:
+@singledispatch
+def effector_property(law) -> str:
+    """The property C_m reads the effector position from in the model written with ``effector=law``. By
+    default DELTA_PROPERTY, which the caller writes (once, for a held setting; each step, for a controller)."""
+    return DELTA_PROPERTY
+
+
+@singledispatch
+def _effector_functions(law, aircraft: Aircraft) -> list[str]:
+    """The functions that compute the effector in the model (by default none: see ``effector_property``)."""
+    return []
+
+
+@effector_property.register
+def _(law: Scheduled) -> str:
+    return SCHEDULED_DELTA_PROPERTY
+
+
+@_effector_functions.register
+def _(law: Scheduled, aircraft: Aircraft) -> list[str]:
+    s_over_w = aircraft.wing_area_ft2 / aircraft.weight_lb
+    q_nd = f"    <product><value>{_num(s_over_w)}</value><property>aero/qbar-psf</property></product>"
+    table = _table_1d(law.q_points, law.delta_points_rad, var=Q_PROPERTY)
+    return [_function(Q_PROPERTY, "Q = qbar S / W, the Q domain's nondimensional dynamic pressure", q_nd),
+            _function(SCHEDULED_DELTA_PROPERTY, "effector position (rad) against Q: the scheduled law's table, "
+                      "linear, held at its ends", table)]
+
+
+def model_xml(aircraft: Aircraft, pitch: str = "model", effector=None) -> str:
     """The JSBSim aircraft definition of ``aircraft`` (see the module docstring). ``pitch``: "model" (the
-    aircraft's C_m with the effector at DELTA_PROPERTY) or "hold" (exact attitude hold at PSI_CMD_PROPERTY)."""
+    aircraft's C_m with the effector at DELTA_PROPERTY) or "hold" (exact attitude hold at PSI_CMD_PROPERTY).
+    ``effector``: a law that sets the effector, written into the model (pitch "model" only; None: the
+    effector is DELTA_PROPERTY, written by the caller)."""
     if pitch not in ("model", "hold"):
         raise InputError(f"pitch {pitch!r}: allowed model, hold")
     if aircraft.iyy_slug_ft2 is None:
         raise InputError(f"{aircraft.name} has no mass.iyy_slug_ft2: a JSBSim model needs the pitch inertia")
     if pitch == "model" and aircraft.pitch is None:
         raise InputError(f"{aircraft.name} has no [pitch] data: use the attitude hold (pitch='hold')")
+    if pitch == "hold" and effector is not None:
+        raise InputError("the attitude hold (pitch='hold') has no effector: write the effector law with "
+                         "pitch='model'")
     iyy = aircraft.iyy_slug_ft2
     # JSBSim's mass is emptywt / 32.174049; sim's is W / 32.174. Writing W * 32.174049 / 32.174 makes the two
     # masses equal, and the flat planet's g (32.174) then makes the weight force exactly W.
     emptywt = aircraft.weight_lb * JSBSIM_SLUG_LB / G0_FT_S2
     ae = aircraft.thrust_angle_rad
     span = aircraft.wing_area_ft2 / aircraft.mean_chord_ft  # only for JSBSim's lateral bookkeeping (none here)
-    functions = _lift_drag_functions(aircraft.aero)
+    delta_var = effector_property(effector)
+    # JSBSim evaluates these functions in this order: Q and the effector before C_m, C_L before C_D
+    functions = _effector_functions(effector, aircraft) + _lift_drag_functions(aircraft.aero)
     if pitch == "model":
-        functions.append(_pitch_function(aircraft))
+        functions.append(_pitch_function(aircraft, delta_var))
         pitch_axis = (" <function name=\"aero/coefficient/skijump-Cm\">\n   <description>pitching moment about the "
                       "CG</description>\n   <product><property>aero/qbar-psf</property><property>metrics/Sw-sqft"
                       "</property><property>metrics/cbarw-ft</property><property>aero/function/skijump-cm</property>"

@@ -94,9 +94,10 @@ def write_model(name: str, xml_text: str, planet: Planet, root: Path | None = No
     return ModelFiles(name, base / "aircraft", write_planet(planet, root))
 
 
-def write_aircraft(aircraft: Aircraft, planet: Planet, pitch: str = "model", root: Path | None = None) -> ModelFiles:
-    """``model_xml(aircraft, pitch)`` written with its planet (see ``write_model``)."""
-    return write_model(model_name(aircraft, pitch), model_xml(aircraft, pitch), planet, root)
+def write_aircraft(aircraft: Aircraft, planet: Planet, pitch: str = "model", root: Path | None = None,
+                   effector=None) -> ModelFiles:
+    """``model_xml(aircraft, pitch, effector)`` written with its planet (see ``write_model``)."""
+    return write_model(model_name(aircraft, pitch), model_xml(aircraft, pitch, effector), planet, root)
 
 
 def shipped_model(name: str, planet: Planet, root: Path | None = None) -> ModelFiles:
