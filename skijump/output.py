@@ -263,7 +263,7 @@ def crosscheck_text(r) -> str:
         held = (f"elevator {r['elevator_deg']:g} deg" if r.get("elevator_deg") is not None
                 else f"schedule {r.get('elevator_schedule')}")
         law += (f" ({held}, alpha_exit {r['alpha_exit_deg']:g} deg, q_exit {r['q_exit_deg_s']:g} deg/s; the effector "
-                "held in the JSBSim model)")
+                "set by the JSBSim model itself, no controller)")
     head = (f"{name}: {law}, T/W {r['tw']:g}, ramp {r['ramp_deg']:g} deg; JSBSim step "
             f"{r['jsbsim_dt_s']:.5g} s; speeds are true airspeeds")
     speed = "{:.2f}"  # one format for every launch speed; their differences are shown relative, below

@@ -120,8 +120,9 @@ def test_effector_is_held_in_the_model_and_sessions_are_reused():
 
 
 def test_scheduled_effector_follows_q_in_the_model(tmp_path):
-    """The F-4 with a schedule in Q: at every step JSBSim's effector is the law's delta(Q) at JSBSim's own Q
-    (qbar S / W) to 1e-10 rad (the two Q differ by rounding), and the JSBSim launch speed is within 0.05 % of the Q domain's."""
+    """The F-4 with a schedule in Q: at every step JSBSim's effector is the law's delta(Q) at the Q of JSBSim's
+    state to 1e-10 rad (JSBSim's own Q, qbar S / W from its airspeed, differs by rounding), and the JSBSim
+    launch speed is within 0.05 % of the Q domain's."""
     f = tmp_path / "s.csv"
     f.write_text("q,delta_deg\n0.05,-8.0\n0.4,-6.5\n2.0,-5.0\n")
     ac = load_aircraft("F-4")
@@ -135,7 +136,7 @@ def test_scheduled_effector_follows_q_in_the_model(tmp_path):
     assert np.max(np.abs(h["delta_deg"].to_numpy() * DEG - want)) < 1e-10
     assert h["delta_deg"].max() - h["delta_deg"].min() > 0.5  # the schedule moved the effector (0.72 deg)
     ses = pool.take(model_files(flyout, Planet.flat()), setup, 1)[0]  # the last one flown
-    assert ses.get(Q_PROPERTY) == pytest.approx(h["q_nd"].iloc[-1], rel=1e-10)
+    assert ses.get(Q_PROPERTY) == pytest.approx(h["q_nd"].iloc[-1], rel=1e-9)  # JSBSim: from its airspeed
     assert ses.get(SCHEDULED_DELTA_PROPERTY) == pytest.approx(h["delta_deg"].iloc[-1] * DEG, abs=1e-15)
     found = launch_speed(flyout, 0.52, sol.v_launch_kt, setup, rel_tol=1e-5, bracketing=JSBSIM_NEAR_BRACKETING,
                          pool=pool)
@@ -196,4 +197,5 @@ def test_cli_stick_fixed_json(capsys):
     assert inputs["law"] == "stick-fixed"
     assert abs(data["launch_rel_diff_jsbsim_vs_q"]) < REL
     assert abs(data["v_launch_kt_sim"] / data["v_launch_kt_q"] - 1) < 1e-6
-    assert "held in the JSBSim model" in data["controller"]
+    assert "the effector is in the JSBSim model" in data["controller"]
+    assert data["jsbsim"]["integrators"]["rate/rotational"] == 3  # Adams-Bashforth 2 (PITCH_DYNAMICS_INTEGRATORS)

@@ -102,8 +102,9 @@ def _law_keys(flyout: Flyout) -> dict:
 
 def _controller_text(flyout: Flyout) -> str:
     if open_loop(flyout):
-        return (f"none: the effector held in the JSBSim model ({flyout.law.name}; nothing writes it during the run), "
-                "the aircraft's own pitching moment flies it")
+        return (f"none ({flyout.law.name}): the effector is in the JSBSim model (a setting written once before the "
+                "run, or the schedule in Q evaluated by JSBSim), nothing writes it during the run; the aircraft's own "
+                "pitching moment flies it")
     return ("default (dynamic inversion, 3 rad/s, zeta 0.9, 0.05 s effector lag), closed from Python every JSBSim "
             "step")
 

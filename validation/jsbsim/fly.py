@@ -14,10 +14,12 @@ The ideal controller (``sim.Ideal``) is flown for laws that hold an attitude (co
 exact attitude hold (``pitch="hold"``). A law that sets the effector (stick fixed, scheduled; flown with
 ``sim.HeldEffector``, no controller) is written into the model (``model_xml(..., effector=law)``): the
 setting is written once before the run, or the schedule is evaluated by JSBSim from its own Q; nothing is
-written to the effector during the run, so only JSBSim's integration differs from ``sim/``. Several fly-outs advance together, one JSBSim instance each, so the
-controller's numpy work is shared. Every step's samples go to ``sim``'s fly-out monitor (the same outcome
-rules as every engine), and the launch speed is found by the project's one search
-(``qdomain.search.lowest_passing``) on the same pass margin (``sim.monitor.pass_margin``).
+written to the effector during the run, so only JSBSim's integration differs from ``sim/``.
+
+Several fly-outs advance together, one JSBSim instance each, so the controller's numpy work is shared; a
+search reuses its instances from round to round (``SessionPool``). Every step's samples go to ``sim``'s
+fly-out monitor (the same outcome rules as every engine), and the launch speed is found by the project's one
+search (``qdomain.search.lowest_passing``) on the same pass margin (``sim.monitor.pass_margin``).
 """
 
 import math

@@ -192,8 +192,8 @@ def _(moment: LinearPitch, delta_var: str, half_chord_ft: float) -> str:
 def _(moment: TabulatedPitch, delta_var: str, half_chord_ft: float) -> str:
     table = _table_2d(moment.alpha_rad, moment.delta_rad, moment.cm_grid, "aero/alpha-rad", delta_var,
                       indent="      ")
-    body = (f"    <sum>\n{table}\n      <product><value>{_num(moment.cm_q_per_rad)}</value>{_qhat(half_chord_ft)}</product>\n"
-            "    </sum>")
+    damping = f"<product><value>{_num(moment.cm_q_per_rad)}</value>{_qhat(half_chord_ft)}</product>"
+    body = f"    <sum>\n{table}\n      {damping}\n    </sum>"
     return _function("aero/function/skijump-cm", "pitching moment coefficient about the CG, "
                      "table C_m(alpha, delta) + C_mq q c/2V", body)
 
