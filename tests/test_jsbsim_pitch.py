@@ -138,7 +138,7 @@ def test_scheduled_effector_follows_q_in_the_model(tmp_path):
     ses = pool.take(model_files(flyout, Planet.flat()), setup, 1)[0]  # the last one flown
     assert ses.get(Q_PROPERTY) == pytest.approx(h["q_nd"].iloc[-1], rel=1e-9)  # JSBSim: from its airspeed
     assert ses.get(SCHEDULED_DELTA_PROPERTY) == pytest.approx(h["delta_deg"].iloc[-1] * DEG, abs=1e-15)
-    found = launch_speed(flyout, 0.52, sol.v_launch_kt, setup, rel_tol=1e-5, bracketing=JSBSIM_NEAR_BRACKETING,
+    found = launch_speed(flyout, 0.52, sol.v_launch_kt, setup, rel_tol=1e-4, bracketing=JSBSIM_NEAR_BRACKETING,
                          pool=pool)
     assert found.found, found.reason
     assert abs(found.v_launch_kt / sol.v_launch_kt - 1) < REL, (found.v_launch_kt, sol.v_launch_kt)
@@ -191,7 +191,7 @@ def test_cli_stick_fixed_json(capsys):
     assert code == 0, err
     data = json.loads(out)
     assert data["elevator_deg"] == -2.2 and data["q_exit_deg_s"] == 3.0 and data["alpha_exit_deg"] == 0.5
-    assert data["psi_launch_deg"] == pytest.approx(15.5)
+    assert data["psi_launch_deg"] == 15.5
     inputs = data["inputs"]
     assert inputs["elevator_deg"] == "-2.2" and inputs["q_exit_deg_s"] == 3.0 and inputs["alpha_exit_deg"] == 0.5
     assert inputs["law"] == "stick-fixed"

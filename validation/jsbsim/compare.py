@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 
 from aircraft import DEG, Aircraft, InfeasibleError, InputError, load_aircraft
-from aircraft.constants import G0_FT_S2
+from aircraft.constants import G0_FT_S2, deg_out
 from aircraft.progress import bar as progress_bar
 from qdomain import ConstantPitch, Law, OptimumAlpha, QCase, as_law, make_law, solve, solve_batch
 from qdomain.effector import StickFixed
@@ -97,7 +97,7 @@ def _law_keys(flyout: Flyout) -> dict:
     if not type(flyout.law).pitch_dynamics:
         return {"alpha_max_deg": flyout.law.summary(flyout.ramp_rad).get("alpha_max_deg")}
     return {**flyout.law.summary(flyout.ramp_rad),
-            "psi_launch_deg": (flyout.theta_start_rad + flyout.alpha_exit_rad) / DEG}
+            "psi_launch_deg": deg_out(flyout.theta_start_rad + flyout.alpha_exit_rad)}
 
 
 def _controller_text(flyout: Flyout) -> str:
@@ -370,7 +370,7 @@ class StickFixedCase:
 STICK_FIXED_JSBSIM_REL_TOL = 1e-4
 """The JSBSim searches' last bracket, relative: 5 times inside the 0.05 % the comparison is held to; the
 answer, interpolated linearly in the smallest theta inside it, is much closer than that (at 1e-5 the six
-cases of tests/test_jsbsim_pitch.py move by less than 1e-7)."""
+cases of tests/test_jsbsim_pitch.py move by less than 1e-9)."""
 
 
 def stick_fixed_rows(cases, dt_s: float = DT_S, rel_tol: float = STICK_FIXED_JSBSIM_REL_TOL,

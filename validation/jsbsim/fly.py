@@ -218,12 +218,13 @@ def model_files(flyout: Flyout, planet: Planet) -> ModelFiles:
     return write_aircraft(flyout.aircraft, planet, "model", effector=flyout.law if open_loop(flyout) else None)
 
 
-def fly(flyout: Flyout, v_exit_kt, tw: float, setup: JsbsimSetup = JsbsimSetup(), record: bool = False,
+def fly(flyout: Flyout, v_exit_kt, tw: float, setup: JsbsimSetup | None = None, record: bool = False,
         weight_lb: float | None = None, atmosphere: Atmosphere = SEA_LEVEL,
         files: ModelFiles | None = None, pool: SessionPool | None = None) -> list[JsbsimFlight]:
     """Fly ``flyout`` in JSBSim at each exit speed (kt), at T/W ``tw``; all together, one instance each.
-    ``files``: a model already written (default: ``model_files`` of the fly-out); ``pool``: JSBSim
-    instances to reuse (and to return them to)."""
+    ``setup``: default ``JsbsimSetup.of(flyout)``; ``files``: a model already written (default:
+    ``model_files`` of the fly-out); ``pool``: JSBSim instances to reuse (and to return them to)."""
+    setup = JsbsimSetup.of(flyout) if setup is None else setup
     if flyout.ideal and flyout.law.held_attitude(flyout.ramp_rad) is None:
         raise InputError(f"the ideal controller is flown in JSBSim for laws that hold an attitude (an exact "
                          f"attitude hold), not for {flyout.law.name}; use the default controller")
@@ -341,13 +342,14 @@ def search_launch_speed(fly_fn, v_guess_kt: float, rel_tol: float = 1e-5, speeds
                              r.evaluations, r.reason[0])
 
 
-def launch_speed(flyout: Flyout, tw: float, v_guess_kt: float, setup: JsbsimSetup = JsbsimSetup(),
+def launch_speed(flyout: Flyout, tw: float, v_guess_kt: float, setup: JsbsimSetup | None = None,
                  rel_tol: float = 1e-5, speeds_per_round: int = 4, weight_lb: float | None = None,
                  atmosphere: Atmosphere = SEA_LEVEL, bracketing: Bracketing = JSBSIM_BRACKETING,
                  pool: SessionPool | None = None) -> JsbsimLaunchSpeed:
     """The JSBSim launch speed of ``flyout`` at T/W ``tw`` (see ``search_launch_speed``); the JSBSim instances
-    are reused from round to round (``pool``: also from another search)."""
+    are reused from round to round (``pool``: also from another search); ``setup``: as for ``fly``."""
     pool = SessionPool() if pool is None else pool
+    setup = JsbsimSetup.of(flyout) if setup is None else setup
     files = model_files(flyout, setup.planet)
     return search_launch_speed(lambda v: fly(flyout, v, tw, setup, weight_lb=weight_lb, atmosphere=atmosphere,
                                              files=files, pool=pool),
