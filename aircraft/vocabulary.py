@@ -211,6 +211,9 @@ TERMS = _terms([
     # JSBSim cross-check
     ("stock", "", "JSBSim's shipped f16 instead of a generated model", "stock f16"),
     ("jsbsim_dt_s", "s", "JSBSim's step", "JSBSim step (s)"),
+    ("jsbsim_rotation_integrator", "", "JSBSim's integrator of the angular rates and the attitude: euler (its "
+                                       "default, rectangular) or ab2 (Adams-Bashforth 2)",
+     "JSBSim rotation integrator"),
     ("max_dtheta_deg", "deg", "largest |theta difference| between the two fly-outs at the same exit speed",
      "max |d theta| (deg)"),
     ("max_dv_kt", "kt", "largest |airspeed difference|", "max |d V| (kt)"),

@@ -20,7 +20,7 @@ import pytest
 from aircraft import DEG, InputError, load_aircraft
 from qdomain import QCase, make_law, solve, solve_batch
 from qdomain.effector import StickFixed
-from validation.jsbsim.compare import StickFixedCase, flyout_of, stick_fixed_rows
+from validation.jsbsim.compare import STICK_FIXED_CASES, flyout_of, stick_fixed_rows
 from validation.jsbsim.fly import JSBSIM_NEAR_BRACKETING, JsbsimSetup, SessionPool, fly, launch_speed, model_files
 from validation.jsbsim.model import DELTA_PROPERTY, Q_PROPERTY, SCHEDULED_DELTA_PROPERTY, Planet
 
@@ -28,18 +28,7 @@ pytestmark = pytest.mark.jsbsim
 
 REL = 5e-4  # the agreement: JSBSim's launch speed within 0.05 % of the Q domain's
 
-# (aircraft, elevator deg, exit pitch rate deg/s, T/W, ramp deg): two settings and two exit rates on the F-4
-# and the F-15 (linear and tabulated pitch models), one case each on the A-10 and the F-16 (nearly neutral
-# static stability). Settings that trim below the stall and fly away (as tests/test_pitch_qdomain.py; the A-10
-# decelerates off the ramp at its nominal T/W 0.34, so it flies at 0.45 from 12 deg).
-CASES = [
-    StickFixedCase("F-4", -7.0, 0.0, 0.52, 15.0),
-    StickFixedCase("F-4", -5.0, 3.0, 0.52, 15.0),
-    StickFixedCase("A-10", -6.0, 3.0, 0.45, 12.0),
-    StickFixedCase("F-15", -15.0, 3.0, 0.71, 15.0),
-    StickFixedCase("F-15", -10.0, 0.0, 0.71, 15.0),
-    StickFixedCase("F-16", -2.2, 3.0, 0.57, 15.0),
-]
+CASES = STICK_FIXED_CASES  # two settings and rates on the F-4 and the F-15 (table C_m), the A-10, the F-16
 SHIFT_ELEVATOR_DEG = 0.25
 SHIFT_Q_EXIT_DEG_S = 1.0
 

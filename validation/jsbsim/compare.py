@@ -38,6 +38,7 @@ from .fly import (
     COMPARED,
     DT_S,
     JSBSIM_NEAR_BRACKETING,
+    PITCH_DYNAMICS_INTEGRATORS,
     JsbsimLaunchSpeed,
     JsbsimSetup,
     SessionPool,
@@ -52,8 +53,8 @@ from .model import Planet, model_name
 from .session import JsbsimError
 from .stock_f16 import gap_study
 
-__all__ = ["CrosscheckResult", "JsbsimError", "StickFixedCase", "compare_histories", "crosscheck",
-           "crosscheck_figure", "flyout_of", "stick_fixed_rows"]
+__all__ = ["STICK_FIXED_CASES", "CrosscheckResult", "JsbsimError", "StickFixedCase", "compare_histories",
+           "crosscheck", "crosscheck_figure", "flyout_of", "stick_fixed_integrator_study", "stick_fixed_rows"]
 
 
 class CrosscheckResult(dict):
@@ -373,8 +374,23 @@ answer, interpolated linearly in the smallest theta inside it, is much closer th
 cases of tests/test_jsbsim_pitch.py move by less than 1e-9)."""
 
 
-def stick_fixed_rows(cases, dt_s: float = DT_S, rel_tol: float = STICK_FIXED_JSBSIM_REL_TOL,
-                     speeds_per_round: int = 4, verbose: bool = False, progress: bool = False) -> pd.DataFrame:
+STICK_FIXED_CASES = (
+    StickFixedCase("F-4", -7.0, 0.0, 0.52, 15.0),
+    StickFixedCase("F-4", -5.0, 3.0, 0.52, 15.0),
+    StickFixedCase("A-10", -6.0, 3.0, 0.45, 12.0),
+    StickFixedCase("F-15", -15.0, 3.0, 0.71, 15.0),
+    StickFixedCase("F-15", -10.0, 0.0, 0.71, 15.0),
+    StickFixedCase("F-16", -2.2, 3.0, 0.57, 15.0),
+)
+"""Stick-fixed cases JSBSim is compared on: two settings and two exit rates on the F-4 and the F-15 (linear and
+tabulated pitch models), one each on the A-10 and the F-16 (nearly neutral static stability); settings that
+trim below the stall and fly away (tests/test_pitch_qdomain.py's). The A-10 decelerates off the ramp at its
+nominal T/W 0.34, so it flies at 0.45 from 12 deg."""
+
+
+def stick_fixed_rows(cases=STICK_FIXED_CASES, dt_s: float = DT_S, rel_tol: float = STICK_FIXED_JSBSIM_REL_TOL,
+                     speeds_per_round: int = 4, verbose: bool = False, progress: bool = False,
+                     integrators=PITCH_DYNAMICS_INTEGRATORS) -> pd.DataFrame:
     """The stick-fixed law flown by JSBSim (the effector held in the generated model, sim's world) beside the
     Q domain, one row per case.
 
@@ -391,6 +407,9 @@ def stick_fixed_rows(cases, dt_s: float = DT_S, rel_tol: float = STICK_FIXED_JSB
         Exit speeds flown together in each round of a search (one JSBSim instance each, reused).
     progress : bool
         Cases done, on stderr.
+    integrators : tuple or None
+        JSBSim's integrators (``JsbsimSetup.integrators``; None: JSBSim's defaults, rectangular Euler for the
+        rotation). Default: Adams-Bashforth 2 for the rotation, as every law that sets the effector flies.
 
     Returns
     -------
@@ -425,8 +444,8 @@ def stick_fixed_rows(cases, dt_s: float = DT_S, rel_tol: float = STICK_FIXED_JSB
             if not sol.feasible:
                 row["reason"] = f"Q domain: {sol.reason}"
             else:
-                found = launch_speed(flyout, qc.tw, float(sol.v_launch_kt), JsbsimSetup.of(flyout, dt_s, verbose),
-                                     rel_tol, speeds_per_round,
+                setup = JsbsimSetup.of(flyout, dt_s, verbose, integrators=integrators)
+                found = launch_speed(flyout, qc.tw, float(sol.v_launch_kt), setup, rel_tol, speeds_per_round,
                                      bracketing=JSBSIM_NEAR_BRACKETING, pool=pool)
                 row.update(v_launch_kt_q=float(sol.v_launch_kt), flyouts=found.flyouts)
                 if found.found:
@@ -437,6 +456,20 @@ def stick_fixed_rows(cases, dt_s: float = DT_S, rel_tol: float = STICK_FIXED_JSB
             rows.append(row)
             bar.update(1)
     return pd.DataFrame(rows)
+
+
+def stick_fixed_integrator_study(cases=STICK_FIXED_CASES, steps_s=(DT_S, DT_S / 2), rel_tol: float = 1e-6,
+                                 progress: bool = False) -> pd.DataFrame:
+    """``stick_fixed_rows`` with JSBSim's rotation integrated by its default rectangular Euler and by
+    Adams-Bashforth 2, each at every step of ``steps_s`` (s): the table of validation/notes/jsbsim.md, one row
+    per case, integrator (``jsbsim_rotation_integrator``: euler or ab2) and step."""
+    frames = []
+    for name, integrators in (("euler", None), ("ab2", PITCH_DYNAMICS_INTEGRATORS)):
+        for step in steps_s:
+            frame = stick_fixed_rows(cases, step, rel_tol, progress=progress, integrators=integrators)
+            frame.insert(frame.columns.get_loc("jsbsim_dt_s"), "jsbsim_rotation_integrator", name)
+            frames.append(frame)
+    return pd.concat(frames, ignore_index=True)
 
 
 def main():
@@ -474,6 +507,22 @@ def main():
         print(f"  {key}: {value}")
     full["stock f16"] = dict(stock)
     print(f"kept in {keep('jsbsim_crosscheck', full)}")
+    stick_fixed_main()
+
+
+def stick_fixed_main():
+    """The stick-fixed integrator study (``stick_fixed_integrator_study``), printed and kept in
+    validation/results/jsbsim_stick_fixed.json."""
+    import time
+
+    from .. import keep
+    t0 = time.perf_counter()
+    study = stick_fixed_integrator_study(progress=True)
+    cols = ["aircraft", "tw", "ramp_deg", "elevator_deg", "q_exit_deg_s", "jsbsim_rotation_integrator", "jsbsim_dt_s",
+            "v_launch_kt_q", "v_launch_kt_jsbsim", "launch_rel_diff_jsbsim_vs_q", "flyouts"]
+    print(f"\nstick fixed, JSBSim against the Q domain ({time.perf_counter() - t0:.1f} s):")
+    print(study[cols].to_string(index=False))
+    print(f"kept in {keep('jsbsim_stick_fixed', {'rows': study.to_dict(orient='records')})}")
 
 
 if __name__ == "__main__":

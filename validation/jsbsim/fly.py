@@ -71,9 +71,10 @@ class JsbsimSetup:
     @classmethod
     def of(cls, flyout: Flyout, dt_s: float = DT_S, verbose: bool = False, **options) -> "JsbsimSetup":
         """The setup a fly-out is flown with: JSBSim's default integrators, except for a law that sets the
-        effector (no controller: the aircraft's own pitch dynamics), PITCH_DYNAMICS_INTEGRATORS."""
-        integrators = PITCH_DYNAMICS_INTEGRATORS if open_loop(flyout) else None
-        return cls(dt_s=dt_s, verbose=verbose, integrators=integrators, **options)
+        effector (no controller: the aircraft's own pitch dynamics), PITCH_DYNAMICS_INTEGRATORS; ``options``:
+        the other fields (``integrators`` given: those, None being JSBSim's defaults)."""
+        options.setdefault("integrators", PITCH_DYNAMICS_INTEGRATORS if open_loop(flyout) else None)
+        return cls(dt_s=dt_s, verbose=verbose, **options)
 
     def describe(self) -> dict:
         return {"dt_s": self.dt_s, "planet": self.planet.name, "planet_radius_ft": self.planet.radius_ft,
