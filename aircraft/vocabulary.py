@@ -212,6 +212,9 @@ TERMS = _terms([
     # JSBSim cross-check
     ("stock", "", "JSBSim's shipped f16 instead of a generated model", "stock f16"),
     ("jsbsim_dt_s", "s", "JSBSim's step", "JSBSim step (s)"),
+    ("jsbsim_rotation_integrator", "", "JSBSim's integrator of the angular rates and the attitude: euler (its "
+                                       "default, rectangular) or ab2 (Adams-Bashforth 2)",
+     "JSBSim rotation integrator"),
     ("max_dtheta_deg", "deg", "largest |theta difference| between the two fly-outs at the same exit speed",
      "max |d theta| (deg)"),
     ("max_dv_kt", "kt", "largest |airspeed difference|", "max |d V| (kt)"),
@@ -301,6 +304,8 @@ TERMS = _terms([
     ("v_trim_kt_constant_psi", "kt", "trim speed of constant psi (where its theta reaches 0)",
      "trim speed, constant psi (kt)"),
     ("psi_launch_deg", "deg", "pitch attitude at the launch point", "psi at launch (deg)"),
+    ("elevator_trim_deg", "deg", "the effector setting that trims: scheduled law, the schedule's last setting; stock "
+                                 "f16, one per alpha of the extracted polar", "trim elevator (deg)"),
     ("ramp_profile", "", "rollup: arc, or the path of a (distance, height) profile", "ramp profile"),
     ("ramp_source", "", "rollup: where the ramp profile comes from", "ramp source"),
     ("radius_ft", "ft", "rollup: the arc's radius", "radius (ft)"),
