@@ -357,6 +357,14 @@ def stick_fixed_section(quick: bool, jsbsim_rows=None) -> tuple[Section, list, d
     return sec, checks, {}
 
 
+def _stick_jsbsim_rows(quick: bool):
+    """JSBSim flying the stick-fixed law (validation.jsbsim.compare.STICK_FIXED_CASES; the quick report: the
+    F-16's case alone)."""
+    from ..jsbsim.compare import STICK_FIXED_CASES, stick_fixed_rows
+    cases = [c for c in STICK_FIXED_CASES if c.aircraft in QUICK_STICK_AIRCRAFT] if quick else STICK_FIXED_CASES
+    return stick_fixed_rows(cases)
+
+
 def _nan_min(values) -> float:
     values = np.asarray(values, float)
     return float(np.nanmin(values)) if values.size else math.nan
@@ -688,8 +696,8 @@ SECTIONS = {
     "ground": lambda quick, workers, with_jsbsim: ground_section(quick, with_jsbsim),
     "montecarlo": lambda quick, workers, with_jsbsim: montecarlo_section(quick, workers),
     "optimal": lambda quick, workers, with_jsbsim: optimal_section(quick),
-    # JSBSim's stick-fixed rows (validation/jsbsim) go in as jsbsim_rows=... when with_jsbsim, once they exist
-    "stick": lambda quick, workers, with_jsbsim: stick_fixed_section(quick),
+    "stick": lambda quick, workers, with_jsbsim: stick_fixed_section(quick,
+                                                                     _stick_jsbsim_rows if with_jsbsim else None),
     "figures": lambda quick, workers, with_jsbsim: figures_section(quick),
 }
 """The sections after the headline, in page order: key -> build(quick, workers, with_jsbsim) -> (Section, checks,
