@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from typing import ClassVar, Protocol
 
 import numpy as np
-from scipy.interpolate import CubicSpline, RegularGridInterpolator
+from scipy.interpolate import CubicSpline
 
 from .constants import DEG
 from .errors import InputError
@@ -263,6 +263,25 @@ class LinearPitch:
         return np.full(np.broadcast(np.asarray(alpha_rad), np.asarray(delta_rad)).shape,
                        self.cm_delta_per_rad)
 
+    @property
+    def stack_key(self) -> str:
+        """Every linear model stacks with every other."""
+        return "linear"
+
+    @classmethod
+    def stack(cls, models) -> "LinearPitch":
+        """One model whose parameters are arrays, element i those of ``models[i]`` (as ``AnalyticAero.stack``)."""
+        return cls(*(np.array([getattr(m, f) for m in models], dtype=float) for f in _LINEAR_PITCH_FIELDS))
+
+    def take(self, indices) -> "LinearPitch":
+        """Members ``indices`` of a stacked model; a scalar model is itself."""
+        if np.ndim(self.cm0) == 0:
+            return self
+        return LinearPitch(*(np.asarray(getattr(self, f))[indices] for f in _LINEAR_PITCH_FIELDS))
+
+
+_LINEAR_PITCH_FIELDS = ("cm0", "cm_alpha_per_rad", "cm_q_per_rad", "cm_delta_per_rad")
+
 
 @dataclass(frozen=True, eq=False)
 class TabulatedPitch:
@@ -272,15 +291,19 @@ class TabulatedPitch:
     delta_rad: np.ndarray
     cm_grid: np.ndarray  # shape (len(alpha), len(delta))
     cm_q_per_rad: float
-    _interp: RegularGridInterpolator = field(init=False, repr=False)
+    _axes: tuple = field(init=False, repr=False)  # (alpha, delta, the grid row by row, len(delta))
 
     def __post_init__(self):
         grid = np.asarray(self.cm_grid, dtype=float)
         if grid.shape != (len(self.alpha_rad), len(self.delta_rad)):
             raise InputError("C_m grid shape does not match its alpha and delta axes")
-        interp = RegularGridInterpolator((np.asarray(self.alpha_rad), np.asarray(self.delta_rad)), grid,
-                                         method="linear", bounds_error=False, fill_value=None)
-        object.__setattr__(self, "_interp", interp)
+        for name in ("alpha_rad", "delta_rad"):
+            axis = np.asarray(getattr(self, name), dtype=float)
+            if axis.ndim != 1 or axis.size < 2 or np.any(np.diff(axis) <= 0):
+                raise InputError(f"C_m table {name.split('_')[0]} must be a strictly increasing list of at least "
+                                 "2 values")
+        ax, dx = np.asarray(self.alpha_rad, dtype=float), np.asarray(self.delta_rad, dtype=float)
+        object.__setattr__(self, "_axes", (ax, dx, np.ascontiguousarray(grid).ravel(), dx.size))
 
     def kernel_model(self) -> TabulatedPitchModel:
         """This table for the compiled kernel (sim.kernel): its axes, grid, damping and the half-step of the
@@ -293,15 +316,27 @@ class TabulatedPitch:
     def _cm_delta_step(self) -> float:
         return 0.5 * float(np.min(np.diff(self.delta_rad)))
 
-    def _points(self, alpha_rad, delta_rad):
-        a, d = np.broadcast_arrays(np.asarray(alpha_rad, float), np.asarray(delta_rad, float))
-        a = np.clip(a, self.alpha_rad[0], self.alpha_rad[-1])
-        d = np.clip(d, self.delta_rad[0], self.delta_rad[-1])
-        return np.stack([a.ravel(), d.ravel()], axis=-1), a.shape
+    def _grid(self, alpha_rad, delta_rad):
+        """The bilinear interpolant of the grid at (alpha, delta), each clipped to its axis (held at the edges),
+        elementwise with one search per axis for the whole array (the Q-domain integrator calls this at every
+        stage of every step). The terms are summed in scipy's RegularGridInterpolator order, so the values are
+        that interpolator's to the last bit; the compiled kernel's ``_bilinear`` pairs them (last-bit
+        differences)."""
+        ax, dx, flat, nd = self._axes
+        a = np.minimum(np.maximum(alpha_rad, ax[0]), ax[-1])
+        d = np.minimum(np.maximum(delta_rad, dx[0]), dx[-1])
+        i = np.searchsorted(ax[1:-1], a, side="right")  # the cell: 0 to len - 2, the last closed
+        j = np.searchsorted(dx[1:-1], d, side="right")
+        ta = (a - ax[i]) / (ax[i + 1] - ax[i])
+        td = (d - dx[j]) / (dx[j + 1] - dx[j])
+        k = i * nd + j
+        ua, ud = 1.0 - ta, 1.0 - td
+        return (flat.take(k) * ua * ud + flat.take(k + 1) * ua * td
+                + flat.take(k + nd) * ta * ud + flat.take(k + nd + 1) * ta * td)
 
     def cm(self, alpha_rad, delta_rad, qhat):
-        pts, shape = self._points(alpha_rad, delta_rad)
-        return self._interp(pts).reshape(shape) + self.cm_q_per_rad * np.asarray(qhat)
+        a, d = np.broadcast_arrays(np.asarray(alpha_rad, float), np.asarray(delta_rad, float))
+        return self._grid(a, d) + self.cm_q_per_rad * np.asarray(qhat)
 
     def cm_delta(self, alpha_rad, delta_rad):
         """Local dC_m/d delta (per rad): a central difference across the grid spacing, taken inside
@@ -309,3 +344,18 @@ class TabulatedPitch:
         step = self._cm_delta_step()
         d = np.clip(delta_rad, self.delta_rad[0] + step, self.delta_rad[-1] - step)
         return (self.cm(alpha_rad, d + step, 0.0) - self.cm(alpha_rad, d - step, 0.0)) / (2 * step)
+
+    @property
+    def stack_key(self) -> int:
+        """A table stacks only with itself."""
+        return id(self)
+
+    @classmethod
+    def stack(cls, models) -> "TabulatedPitch":
+        first = models[0]
+        if any(m is not first for m in models):
+            raise ValueError("tables stack only with themselves: group members by stack_key")
+        return first
+
+    def take(self, indices) -> "TabulatedPitch":
+        return self

@@ -75,14 +75,11 @@ def _rms(v):
 
 
 def _crossed(g_old, g_new, direction):
-    up = (g_old <= 0) & (g_new >= 0)
-    down = (g_old >= 0) & (g_new <= 0)
-    both = (up | down) & ~((g_old == 0) & (g_new == 0))
     if direction > 0:
-        return up & (g_old != 0)
+        return (g_old < 0) & (g_new >= 0)
     if direction < 0:
-        return down & (g_old != 0)
-    return both & (g_old != 0)
+        return (g_old > 0) & (g_new <= 0)
+    return ((g_old < 0) & (g_new >= 0)) | ((g_old > 0) & (g_new <= 0))
 
 
 def _dense_coef(K):
@@ -104,7 +101,7 @@ def _locate(event, x0, h, y0, coef, idx, g0, g1, tol=1e-15):
     for _ in range(100):
         denom = gb - ga
         s = np.where(denom != 0, b - gb * (b - a) / np.where(denom != 0, denom, 1.0), 0.5 * (a + b))
-        s = np.clip(s, a, b)
+        s = np.minimum(np.maximum(s, a), b)
         gs = event.fun(x0 + s * h, _dense_eval(y0, h, coef, s), idx)
         keep_b = np.sign(gs) == np.sign(ga)  # root in [s, b]
         ga = np.where(keep_b, gs, np.where(side == -1, 0.5 * ga, ga))
@@ -143,6 +140,11 @@ def solve_batch_ivp(fun: Callable, x0, y0, x_end, events: Sequence[Event] = (), 
     step size underflows because fun is not finite there (SINGULAR: the equation has no solution
     past that point), or after max_steps attempted steps.
     """
+    with np.errstate(all="ignore"):  # a member's fun may be infinite or NaN: that member's step is refused
+        return _solve(fun, x0, y0, x_end, events, rtol, atol, max_steps, dense_output)
+
+
+def _solve(fun, x0, y0, x_end, events, rtol, atol, max_steps, dense_output) -> BatchSolution:
     x = np.array(x0, dtype=float)
     y = np.array(y0, dtype=float)
     n, m = y.shape
@@ -175,24 +177,24 @@ def solve_batch_ivp(fun: Callable, x0, y0, x_end, events: Sequence[Event] = (), 
         hs = da * hh
         K = np.empty((ia.size, _STAGES + 1, m))
         K[:, 0] = fa
-        with np.errstate(all="ignore"):
-            for s in range(1, _STAGES):
-                dy = np.einsum("ksm,s->km", K[:, :s], _A[s, :s]) * hs[:, None]
-                K[:, s] = fun(xa + _C[s] * hs, ya + dy, ia)
-            y_new = ya + hs[:, None] * np.einsum("ksm,s->km", K[:, :_STAGES], _B)
-            x_new = np.where(last, x_end[ia], xa + hs)
-            f_new = fun(x_new, y_new, ia)
-            K[:, _STAGES] = f_new
-            err = hs[:, None] * np.einsum("ksm,s->km", K, _E)
-            scale = atol + rtol * np.maximum(np.abs(ya), np.abs(y_new))
-            err_norm = _rms(err / scale)
+        hcol = hs[:, None]
+        for s in range(1, _STAGES):
+            dy = np.einsum("ksm,s->km", K[:, :s], _A[s, :s]) * hcol
+            K[:, s] = fun(xa + _C[s] * hs, ya + dy, ia)
+        y_new = ya + hcol * np.einsum("ksm,s->km", K[:, :_STAGES], _B)
+        x_new = np.where(last, x_end[ia], xa + hs)
+        f_new = fun(x_new, y_new, ia)
+        K[:, _STAGES] = f_new
+        err = hcol * np.einsum("ksm,s->km", K, _E)
+        scale = atol + rtol * np.maximum(np.abs(ya), np.abs(y_new))
+        err_norm = _rms(err / scale)
         finite = np.all(np.isfinite(K), axis=(1, 2)) & np.all(np.isfinite(y_new), axis=1) & np.isfinite(err_norm)
         accept = finite & (err_norm < 1.0)
         attempts[ia] += 1
 
-        with np.errstate(divide="ignore"):
-            grow = np.where(err_norm == 0, MAX_FACTOR, SAFETY * err_norm ** _ERR_EXP)
-        factor = np.where(accept, np.clip(grow, MIN_FACTOR, MAX_FACTOR), np.clip(grow, MIN_FACTOR, 1.0))
+        grow = np.where(err_norm == 0, MAX_FACTOR, SAFETY * err_norm ** _ERR_EXP)
+        floor = np.maximum(grow, MIN_FACTOR)
+        factor = np.where(accept, np.minimum(floor, MAX_FACTOR), np.minimum(floor, 1.0))
         factor = np.where(accept & rejected_last[ia], np.minimum(factor, 1.0), factor)
         factor = np.where(finite, factor, 0.25)
         h[ia] = hh * factor
@@ -210,17 +212,21 @@ def solve_batch_ivp(fun: Callable, x0, y0, x_end, events: Sequence[Event] = (), 
         if acc.size == 0:
             continue
         ib = ia[acc]
-        coef = _dense_coef(K[acc]) if (events or dense_output) else None
-        stop_x, stop_y = x_new[acc].copy(), y_new[acc].copy()
+        # the interpolant of every accepted step when it is kept, else only of the steps where an event fell
+        coef = _dense_coef(K[acc]) if dense_output else None
+        xs_acc, hs_acc, ys_acc = xa[acc], hs[acc], ya[acc]
+        x_acc, y_acc = x_new[acc], y_new[acc]  # one pair of arrays for every event (an event may cache on them)
+        stop_x, stop_y = x_acc.copy(), y_acc.copy()
         stopped = np.zeros(acc.size, dtype=bool)
         first_sigma = np.full(acc.size, np.inf)
         for e, ev in enumerate(events):
-            g_new = np.asarray(ev.fun(x_new[acc], y_new[acc], ib), dtype=float)
-            hit = np.nonzero(_crossed(g[e][ib], g_new, ev.direction))[0]
+            g_new = np.asarray(ev.fun(x_acc, y_acc, ib), dtype=float)
+            g_old = g[e][ib]
+            hit = np.nonzero(_crossed(g_old, g_new, ev.direction))[0]
             if hit.size:
-                xe, ye = _locate(ev, xa[acc][hit], hs[acc][hit], ya[acc][hit], coef[hit], ib[hit],
-                                 g[e][ib][hit], g_new[hit])
-                sig = (xe - xa[acc][hit]) / hs[acc][hit]
+                coef_hit = coef[hit] if dense_output else _dense_coef(K[acc[hit]])
+                xe, ye = _locate(ev, xs_acc[hit], hs_acc[hit], ys_acc[hit], coef_hit, ib[hit], g_old[hit], g_new[hit])
+                sig = (xe - xs_acc[hit]) / hs_acc[hit]
                 for k, j in enumerate(hit):
                     if stopped[j] and sig[k] > first_sigma[j]:
                         continue  # past an earlier terminal event in this step
@@ -233,7 +239,7 @@ def solve_batch_ivp(fun: Callable, x0, y0, x_end, events: Sequence[Event] = (), 
             g[e][ib] = g_new
         if dense_output:
             for j, i in enumerate(ib):
-                segments[i].append((xa[acc][j], hs[acc][j], ya[acc][j], coef[j]))
+                segments[i].append((xs_acc[j], hs_acc[j], ys_acc[j], coef[j]))
         x[ib], y[ib], f[ib] = stop_x, stop_y, f_new[acc]
         n_steps[ib] += 1
         status[ib[stopped]] = TERMINAL_EVENT

@@ -267,7 +267,7 @@ class Scheduled(_EffectorLaw):
 
     @classmethod
     def stack(cls, laws, ramps_rad) -> "_ScheduleStack":
-        return _ScheduleStack(tuple(laws))
+        return _ScheduleStack.of(laws)
 
     def take(self, idx) -> "Scheduled":
         return self
@@ -275,21 +275,35 @@ class Scheduled(_EffectorLaw):
 
 @dataclass(frozen=True, eq=False)
 class _ScheduleStack:
-    """Scheduled laws of a batch, one per member (their tables differ in length)."""
+    """Scheduled laws of a batch: the distinct laws (their tables differ in length) and each member's index
+    into them (a search flies one law at many exit speeds: one interpolation per distinct law)."""
 
     laws: tuple
+    which: np.ndarray
+
+    @classmethod
+    def of(cls, laws) -> "_ScheduleStack":
+        distinct = list({id(law): law for law in laws}.values())
+        where = {id(law): j for j, law in enumerate(distinct)}
+        return cls(tuple(distinct), np.array([where[id(law)] for law in laws], dtype=int))
 
     @property
     def alpha_exit_rad(self):
-        return np.array([law.alpha_exit_rad for law in self.laws])
+        return np.array([law.alpha_exit_rad for law in self.laws])[self.which]
 
     @property
     def q_exit_rad_s(self):
-        return np.array([law.q_exit_rad_s for law in self.laws])
+        return np.array([law.q_exit_rad_s for law in self.laws])[self.which]
 
     def take(self, idx) -> "_ScheduleStack":
-        return _ScheduleStack(tuple(self.laws[i] for i in np.atleast_1d(idx)))
+        return _ScheduleStack(self.laws, self.which[np.atleast_1d(idx)])
 
     def effector_rad(self, q) -> np.ndarray:
         q = np.asarray(q, dtype=float)
-        return np.array([law.effector_rad(x) for law, x in zip(self.laws, q, strict=True)], dtype=float)
+        if len(self.laws) == 1:
+            return self.laws[0].effector_rad(q)
+        out = np.empty(q.shape)
+        for j, law in enumerate(self.laws):
+            sel = self.which == j
+            out[sel] = law.effector_rad(q[sel])
+        return out

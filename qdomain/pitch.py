@@ -40,7 +40,7 @@ MARGIN_SLACK_RAD = 1e-7  # the launch path's smallest theta may miss zero by the
 X_LIMITS = (1e-3, 1.0)  # the launch search's range of Q_exit / Q_trim
 Q_END_FACTOR = 4.0  # a path still falling at this multiple of Q_trim has not settled (fails)
 N_STATE = 7  # theta, psi, u, s~, t~, x~, h~
-STALL, THETA_MIN, AT_TRIM, END = range(4)
+STALL, THETA_MIN, AT_TRIM = range(3)  # the events of a flight; END after them (``_Flight.end_event``)
 
 
 def pitch_constants(case) -> tuple[float, float, float]:
@@ -53,12 +53,13 @@ def pitch_constants(case) -> tuple[float, float, float]:
 
 @dataclass(frozen=True, eq=False)
 class _Group:
-    """Cases sharing an aerodynamic model stack, a pitch model and a law class: per-member arrays."""
+    """Cases sharing an aerodynamic model stack and a law class: per-member arrays. The pitch models are
+    stacked by their ``stack_key`` as the aerodynamic models are (``moments``: each stack, the members it
+    holds and each member's position in it)."""
 
     cases: tuple
     aero: object
-    moments: tuple  # the distinct pitch models of the group's aircraft
-    model: np.ndarray  # each member's index into ``moments``
+    moments: tuple  # (stacked pitch model, member mask, position of each member in the stack)
     law: object
     tau: np.ndarray
     alpha_e: np.ndarray
@@ -74,42 +75,92 @@ class _Group:
         aeros = [c.aircraft.aero for c in cases]
         consts = np.array([pitch_constants(c) for c in cases])
         laws = [c.law for c in cases]
-        moments = list({id(c.aircraft.pitch.moment): c.aircraft.pitch.moment for c in cases}.values())
-        model = np.array([next(j for j, m in enumerate(moments) if m is c.aircraft.pitch.moment) for c in cases])
-        return cls(tuple(cases), type(aeros[0]).stack(aeros), tuple(moments), model,
+        models = [c.aircraft.pitch.moment for c in cases]
+        keys = [m.stack_key for m in models]
+        moments = []
+        for key in dict.fromkeys(keys):
+            mask = np.array([k == key for k in keys])
+            members = np.nonzero(mask)[0]
+            position = np.full(len(cases), -1)
+            position[members] = np.arange(members.size)
+            moments.append((type(models[members[0]]).stack([models[i] for i in members]), mask, position))
+        return cls(tuple(cases), type(aeros[0]).stack(aeros), tuple(moments),
                    type(laws[0]).stack(laws, [c.ramp_rad for c in cases]),
                    np.array([c.tw for c in cases]), np.array([c.aircraft.thrust_angle_rad for c in cases]),
                    np.array([c.aircraft.alpha_stall_rad for c in cases]), np.array([c.ramp_rad for c in cases]),
                    consts[:, 0], consts[:, 1], consts[:, 2], np.asarray(q_trim, dtype=float))
 
-    def accels(self, mem, q, theta, alpha):
-        return path_accels_g(self.aero.take(mem), self.tau[mem], self.alpha_e[mem], q, alpha, theta)
+    def select(self, mem) -> "_Selected":
+        return _Selected(self, np.asarray(mem, dtype=int))
 
-    def cm(self, mem, alpha, delta, qhat):
-        """C_m of members ``mem``, each from its aircraft's pitch model."""
-        if len(self.moments) == 1:
-            return self.moments[0].cm(alpha, delta, qhat)
-        out = np.empty(np.shape(alpha))
-        which = self.model[mem]
-        for j, moment in enumerate(self.moments):
-            sel = which == j
-            if sel.any():
-                out[sel] = moment.cm(alpha[sel], delta[sel], qhat[sel])
+    def accels(self, mem, q, theta, alpha):
+        return self.select(mem).accels(q, theta, alpha)
+
+
+class _Selected:
+    """The group's members ``mem`` (an index array): their models and parameters taken once, for every
+    evaluation at those members (the stages of one integrator step, the events of that step)."""
+
+    def __init__(self, group: _Group, mem: np.ndarray):
+        self.aero = group.aero.take(mem)
+        self.law = group.law.take(mem)
+        self.tau, self.alpha_e, self.eps = group.tau[mem], group.alpha_e[mem], group.eps[mem]
+        self.two_eps_r2 = 2.0 * self.eps * group.r2[mem]
+        self.moments = []  # (pitch model of the members it holds, their rows here, or None: all rows)
+        for moment, mask, position in group.moments:
+            sel = mask[mem]
+            if sel.all():
+                self.moments.append((moment.take(position[mem]), None))
+            elif sel.any():
+                rows = np.nonzero(sel)[0]
+                self.moments.append((moment.take(position[mem[rows]]), rows))
+
+    def accels(self, q, theta, alpha):
+        return path_accels_g(self.aero, self.tau, self.alpha_e, q, alpha, theta)
+
+    def cm(self, alpha, delta, qhat):
+        """C_m of each member from its aircraft's pitch model."""
+        if self.moments[0][1] is None:
+            return self.moments[0][0].cm(alpha, delta, qhat)
+        out = np.empty(alpha.shape)
+        for moment, rows in self.moments:
+            out[rows] = moment.cm(alpha[rows], delta[rows], qhat[rows])
         return out
 
-    def rhs(self, mem, q, y):
+    def rhs(self, q, y):
+        """dy/dQ (the module docstring); NaN rows where F <= 0. Called inside the integrator's errstate."""
         theta, psi, u = y[:, 0], y[:, 1], y[:, 2]
         alpha = psi - theta
-        normal, along = self.accels(mem, q, theta, alpha)
+        normal, along = self.accels(q, theta, alpha)
         sq = np.sqrt(q)
-        eps = self.eps[mem]
-        cm = self.cm(mem, alpha, self.law.take(mem).effector_rad(q), eps * u / (2.0 * sq))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            inv_f = np.where(along > 0.0, 1.0 / along, np.nan)
-            out = np.stack([normal * inv_f / (2.0 * q), u * inv_f / sq, cm * sq * inv_f / (2.0 * eps * self.r2[mem]),
-                            inv_f, inv_f / sq, np.cos(theta) * inv_f, np.sin(theta) * inv_f], axis=1)
+        cm = self.cm(alpha, self.law.effector_rad(q), self.eps * u / (2.0 * sq))
+        out = np.empty((q.size, N_STATE))
+        inv_f = np.where(along > 0.0, 1.0 / along, np.nan)
+        out[:, 0] = normal * inv_f / (2.0 * q)
+        out[:, 1] = u * inv_f / sq
+        out[:, 2] = cm * sq * inv_f / self.two_eps_r2
+        out[:, 3] = inv_f
+        out[:, 4] = inv_f / sq
+        out[:, 5] = np.cos(theta) * inv_f
+        out[:, 6] = np.sin(theta) * inv_f
         out[~np.isfinite(inv_f)] = np.nan
         return out
+
+
+class _Members:
+    """``_Selected`` of the members of one flight at the integrator's index arrays, kept while the same index
+    array (or an equal one) comes back: the batch integrator passes one array to every stage of a step, the
+    accepted members to the events of that step (mostly the same), a part of them to each event search."""
+
+    def __init__(self, group: _Group, mem: np.ndarray):
+        self.group, self.mem = group, mem
+        self._key, self._sel = None, None
+
+    def __call__(self, k) -> _Selected:
+        key = self._key
+        if not (k is key or (key is not None and k.size == key.size and np.array_equal(k, key))):
+            self._key, self._sel = k, self.group.select(self.mem[k])
+        return self._sel
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,6 +175,7 @@ class _Flight:
     margin: np.ndarray
     min_theta: np.ndarray
     along_exit_g: np.ndarray
+    end_event: int  # the index of the END event in this flight's events (AT_TRIM only in a recorded flight)
 
 
 def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
@@ -136,28 +188,40 @@ def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
     y0 = np.zeros((n, N_STATE))
     y0[:, 0], y0[:, 1], y0[:, 2] = theta0, theta0 + alpha_exit, q_exit_rate * group.t_star[mem]
 
+    at = _Members(group, mem)
+    q_trim, stall = group.q_trim[mem], group.stall[mem]
+    last = [None, None, None, None]  # (q, y, k, N): the events of a step share their arrays (batch_ivp)
+
     def normal(q, y, k):
-        return group.accels(mem[k], q, y[:, 0], y[:, 1] - y[:, 0])[0]
+        if not (q is last[0] and y is last[1] and k is last[2]):
+            last[:] = q, y, k, at(k).accels(q, y[:, 0], y[:, 1] - y[:, 0])[0]
+        return last[3]
 
     def end(q, y, k):
-        return np.minimum(normal(q, y, k), (q - group.q_trim[mem[k]]) / group.q_trim[mem[k]])
+        return np.minimum(normal(q, y, k), (q - q_trim[k]) / q_trim[k])
+
+    def at_trim(q, y, k):
+        return q - q_trim[k]
 
     events = [
-        Event(lambda q, y, k: (y[:, 1] - y[:, 0]) - group.stall[mem[k]], terminal=True, direction=1.0),
+        Event(lambda q, y, k: (y[:, 1] - y[:, 0]) - stall[k], terminal=True, direction=1.0),
         Event(normal, terminal=False, direction=1.0),  # N rising through 0: a minimum of theta
-        Event(lambda q, y, k: q - group.q_trim[mem[k]], terminal=False, direction=1.0),
+        Event(at_trim, terminal=False, direction=1.0),
         Event(end, terminal=True, direction=1.0),  # past trim and theta no longer falling
     ]
+    if not dense:  # a search flight keeps no quadratures: it needs no trim point (END then comes third)
+        del events[AT_TRIM]
+    end_event = len(events) - 1
     started_done = end(q_exit, y0, np.arange(n)) >= 0.0
     along_exit = group.accels(mem, q_exit, theta0, alpha_exit)[1]
     slowing = ~(along_exit > 0.0)  # F <= 0 at the exit: Q does not rise from it
     q_end = np.where(started_done | slowing, q_exit, Q_END_FACTOR * group.q_trim[mem])
-    sol = solve_batch_ivp(lambda q, y, k: group.rhs(mem[k], q, y), q_exit, y0, q_end, events, rtol=rtol, atol=atol,
+    sol = solve_batch_ivp(lambda q, y, k: at(k).rhs(q, y), q_exit, y0, q_end, events, rtol=rtol, atol=atol,
                           dense_output=dense)
-    done = ~slowing & (started_done | ((sol.status == TERMINAL_EVENT) & (sol.event == END)))
+    done = ~slowing & (started_done | ((sol.status == TERMINAL_EVENT) & (sol.event == end_event)))
     min_theta = np.array([min(theta0[j], sol.y[j, 0], *(sol.y_events[THETA_MIN][j][:, 0])) for j in range(n)])
     margin = np.where(done, min_theta, -np.inf)
-    return _Flight(mem, q_exit, sol, started_done & ~slowing, margin, min_theta, along_exit)
+    return _Flight(mem, q_exit, sol, started_done & ~slowing, margin, min_theta, along_exit, end_event)
 
 
 def _failure(group, flight, j) -> str:
@@ -177,7 +241,7 @@ def _failure(group, flight, j) -> str:
     if sol.status[j] == SINGULAR:
         return (f"infeasible: the along-path acceleration F falls to 0 {where}: the aircraft stops accelerating "
                 "and the Q-domain path ends there (dQ/ds = 0)")
-    if sol.status[j] == TERMINAL_EVENT and sol.event[j] == END:
+    if sol.status[j] == TERMINAL_EVENT and sol.event[j] == flight.end_event:
         return (f"infeasible: theta falls to {flight.min_theta[j] / DEG:.3f} deg below zero even from an exit "
                 f"at Q = {flight.q_exit[j]:.4g}")
     return f"infeasible: the path did not settle by Q = {q:.4g} (theta still falling, or the integration stopped)"
