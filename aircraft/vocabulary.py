@@ -65,6 +65,9 @@ TERMS = _terms([
     ("max_sink_ft", "ft", "height loss allowed below the highest point reached (0: theta never below zero); in a "
                           "run's row, the height it lost", "sink (ft)"),
     ("sink_allowed_ft", "ft", "height loss allowed", "sink allowed (ft)"),
+    ("sink_ft", "ft", "height the Q-domain launch path loses below its highest point so far (a law that sets the "
+                "effector, with a sink allowed: equal to max_sink_ft, or less where the surface decides)",
+     "sink (ft)"),
     ("stall_alpha_deg", "deg", "stall alpha of the aircraft", "stall alpha (deg)"),
     ("method", "", "launch-speed method: q (Q domain, exact) or time (time-domain search)", "method"),
     ("rows", "", "the rows of a result that is a table (a family: one row a member)", "rows"),

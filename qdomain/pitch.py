@@ -16,7 +16,11 @@ forward in Q by the same batched Dormand-Prince integrator, to the first point p
 is no longer falling (N >= 0). Where F falls to zero, dQ/ds = 0 and every right-hand side is infinite: the
 path is infeasible there (the Q and theta where it happened are the reason). Alpha past the stall limit
 ends the path (infeasible, with the Q and theta). The launch Q is the lowest exit Q whose smallest theta
-on the path is >= 0, by the one launch-speed search (``qdomain.search``), over x = Q_exit / Q_trim.
+on the path is >= 0, by the one launch-speed search (``qdomain.search``), over x = Q_exit / Q_trim. With a
+sink allowed (``max_sink_ft``) the criterion is the time domain's (``sim.monitor``): the height lost below the
+highest point so far at most the allowance, and the surface (EXIT_HEIGHT_FT below the exit) not reached. Height
+is the quadrature h~; its peaks and troughs are where theta crosses zero (events), and the path then ends only
+past trim with theta >= 0 and not falling, so that the whole loss is on it.
 """
 
 import math
@@ -24,9 +28,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aircraft import InputError
+from aircraft import InputError, checks
 from aircraft.constants import DEG, G0_FT_S2
-from aircraft.defaults import SPEEDS_PER_ROUND
+from aircraft.defaults import EXIT_HEIGHT_FT, MAX_SINK_LIMIT_FT, SPEEDS_PER_ROUND
 
 from .batch_ivp import SINGULAR, TERMINAL_EVENT, DenseSegments, Event, solve_batch_ivp
 from .equations import dtheta_dq, path_accels_g, trim_q
@@ -36,7 +40,8 @@ from .solution import PATH_SAMPLES, QPath, QSolution, _infeasible, _trim_check
 LAUNCH_REL_TOL = 1e-6  # last bracket of the launch search, relative; the margin (smallest theta) is smooth
 #                        there, so the interpolated root is good to about LAUNCH_REL_TOL^2 (see qdomain.search)
 SEARCH_RTOL = 1e-9  # integration tolerance of the search's flights (the launch path itself: ``rtol``)
-MARGIN_SLACK_RAD = 1e-7  # the launch path's smallest theta may miss zero by the search flights' error
+MARGIN_SLACK = 1e-7  # the launch path's margin (smallest theta, rad; or, with a sink allowed, the sink and height
+#                      margins in units of l* = W / (rho S g), some 1e-4 ft) may miss zero by the search flights' error
 X_LIMITS = (1e-3, 1.0)  # the launch search's range of Q_exit / Q_trim
 Q_END_FACTOR = 4.0  # a path still falling at this multiple of Q_trim has not settled (fails)
 N_STATE = 7  # theta, psi, u, s~, t~, x~, h~
@@ -69,9 +74,11 @@ class _Group:
     r2: np.ndarray
     t_star: np.ndarray
     q_trim: np.ndarray
+    sink_nd: np.ndarray | None  # the allowed sink / l* of each member; None: theta must stay >= 0
+    floor_nd: np.ndarray  # the surface below the exit (EXIT_HEIGHT_FT) / l*: coming down to it is an impact
 
     @classmethod
-    def of(cls, cases, q_trim):
+    def of(cls, cases, q_trim, max_sink_ft=0.0):
         aeros = [c.aircraft.aero for c in cases]
         consts = np.array([pitch_constants(c) for c in cases])
         laws = [c.law for c in cases]
@@ -88,7 +95,9 @@ class _Group:
                    type(laws[0]).stack(laws, [c.ramp_rad for c in cases]),
                    np.array([c.tw for c in cases]), np.array([c.aircraft.thrust_angle_rad for c in cases]),
                    np.array([c.aircraft.alpha_stall_rad for c in cases]), np.array([c.ramp_rad for c in cases]),
-                   consts[:, 0], consts[:, 1], consts[:, 2], np.asarray(q_trim, dtype=float))
+                   consts[:, 0], consts[:, 1], consts[:, 2], np.asarray(q_trim, dtype=float),
+                   None if max_sink_ft == 0 else np.array([max_sink_ft / c.distance_scale_ft for c in cases]),
+                   np.array([EXIT_HEIGHT_FT / c.distance_scale_ft for c in cases]))
 
     def select(self, mem) -> "_Selected":
         return _Selected(self, np.asarray(mem, dtype=int))
@@ -176,6 +185,8 @@ class _Flight:
     min_theta: np.ndarray
     along_exit_g: np.ndarray
     end_event: int  # the index of the END event in this flight's events (AT_TRIM only in a recorded flight)
+    sink_nd: np.ndarray | None  # with a sink allowed: each flight's sink and lowest height, / l*
+    low_nd: np.ndarray | None
 
 
 def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
@@ -197,8 +208,13 @@ def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
             last[:] = q, y, k, at(k).accels(q, y[:, 0], y[:, 1] - y[:, 0])[0]
         return last[3]
 
+    sink = group.sink_nd is not None
+
     def end(q, y, k):
-        return np.minimum(normal(q, y, k), (q - q_trim[k]) / q_trim[k])
+        past = np.minimum(normal(q, y, k), (q - q_trim[k]) / q_trim[k])
+        # with a sink allowed theta may be below zero at trim: the path ends once it climbs again (as the time
+        # domain's completion needs theta >= 0), so that the whole height loss is on it
+        return np.minimum(past, y[:, 0]) if sink else past
 
     def at_trim(q, y, k):
         return q - q_trim[k]
@@ -206,11 +222,12 @@ def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
     events = [
         Event(lambda q, y, k: (y[:, 1] - y[:, 0]) - stall[k], terminal=True, direction=1.0),
         Event(normal, terminal=False, direction=1.0),  # N rising through 0: a minimum of theta
-        Event(at_trim, terminal=False, direction=1.0),
-        Event(end, terminal=True, direction=1.0),  # past trim and theta no longer falling
     ]
-    if not dense:  # a search flight keeps no quadratures: it needs no trim point (END then comes third)
-        del events[AT_TRIM]
+    if dense:  # the trim point (a search flight keeps no quadratures)
+        events.append(Event(at_trim, terminal=False, direction=1.0))
+    if sink:  # theta through zero: the peaks and troughs of height
+        events.append(Event(lambda q, y, k: y[:, 0], terminal=False, direction=0.0))
+    events.append(Event(end, terminal=True, direction=1.0))  # past trim and theta no longer falling
     end_event = len(events) - 1
     started_done = end(q_exit, y0, np.arange(n)) >= 0.0
     along_exit = group.accels(mem, q_exit, theta0, alpha_exit)[1]
@@ -220,8 +237,27 @@ def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
                           dense_output=dense)
     done = ~slowing & (started_done | ((sol.status == TERMINAL_EVENT) & (sol.event == end_event)))
     min_theta = np.array([min(theta0[j], sol.y[j, 0], *(sol.y_events[THETA_MIN][j][:, 0])) for j in range(n)])
-    margin = np.where(done, min_theta, -np.inf)
-    return _Flight(mem, q_exit, sol, started_done & ~slowing, margin, min_theta, along_exit, end_event)
+    if sink:
+        sink_nd, low_nd = _sink(sol, end_event - 1)
+        margin = np.where(done, np.minimum(group.sink_nd[mem] - sink_nd, group.floor_nd[mem] + low_nd), -np.inf)
+    else:
+        sink_nd = low_nd = None
+        margin = np.where(done, min_theta, -np.inf)
+    return _Flight(mem, q_exit, sol, started_done & ~slowing, margin, min_theta, along_exit, end_event, sink_nd,
+                   low_nd)
+
+
+def _sink(sol, zero_event) -> tuple[np.ndarray, np.ndarray]:
+    """(the largest height loss below the highest point so far, the lowest height) of each flight, both in
+    units of l* = W / (rho S g), from the exit (height 0), the points where theta crosses zero (its peaks and
+    troughs: dh~/dQ = sin(theta) / F) and the end of the flight."""
+    n = sol.x.size
+    sink, low = np.zeros(n), np.zeros(n)
+    for j in range(n):
+        h = np.concatenate([[0.0], sol.y_events[zero_event][j][:, 6], [sol.y[j, 6]]])
+        sink[j] = float(np.max(np.maximum.accumulate(h) - h))
+        low[j] = float(np.min(h))
+    return sink, low
 
 
 def _failure(group, flight, j) -> str:
@@ -242,6 +278,11 @@ def _failure(group, flight, j) -> str:
         return (f"infeasible: the along-path acceleration F falls to 0 {where}: the aircraft stops accelerating "
                 "and the Q-domain path ends there (dQ/ds = 0)")
     if sol.status[j] == TERMINAL_EVENT and sol.event[j] == flight.end_event:
+        if flight.sink_nd is not None:
+            scale = case.distance_scale_ft
+            return (f"infeasible: the aircraft sinks {flight.sink_nd[j] * scale:.4g} ft (allowed "
+                    f"{group.sink_nd[flight.mem[j]] * scale:g} ft; lowest {flight.low_nd[j] * scale:.4g} ft, the "
+                    f"surface at -{EXIT_HEIGHT_FT:g} ft) even from an exit at Q = {flight.q_exit[j]:.4g}")
         return (f"infeasible: theta falls to {flight.min_theta[j] / DEG:.3f} deg below zero even from an exit "
                 f"at Q = {flight.q_exit[j]:.4g}")
     return f"infeasible: the path did not settle by Q = {q:.4g} (theta still falling, or the integration stopped)"
@@ -270,9 +311,12 @@ def _check_schedule(group, k, q_launch, q_lo_hi):
 
 
 def solve_pitch_batch(cases, *, rtol: float = 1e-10, atol: float = 1e-12, record_path: bool = False,
-                      rel_tol: float = LAUNCH_REL_TOL) -> list[QSolution]:
-    """Solve cases whose laws set the effector: launch Q (lowest exit Q with theta never below zero),
-    trim, and the path with distance and time, as ``qdomain.solve_batch`` (which calls this)."""
+                      rel_tol: float = LAUNCH_REL_TOL, max_sink_ft: float = 0.0) -> list[QSolution]:
+    """Solve cases whose laws set the effector: launch Q (lowest exit Q with theta never below zero, or with
+    ``max_sink_ft`` > 0 whose path loses at most that height below its highest point so far and stays above
+    the surface EXIT_HEIGHT_FT below the exit), trim, and the path with distance and time, as
+    ``qdomain.solve_batch`` (which calls this)."""
+    checks.number("max_sink_ft", max_sink_ft, 0.0, MAX_SINK_LIMIT_FT, unit="ft")
     cases = list(cases)
     out: list = [None] * len(cases)
     groups: dict = {}
@@ -286,7 +330,7 @@ def solve_pitch_batch(cases, *, rtol: float = 1e-10, atol: float = 1e-12, record
         key = (c.aircraft.aero.stack_key, type(c.law))
         groups.setdefault(key, []).append(i)
     for members in groups.values():
-        group = _Group.of([cases[i] for i in members], [trims[i] for i in members])
+        group = _Group.of([cases[i] for i in members], [trims[i] for i in members], max_sink_ft)
         for i, sol in zip(members, _solve_group(group, rtol, atol, record_path, rel_tol), strict=True):
             out[i] = sol
     return out
@@ -309,7 +353,7 @@ def _solve_group(group, rtol, atol, record_path, rel_tol):
     for k, case in enumerate(group.cases):
         if found.found[k]:
             _check_schedule(group, k, float(flight.q_exit[k]), (found.low[k] * group.q_trim[k],))
-        if not found.found[k] or not flight.margin[k] >= -MARGIN_SLACK_RAD:
+        if not found.found[k] or not flight.margin[k] >= -MARGIN_SLACK:
             reason = _failure(group, flight, k) if not np.isfinite(flight.margin[k]) or not found.found[k] else \
                 f"infeasible: {found.reason[k]}"
             sols.append(_infeasible(case, reason, float(group.q_trim[k])))
@@ -328,8 +372,10 @@ def _solution(group, flight, k, record_path) -> QSolution:
     alpha0 = float(np.broadcast_to(group.law.take(mem).alpha_exit_rad, (1,))[0])
     normal, along = group.accels(mem, np.array([q_l]), np.array([theta0]), np.array([alpha0]))
     path = _path(group, flight, k, y_trim) if record_path else None
+    sink_ft = None if flight.sink_nd is None else float(flight.sink_nd[k]) * case.distance_scale_ft
     return QSolution(case, True, "", float(group.q_trim[k]), q_l, alpha0, float(along[0]), float(normal[0]),
-                     float(dtheta_dq(q_l, normal[0], along[0])), False, *(-float(v) for v in y_trim[3:]), path)
+                     float(dtheta_dq(q_l, normal[0], along[0])), False, *(-float(v) for v in y_trim[3:]), path,
+                     sink_ft)
 
 
 def _path(group, flight, k, y_trim) -> QPath:

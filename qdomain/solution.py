@@ -150,6 +150,7 @@ class QSolution:
     x_launch_nd: float
     h_launch_nd: float
     path: QPath | None = None
+    sink_ft: float | None = None  # with a sink allowed (a law that sets the effector): the launch path's sink
 
     @property
     def v_trim_kt(self) -> float:
@@ -196,6 +197,8 @@ class QSolution:
             "temp_offset_c": c.atmosphere.temp_offset_c, "density_slug_ft3": c.rho,
             **c.law.summary(c.ramp_rad),
         }
+        if self.sink_ft is not None:
+            out["sink_ft"] = self.sink_ft
         return out
 
     def to_frame(self) -> pd.DataFrame:

@@ -95,7 +95,7 @@ class _Members:
 
 
 def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: bool = False,
-                theta_stop_rad=None, q_stop=None) -> list[QSolution]:
+                theta_stop_rad=None, q_stop=None, max_sink_ft: float = 0.0) -> list[QSolution]:
     """Solve many cases: one vectorized integration for all analytic models, one per table.
 
     Parameters
@@ -108,6 +108,9 @@ def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: b
     theta_stop_rad, q_stop : float or sequence of float, optional
         Continue a path past the launch point, to this climb angle (rad) or Q (for plotting); the launch
         values are unaffected.
+    max_sink_ft : float
+        Height loss allowed below the highest point so far, ft (0: theta never below zero). Only the laws that
+        set the effector (flown forward from the exit) have a sink criterion in the Q domain.
 
     Returns
     -------
@@ -116,6 +119,12 @@ def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: b
     """
     cases = list(cases)
     n = len(cases)
+    ideal = [c.law.name for c in cases if not type(c.law).pitch_dynamics]
+    if max_sink_ft != 0 and ideal:
+        raise InputError(f"`max_sink_ft` {max_sink_ft:g} ft: law {ideal[0]}'s Q-domain solution runs back from its "
+                         "trim point and gives the no-sink launch speed only; a sink is allowed in the Q domain for "
+                         "the laws that set the effector (stick-fixed, scheduled), or in the time domain "
+                         "(launch-speed --method time)")
     if any(type(c.law).pitch_dynamics for c in cases):  # the laws set by the effector: eq 2.28 with 2.21
         pitch = [i for i, c in enumerate(cases) if type(c.law).pitch_dynamics]
         if theta_stop_rad is not None or q_stop is not None:
@@ -123,7 +132,7 @@ def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: b
         rest = [i for i in range(n) if i not in set(pitch)]
         out: list = [None] * n
         for i, sol in zip(pitch, solve_pitch_batch([cases[i] for i in pitch], rtol=rtol, atol=atol,
-                                                   record_path=record_path), strict=True):
+                                                   record_path=record_path, max_sink_ft=max_sink_ft), strict=True):
             out[i] = sol
         for i, sol in zip(rest, solve_batch([cases[i] for i in rest], rtol=rtol, atol=atol,
                                             record_path=record_path) if rest else [], strict=True):

@@ -255,7 +255,7 @@ def _print_json(args, result) -> None:
 def cmd_qsolve(args, outputs: OutputSet):
     csv = outputs.reserve(args.csv, "csv") if args.csv else None
     case = _case(args, args.tw, args.ramp)
-    sol = solve(case)
+    sol = solve(case, max_sink_ft=args.max_sink_ft)
     if not sol.feasible:
         raise InfeasibleError(sol.reason)
     if csv:
@@ -342,18 +342,16 @@ def cmd_simulate(args, outputs: OutputSet):
 
 def cmd_launch_speed(args, outputs: OutputSet):
     if args.method == "q":
-        if args.max_sink_ft != 0:
-            raise InputError("--method q gives the no-sink launch speed; use --method time with --max-sink-ft")
         law_owns = ("alpha_exit", "q_exit") if LAWS[args.law].pitch_dynamics else ()  # the law's own inputs
         given = [name for name in TIME_DOMAIN if getattr(args, name) is not None and name not in law_owns]
         if given:
             flags = ", ".join("--" + n.replace("_", "-") for n in given)
             raise InputError(f"--method q is the law flown exactly (the ideal controller's answer): {flags} "
                              f"{'belongs' if len(given) == 1 else 'belong'} to --method time")
-        sol = solve(_case(args, args.tw, args.ramp))
+        sol = solve(_case(args, args.tw, args.ramp), max_sink_ft=args.max_sink_ft)
         if not sol.feasible:
             raise InfeasibleError(sol.reason)
-        summary = {"method": "q", **sol.summary(), **_best_summary(args)}
+        summary = {"method": "q", **sol.summary(), "max_sink_ft": args.max_sink_ft, **_best_summary(args)}
     else:
         flyout = _flyout(args)
         atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
@@ -684,6 +682,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
     _add_law(p)
     _add_condition(p)
+    p.add_argument("--max-sink-ft", type=finite, default=0.0,
+                   help="stick-fixed, scheduled: allowed height loss below the highest point, ft (default 0: theta "
+                        "never below zero; the ideal laws' Q-domain solution has only that criterion)")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the whole path to this CSV file")
     p.set_defaults(func=cmd_qsolve)
@@ -721,7 +722,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="q: the Q domain, exact (the law flown exactly); time: a search with the time-domain "
                         "simulator and the controller")
     p.add_argument("--max-sink-ft", type=finite, default=0.0,
-                   help="allowed height loss, ft (default 0: theta never below zero)")
+                   help="allowed height loss, ft (default 0: theta never below zero); with --method q for the laws "
+                        "that set the effector (stick-fixed, scheduled)")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(func=cmd_launch_speed)
 

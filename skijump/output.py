@@ -46,6 +46,8 @@ def qsolve_text(sol: QSolution) -> str:
          f"({sol.horizontal_distance_to_trim_ft:,.0f} ft horizontal), climbing {sol.height_gain_ft:,.1f} ft, "
          f"in {sol.time_to_trim_s:.2f} s"),
     ]
+    if sol.sink_ft is not None:
+        lines.append(f"sink below the highest point: {sol.sink_ft:,.2f} ft (the launch speed's criterion)")
     return "\n".join(lines)
 
 
@@ -185,11 +187,11 @@ def simulate_text(result, summary: dict) -> str:
 
 
 def launch_speed_text(summary: dict) -> str:
+    sink = "theta never below 0" if summary["max_sink_ft"] == 0 else f"sink <= {summary['max_sink_ft']:g} ft"
     if summary["method"] == "q":
         return (f"{summary['aircraft']} {summary['law']}, T/W {summary['tw']:g}, ramp {summary['ramp_deg']:g} deg: "
-                f"launch speed {summary['v_launch_kt_q']:.2f} kt (Q {summary['q_launch']:.4f}), "
+                f"launch speed {summary['v_launch_kt_q']:.2f} kt (Q {summary['q_launch']:.4f}) for {sink}, "
                 f"trim {summary['v_trim_kt']:.2f} kt (Q {summary['q_trim']:.4f}) [Q domain, exact]")
-    sink = "theta never below 0" if summary["max_sink_ft"] == 0 else f"sink <= {summary['max_sink_ft']:g} ft"
     return (f"{summary['aircraft']} {summary['law']}, {summary['controller']} controller, T/W {summary['tw']:g}, "
             f"ramp {summary['ramp_deg']:g} deg: launch speed {summary['v_launch_kt_sim']:.2f} kt "
             f"(Q {summary['q_launch']:.4f}) for {sink} [time domain, {summary['flyouts']} fly-outs]")

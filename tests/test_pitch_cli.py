@@ -43,6 +43,9 @@ def test_qsolve_and_launch_speed_time_agree():
     (("simulate", *BASE, *LAW, "--controller", "ideal", "--v-exit-kt", "120"), 2, "no controller"),
     (("qfamily", "--aircraft", "F-15", "--law", "stick-fixed", "--elevator-deg", "best", "--vary", "tw",
       "--values", "0.7"), 2, "give a number"),
+    (("launch-speed", *BASE, "--law", "constant-psi", "--method", "q", "--max-sink-ft", "5"), 2,
+     "a sink is allowed in the Q domain for the laws that set the effector (stick-fixed, scheduled)"),
+    (("qsolve", *BASE, *LAW, "--max-sink-ft", "-1"), 2, "--max-sink-ft"),
 ])
 def test_errors(args, code, says):
     r = run(*args)
@@ -74,3 +77,15 @@ def test_qfamily_over_exit_rate_and_setting():
     assert json.loads(r.stdout)["rows"][0]["v_launch_kt_q"] == pytest.approx(rows[0]["v_launch_kt_q"], rel=1e-12)
     r = run("qfamily", "--aircraft", "F-4", "--law", "constant-psi", "--vary", "elevator", "--values", "1")
     assert r.returncode == 2 and "--law stick-fixed" in r.stderr
+
+
+def test_launch_speed_q_with_a_sink_allowed():
+    """launch-speed --method q --max-sink-ft for stick-fixed: the launch path loses the allowed height (its sink_ft
+    key; the time domain's agreement: tests/test_pitch_qdomain.py::test_sink_allowed_matches_rk4)."""
+    r = run("launch-speed", "--aircraft", "F-4", "--tw", "0.52", "--ramp", "15", "--law", "stick-fixed",
+            "--elevator-deg", "-7", "--method", "q", "--max-sink-ft", "5", "--json")
+    assert r.returncode == 0, r.stderr
+    s = json.loads(r.stdout)
+    assert s["method"] == "q" and s["max_sink_ft"] == 5.0 and s["sink_ft"] == pytest.approx(5.0, abs=1e-6)
+    assert "sink_ft" not in json.loads(run("qsolve", "--aircraft", "F-4", "--tw", "0.52", "--ramp", "15", "--law",
+                                           "constant-psi", "--json").stdout)

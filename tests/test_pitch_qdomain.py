@@ -17,6 +17,7 @@ from qdomain import ConstantPitch, QCase, make_law, solve, solve_batch
 from qdomain.effector import StickFixed, moment_trim_alpha
 from sim import Flyout, Runs, fly
 from sim.control import HeldEffector
+from sim.monitor import Outcome, pass_margin
 
 # (aircraft, T/W, ramp deg, elevator settings deg, exit pitch rates deg/s): settings that trim below the
 # stall and fly away. The A-10 at its nominal T/W 0.34 decelerates off any ramp (F <= 0: see
@@ -222,3 +223,51 @@ def test_decelerating_exit_is_infeasible():
     assert "F falls to 0 at Q = " in sol.reason and "theta = " in sol.reason
     sol = solve(QCase(load_aircraft("F-16"), 0.57, 15 * DEG, StickFixed(-2 * DEG, 20 * DEG, 40 * DEG)))
     assert not sol.feasible and "<= 0 at the exit at Q = " in sol.reason and "theta = 15.000 deg" in sol.reason
+
+
+@pytest.mark.parametrize(("allowed_ft", "decides"), [(2.0, "sink"), (150.0, "surface")])
+def test_sink_allowed_matches_rk4(allowed_ft, decides):
+    """--max-sink-ft in the Q domain (the height quadrature's peaks and troughs, where theta crosses zero): the RK4
+    fly-out with the same allowance (its monitor's sink and impact rules) 1e-6 below the Q-domain launch speed
+    fails and 1e-6 above it passes. With 2 ft the sink decides (the Q path loses exactly 2 ft; RK4 loses 2 ft to
+    within 1e-3 ft either side); with 150 ft the surface 60 ft below the exit does (the slower fly-out hits it)."""
+    ac = load_aircraft("F-4")
+    sol = solve(QCase(ac, 0.52, 15 * DEG, StickFixed(-7 * DEG, 0.0, 3 * DEG)), max_sink_ft=allowed_ft,
+                record_path=False)
+    assert sol.feasible, sol.reason
+    law = sol.case.law
+    flyout = replace(_flyout(ac, 15.0, law), max_sink_ft=allowed_ft)
+    v = sol.v_launch_kt
+    m = fly(flyout, Runs.nominal(flyout, [v * (1 - REL), v * (1 + REL)], 0.52), dt=DT_S).metrics
+    assert list(pass_margin(m, allowed_ft) >= 0) == [False, True], (m.outcome, m.max_sink_ft)
+    assert np.all(m.min_theta_rad < 0)  # the allowance is used: theta goes below zero on the way
+    if decides == "sink":
+        assert sol.sink_ft == pytest.approx(allowed_ft, abs=1e-6)
+        assert m.max_sink_ft == pytest.approx([allowed_ft, allowed_ft], abs=1e-3)
+    else:
+        assert sol.sink_ft < allowed_ft - 10 and m.outcome[0] == Outcome.IMPACT
+
+
+@pytest.mark.slow
+def test_scheduled_sink_allowed_matches_rk4(tmp_path):
+    """The scheduled law with a sink allowed: the RK4 fly-out brackets the Q-domain launch speed to 1e-6."""
+    ac = load_aircraft("F-4")
+    f = tmp_path / "s.csv"
+    f.write_text("q,delta_deg\n0.05,-8.0\n0.4,-6.5\n2.0,-5.0\n")
+    sol = solve(QCase(ac, 0.52, 15 * DEG, make_law("scheduled", elevator_schedule=f, q_exit_deg_s=2.0)),
+                max_sink_ft=5.0, record_path=False)
+    assert sol.feasible and sol.sink_ft == pytest.approx(5.0, abs=1e-6), sol.reason
+    flyout = replace(_flyout(ac, 15.0, sol.case.law), max_sink_ft=5.0)
+    v = sol.v_launch_kt
+    m = fly(flyout, Runs.nominal(flyout, [v * (1 - REL), v * (1 + REL)], 0.52), dt=DT_S).metrics
+    assert list(pass_margin(m, 5.0) >= 0) == [False, True], (m.outcome, m.max_sink_ft)
+
+
+def test_sink_needs_a_law_flown_forward():
+    """The ideal laws' Q-domain solution runs back from trim: a sink allowance there is refused, saying where it
+    is allowed."""
+    ac = load_aircraft("F-4")
+    with pytest.raises(InputError, match="stick-fixed, scheduled"):
+        solve(QCase(ac, 0.52, 15 * DEG, ConstantPitch()), max_sink_ft=5.0)
+    with pytest.raises(InputError, match="max_sink_ft"):
+        solve(QCase(ac, 0.52, 15 * DEG, StickFixed(-7 * DEG)), max_sink_ft=-1.0)
