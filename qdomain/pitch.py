@@ -45,7 +45,7 @@ MARGIN_SLACK = 1e-7  # the launch path's margin (smallest theta, rad; or, with a
 X_LIMITS = (1e-3, 1.0)  # the launch search's range of Q_exit / Q_trim
 Q_END_FACTOR = 4.0  # a path still falling at this multiple of Q_trim has not settled (fails)
 N_STATE = 7  # theta, psi, u, s~, t~, x~, h~
-STALL, THETA_MIN, AT_TRIM = range(3)  # the events of a flight; END after them (``_Flight.end_event``)
+STALL, THETA_MIN, ALPHA_PEAK, AT_TRIM = range(4)  # the events of a flight; END after them (``_Flight.end_event``)
 
 
 def pitch_constants(case) -> tuple[float, float, float]:
@@ -187,6 +187,7 @@ class _Flight:
     end_event: int  # the index of the END event in this flight's events (AT_TRIM only in a recorded flight)
     sink_nd: np.ndarray | None  # with a sink allowed: each flight's sink and lowest height, / l*
     low_nd: np.ndarray | None
+    peak_stall: np.ndarray  # an alpha maximum above the stall inside a step (the STALL event saw no crossing)
 
 
 def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
@@ -210,8 +211,13 @@ def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
 
     sink = group.sink_nd is not None
 
+    def alpha_rate(q, y, k):  # F dalpha/dQ = u / sqrt Q - N / 2Q: its sign is alpha's (F > 0 on the path)
+        return y[:, 2] / np.sqrt(q) - normal(q, y, k) / (2.0 * q)
+
     def end(q, y, k):
-        past = np.minimum(normal(q, y, k), (q - q_trim[k]) / q_trim[k])
+        # past trim, theta not falling, and alpha not rising: the pitch transient's overshoot is behind the path,
+        # so that a stall it leads to is on it (an exit at the trim speed with a nose-up rate is not done there)
+        past = np.minimum(np.minimum(normal(q, y, k), (q - q_trim[k]) / q_trim[k]), -alpha_rate(q, y, k))
         # with a sink allowed theta may be below zero at trim: the path ends once it climbs again (as the time
         # domain's completion needs theta >= 0), so that the whole height loss is on it
         return np.minimum(past, y[:, 0]) if sink else past
@@ -222,6 +228,9 @@ def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
     events = [
         Event(lambda q, y, k: (y[:, 1] - y[:, 0]) - stall[k], terminal=True, direction=1.0),
         Event(normal, terminal=False, direction=1.0),  # N rising through 0: a minimum of theta
+        # the maxima of alpha: one above the stall inside a step, where alpha - alpha_stall is negative at both ends
+        # of the step, is a stall the first event cannot see
+        Event(alpha_rate, terminal=False, direction=-1.0),
     ]
     if dense:  # the trim point (a search flight keeps no quadratures)
         events.append(Event(at_trim, terminal=False, direction=1.0))
@@ -235,7 +244,8 @@ def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
     q_end = np.where(started_done | slowing, q_exit, Q_END_FACTOR * group.q_trim[mem])
     sol = solve_batch_ivp(lambda q, y, k: at(k).rhs(q, y), q_exit, y0, q_end, events, rtol=rtol, atol=atol,
                           dense_output=dense)
-    done = ~slowing & (started_done | ((sol.status == TERMINAL_EVENT) & (sol.event == end_event)))
+    peak_stall = np.array([bool(np.any(p[:, 1] - p[:, 0] > stall[j])) for j, p in enumerate(sol.y_events[ALPHA_PEAK])])
+    done = ~slowing & ~peak_stall & (started_done | ((sol.status == TERMINAL_EVENT) & (sol.event == end_event)))
     min_theta = np.array([min(theta0[j], sol.y[j, 0], *(sol.y_events[THETA_MIN][j][:, 0])) for j in range(n)])
     if sink:
         sink_nd, low_nd = _sink(sol, end_event - 1)
@@ -244,7 +254,7 @@ def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
         sink_nd = low_nd = None
         margin = np.where(done, min_theta, -np.inf)
     return _Flight(mem, q_exit, sol, started_done & ~slowing, margin, min_theta, along_exit, end_event, sink_nd,
-                   low_nd)
+                   low_nd, peak_stall)
 
 
 def _sink(sol, zero_event) -> tuple[np.ndarray, np.ndarray]:
@@ -271,7 +281,13 @@ def _failure(group, flight, j) -> str:
         return (f"infeasible: the along-path acceleration F is {flight.along_exit_g[j]:.4g} g <= 0 at the exit "
                 f"{where}, even at the trim speed: the aircraft decelerates off the ramp, and the Q-domain path "
                 "of this law needs dQ/ds > 0")
-    if sol.status[j] == TERMINAL_EVENT and sol.event[j] == STALL:
+    if flight.peak_stall[j] and not (sol.status[j] == TERMINAL_EVENT and sol.event[j] == STALL):
+        k = int(np.nonzero(sol.y_events[ALPHA_PEAK][j][:, 1] - sol.y_events[ALPHA_PEAK][j][:, 0]
+                           > case.aircraft.alpha_stall_rad)[0][0])
+        q, y = float(sol.x_events[ALPHA_PEAK][j][k]), sol.y_events[ALPHA_PEAK][j][k]
+        where = (f"at Q = {q:.4g} (theta = {y[0] / DEG:.3f} deg, alpha = {(y[1] - y[0]) / DEG:.3f} deg at its "
+                 "peak)")
+    if flight.peak_stall[j] or (sol.status[j] == TERMINAL_EVENT and sol.event[j] == STALL):
         return (f"infeasible: the aircraft pitches past {case.aircraft.name}'s stall limit "
                 f"{case.aircraft.alpha_stall_rad / DEG:g} deg {where}, before it trims")
     if sol.status[j] == SINGULAR:
@@ -349,46 +365,56 @@ def _solve_group(group, rtol, atol, record_path, rel_tol):
                            quantity="exit Q / trim Q", unit="")
     x = np.where(found.found, found.value, X_LIMITS[1])
     flight = _fly(group, np.arange(n), x * group.q_trim, rtol, atol, True)
+    rows = {k: (flight, k) for k in range(n)}  # each member's launch flight and its row there
+    # Where the margin jumps at the root (a stall limits the launch: the flights below it stall, -inf, and those
+    # above fly with theta > 0) the launch is the bracket's passing end, and the path there touches the stall
+    # alpha to within the integration error: fly it as the search passed it (its tolerance), not tighter.
+    edge = np.nonzero(found.found & ~(flight.margin >= -MARGIN_SLACK) & (x >= found.high * (1 - 1e-12)))[0]
+    if edge.size:
+        again = _fly(group, edge, found.high[edge] * group.q_trim[edge], max(rtol, SEARCH_RTOL), atol, True)
+        rows.update({int(k): (again, j) for j, k in enumerate(edge)})
     sols = []
     for k, case in enumerate(group.cases):
+        fl, j = rows[k]
         if found.found[k]:
-            _check_schedule(group, k, float(flight.q_exit[k]), (found.low[k] * group.q_trim[k],))
-        if not found.found[k] or not flight.margin[k] >= -MARGIN_SLACK:
-            reason = _failure(group, flight, k) if not np.isfinite(flight.margin[k]) or not found.found[k] else \
+            _check_schedule(group, k, float(fl.q_exit[j]), (found.low[k] * group.q_trim[k],))
+        if not found.found[k] or not fl.margin[j] >= -MARGIN_SLACK:
+            reason = _failure(group, fl, j) if not np.isfinite(fl.margin[j]) or not found.found[k] else \
                 f"infeasible: {found.reason[k]}"
             sols.append(_infeasible(case, reason, float(group.q_trim[k])))
             continue
-        sols.append(_solution(group, flight, k, record_path))
+        sols.append(_solution(group, fl, k, j, record_path))
     return sols
 
 
-def _solution(group, flight, k, record_path) -> QSolution:
+def _solution(group, flight, k, j, record_path) -> QSolution:
+    """Member k's solution from row j of its launch flight."""
     case, sol = group.cases[k], flight.sol
-    q_l = float(flight.q_exit[k])
-    y_trim = np.zeros(N_STATE) if flight.started_done[k] or not sol.y_events[AT_TRIM][k].size \
-        else sol.y_events[AT_TRIM][k][0]
+    q_l = float(flight.q_exit[j])
+    y_trim = np.zeros(N_STATE) if flight.started_done[j] or not sol.y_events[AT_TRIM][j].size \
+        else sol.y_events[AT_TRIM][j][0]
     mem = np.array([k])
     theta0 = group.ramp[k]
     alpha0 = float(np.broadcast_to(group.law.take(mem).alpha_exit_rad, (1,))[0])
     normal, along = group.accels(mem, np.array([q_l]), np.array([theta0]), np.array([alpha0]))
-    path = _path(group, flight, k, y_trim) if record_path else None
-    sink_ft = None if flight.sink_nd is None else float(flight.sink_nd[k]) * case.distance_scale_ft
+    path = _path(group, flight, k, j, y_trim) if record_path else None
+    sink_ft = None if flight.sink_nd is None else float(flight.sink_nd[j]) * case.distance_scale_ft
     return QSolution(case, True, "", float(group.q_trim[k]), q_l, alpha0, float(along[0]), float(normal[0]),
                      float(dtheta_dq(q_l, normal[0], along[0])), False, *(-float(v) for v in y_trim[3:]), path,
                      sink_ft)
 
 
-def _path(group, flight, k, y_trim) -> QPath:
-    dense: DenseSegments = flight.sol.dense[k]
+def _path(group, flight, k, j, y_trim) -> QPath:
+    dense: DenseSegments = flight.sol.dense[j]
     # from the exit to the trim Q (the integration went on until theta stopped falling, for the criterion)
-    q0, q1 = float(flight.q_exit[k]), min(float(flight.sol.x[k]), float(group.q_trim[k]))
+    q0, q1 = float(flight.q_exit[j]), min(float(flight.sol.x[j]), float(group.q_trim[k]))
     q1 = max(q0, q1)
     if dense.h.size:
         q = np.unique(np.concatenate([dense.x_nodes, np.linspace(q0, q1, PATH_SAMPLES)]))
         q = q[(q >= q0) & (q <= q1)]
         y = dense(q)
     else:
-        q, y = np.array([q0]), flight.sol.y[[k]]
+        q, y = np.array([q0]), flight.sol.y[[j]]
     mem = np.full(q.size, k)
     theta, alpha = y[:, 0], y[:, 1] - y[:, 0]
     normal, along = group.accels(mem, q, theta, alpha)

@@ -46,11 +46,14 @@ def test_qsolve_and_launch_speed_time_agree():
     (("launch-speed", *BASE, "--law", "constant-psi", "--method", "q", "--max-sink-ft", "5"), 2,
      "a sink is allowed in the Q domain for the laws that set the effector (stick-fixed, scheduled)"),
     (("qsolve", *BASE, *LAW, "--max-sink-ft", "-1"), 2, "--max-sink-ft"),
+    (("qsolve", "--aircraft", "F-4", "--tw", "0.52", "--ramp", "15", "--law", "stick-fixed", "--elevator-deg", "-11",
+      "--q-exit", "40"), 3, "pitches past F-4's stall limit 25 deg at Q = "),
 ])
 def test_errors(args, code, says):
     r = run(*args)
     assert r.returncode == code, (r.returncode, r.stderr)
     assert says in r.stderr and len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+    assert code != 3 or "nan" not in r.stderr.lower()  # an infeasible case's numbers are numbers
 
 
 def test_schedule_errors(tmp_path):

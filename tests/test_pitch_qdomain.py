@@ -4,6 +4,7 @@ different independent variable and different equations), the constant-psi soluti
 limit, and the closed-form short period of the linear pitch model."""
 
 import math
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -271,3 +272,43 @@ def test_sink_needs_a_law_flown_forward():
         solve(QCase(ac, 0.52, 15 * DEG, ConstantPitch()), max_sink_ft=5.0)
     with pytest.raises(InputError, match="max_sink_ft"):
         solve(QCase(ac, 0.52, 15 * DEG, StickFixed(-7 * DEG)), max_sink_ft=-1.0)
+
+
+def test_pitching_past_the_stall_is_infeasible_in_both_domains():
+    """The F-4 held at -11 deg (moment trim at alpha 24.2 deg, below its 25 deg stall) leaving the ramp with a nose-up
+    rate of 40 deg/s overshoots the stall on the way from every exit speed up to the trim speed: infeasible with
+    the reason (the Q and theta of the exit at the trim speed), no NaN in it; RK4 flown from 40 % to 100 % of the
+    trim speed stalls at every one, and from the trim speed it crosses the stall alpha at the same Q and theta."""
+    ac = load_aircraft("F-4")
+    sol = solve(QCase(ac, 0.52, 15 * DEG, StickFixed(-11 * DEG, 0.0, 40 * DEG)), record_path=False)
+    assert moment_trim_alpha(ac, -11 * DEG) < ac.alpha_stall_rad
+    assert not sol.feasible and "pitches past F-4's stall limit 25 deg at Q = " in sol.reason, sol.reason
+    assert "nan" not in sol.reason and math.isnan(sol.q_launch)
+    q_stall, theta_stall = (float(v) for v in re.search(r"Q = ([0-9.]+) \(theta = ([0-9.-]+) deg", sol.reason).groups())
+    law = sol.case.law
+    flyout = _flyout(ac, 15.0, law)
+    speeds = list(np.linspace(0.4, 1.0, 7) * sol.v_trim_kt)
+    res = fly(flyout, Runs.nominal(flyout, speeds, 0.52), dt=DT_S, record=[6])
+    assert np.all(res.metrics.outcome == Outcome.STALL), res.metrics.outcome
+    f = res.histories[6].frame
+    a = f["alpha_deg"].to_numpy() * DEG - ac.alpha_stall_rad
+    i = int(np.nonzero(a > 0)[0][0])  # the first sample past the stall: interpolate back to the crossing
+    w = -a[i - 1] / (a[i] - a[i - 1])
+    q_t = f["q_nd"].to_numpy()[i - 1:i + 1] @ [1 - w, w]
+    theta_t = f["theta_deg"].to_numpy()[i - 1:i + 1] @ [1 - w, w]
+    assert q_t == pytest.approx(q_stall, abs=6e-5) and theta_t == pytest.approx(theta_stall, abs=6e-4)
+
+
+def test_stall_limited_launch_matches_rk4():
+    """At -11 deg with 10 deg/s the slower exits overshoot the stall and the faster ones fly away with theta well above
+    zero: the launch speed is where the alpha overshoot just reaches the stall (the margin jumps there). Alpha's
+    maxima are events, so one above the stall inside a step is seen; RK4 1e-6 below the launch speed stalls and
+    1e-6 above it flies away."""
+    ac = load_aircraft("F-4")
+    sol = solve(QCase(ac, 0.52, 15 * DEG, StickFixed(-11 * DEG, 0.0, 10 * DEG)))
+    assert sol.feasible, sol.reason
+    assert ac.alpha_stall_rad - 1e-4 * DEG < np.max(sol.path.alpha_rad) <= ac.alpha_stall_rad
+    flyout = _flyout(ac, 15.0, sol.case.law)
+    v = sol.v_launch_kt
+    m = fly(flyout, Runs.nominal(flyout, [v * (1 - REL), v * (1 + REL)], 0.52), dt=DT_S).metrics
+    assert list(m.outcome) == [Outcome.STALL, Outcome.FLYAWAY] and m.min_theta_rad[1] > 0.05
