@@ -61,9 +61,12 @@ def _not_alpha(name):
                      "(controller held-effector), no pitch controller")
 
 
-def _check_exit(law) -> None:
+def _check_exit(law, aircraft: Aircraft) -> None:
     checks.angle("alpha_exit_rad", law.alpha_exit_rad, -ALPHA_EXIT_LIMIT_DEG, ALPHA_EXIT_LIMIT_DEG,
                  low_open=True, high_open=True)
+    aero = aircraft.aero  # alpha is free from the exit on: it starts inside the data its moment trim is found in
+    checks.angle("alpha_exit_rad", law.alpha_exit_rad, aero.alpha_min_rad / DEG, aero.alpha_max_rad / DEG,
+                 how_to_ask=f"alpha at the exit must lie inside {aircraft.name}'s aerodynamic data")
     checks.number("q_exit_rad_s", law.q_exit_rad_s, -Q_EXIT_LIMIT_DEG_S, Q_EXIT_LIMIT_DEG_S, unit="deg/s",
                   scale=1.0 / DEG)
 
@@ -137,7 +140,7 @@ class StickFixed(_EffectorLaw):
     def check(self, aircraft: Aircraft, ramp_rad: float) -> None:
         check_pitch_data(aircraft, self.name)
         _check_travel(aircraft, "elevator_deg", self.delta_rad, "")
-        _check_exit(self)
+        _check_exit(self, aircraft)
 
     def bind(self, aircraft: Aircraft) -> "StickFixed":
         if self.alpha_trim_rad is not None or aircraft.pitch is None or np.ndim(self.delta_rad):
@@ -239,7 +242,7 @@ class Scheduled(_EffectorLaw):
     def check(self, aircraft: Aircraft, ramp_rad: float) -> None:
         check_pitch_data(aircraft, self.name)
         _check_travel(aircraft, "elevator_schedule", self.delta_points_rad, f" in '{self.source}'")
-        _check_exit(self)
+        _check_exit(self, aircraft)
 
     def bind(self, aircraft: Aircraft) -> "Scheduled":
         if self.alpha_trim_rad is not None or aircraft.pitch is None:

@@ -188,6 +188,7 @@ class _Flight:
     sink_nd: np.ndarray | None  # with a sink allowed: each flight's sink and lowest height, / l*
     low_nd: np.ndarray | None
     peak_stall: np.ndarray  # an alpha maximum above the stall inside a step (the STALL event saw no crossing)
+    y0: np.ndarray  # the state at the exit
 
 
 def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
@@ -245,6 +246,7 @@ def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
     sol = solve_batch_ivp(lambda q, y, k: at(k).rhs(q, y), q_exit, y0, q_end, events, rtol=rtol, atol=atol,
                           dense_output=dense)
     peak_stall = np.array([bool(np.any(p[:, 1] - p[:, 0] > stall[j])) for j, p in enumerate(sol.y_events[ALPHA_PEAK])])
+    peak_stall |= alpha_exit > stall  # it leaves the ramp stalled (the stall event sees no crossing either)
     done = ~slowing & ~peak_stall & (started_done | ((sol.status == TERMINAL_EVENT) & (sol.event == end_event)))
     min_theta = np.array([min(theta0[j], sol.y[j, 0], *(sol.y_events[THETA_MIN][j][:, 0])) for j in range(n)])
     if sink:
@@ -254,7 +256,7 @@ def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
         sink_nd = low_nd = None
         margin = np.where(done, min_theta, -np.inf)
     return _Flight(mem, q_exit, sol, started_done & ~slowing, margin, min_theta, along_exit, end_event, sink_nd,
-                   low_nd, peak_stall)
+                   low_nd, peak_stall, y0)
 
 
 def _sink(sol, zero_event) -> tuple[np.ndarray, np.ndarray]:
@@ -277,6 +279,10 @@ def _failure(group, flight, j) -> str:
     q, theta = float(sol.x[j]), float(sol.y[j, 0])
     alpha = float(sol.y[j, 1] - sol.y[j, 0])
     where = f"at Q = {q:.4g} (theta = {theta / DEG:.3f} deg, alpha = {alpha / DEG:.3f} deg)"
+    alpha_exit = float(flight.y0[j, 1] - flight.y0[j, 0])
+    if alpha_exit > case.aircraft.alpha_stall_rad:
+        return (f"infeasible: alpha at the exit {alpha_exit / DEG:g} deg is above {case.aircraft.name}'s stall limit "
+                f"{case.aircraft.alpha_stall_rad / DEG:g} deg: the aircraft leaves the ramp stalled")
     if not flight.along_exit_g[j] > 0:
         return (f"infeasible: the along-path acceleration F is {flight.along_exit_g[j]:.4g} g <= 0 at the exit "
                 f"{where}, even at the trim speed: the aircraft decelerates off the ramp, and the Q-domain path "

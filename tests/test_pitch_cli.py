@@ -92,3 +92,48 @@ def test_launch_speed_q_with_a_sink_allowed():
     assert s["method"] == "q" and s["max_sink_ft"] == 5.0 and s["sink_ft"] == pytest.approx(5.0, abs=1e-6)
     assert "sink_ft" not in json.loads(run("qsolve", "--aircraft", "F-4", "--tw", "0.52", "--ramp", "15", "--law",
                                            "constant-psi", "--json").stdout)
+
+
+SCHEDULES = {  # a schedule file, and what the one-line refusal says is allowed
+    "q,delta_deg\n0.3,-5\n0.3,-5\n": "q must be strictly increasing (row 2: 0.3 after 0.3)",
+    "q,delta_deg\n0.5,-5\n0.3,-5\n": "q must be strictly increasing (row 2: 0.3 after 0.5)",
+    "q,delta_deg\n0.3,nan\n0.5,-5\n": "row 1 is not finite; allowed finite numbers",
+    "q,delta_deg\n0.3,-5\ninf,-5\n": "row 2 is not finite; allowed finite numbers",
+    "q,delta_deg\n-0.1,-5\n0.5,-5\n": "q must be > 0",
+    "q,delta_deg\n0.1,-5\n": "1 rows; allowed 2 to 10,000",
+    "q,d\n0.1,-5\n0.5,-5\n": "the first line must be the header q,delta_deg",
+    "q,delta_deg\n0.1,-5,3\n0.5,-5\n": "every row must be two numbers q,delta_deg",
+    "q,delta_deg\n0.01,-5\n5.0,-40\n": "-40 deg in '{}' is outside F-15's effector travel: allowed [-26, 15] deg",
+}
+
+
+def _main(capsys, argv):
+    from skijump.cli import main
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    return code, capsys.readouterr().err
+
+
+@pytest.mark.parametrize("text", list(SCHEDULES))
+def test_bad_schedule_is_refused(capsys, tmp_path, text):
+    """Each bad --elevator-schedule: exit 2, one line naming the file and what is allowed, before any solve."""
+    f = tmp_path / "s.csv"
+    f.write_text(text)
+    code, err = _main(capsys, ["qsolve", *BASE, "--law", "scheduled", "--elevator-schedule", str(f)])
+    assert code == 2 and SCHEDULES[text].format(f) in err and len(err.strip().splitlines()) == 1, err
+
+
+@pytest.mark.parametrize(("args", "says"), [
+    (("--law", "scheduled", "--elevator-schedule", "missing.csv"), "'missing.csv' cannot be read"),
+    (("--law", "stick-fixed", "--elevator-deg", "-27"), "-27 deg is outside F-15's effector travel: allowed [-26, 15]"),
+    (("--law", "stick-fixed", "--elevator-deg", "inf"), "'inf' is not a finite number"),
+    (("--law", "stick-fixed", "--elevator-deg", "-10", "--q-exit", "nan"), "'nan' is not a finite number"),
+    (("--law", "stick-fixed", "--elevator-deg", "-10", "--q-exit", "200"), "must be in [-100, 100] deg/s"),
+    (("--law", "stick-fixed", "--elevator-deg", "-10", "--alpha-exit", "-20"),
+     "must be in [-10, 30] deg; alpha at the exit must lie inside F-15's aerodynamic data"),
+])
+def test_bad_effector_input_is_refused(capsys, args, says):
+    code, err = _main(capsys, ["qsolve", *BASE, *args])
+    assert code == 2 and says in err and len(err.strip().splitlines()) == 1, err

@@ -312,3 +312,14 @@ def test_stall_limited_launch_matches_rk4():
     v = sol.v_launch_kt
     m = fly(flyout, Runs.nominal(flyout, [v * (1 - REL), v * (1 + REL)], 0.52), dt=DT_S).metrics
     assert list(m.outcome) == [Outcome.STALL, Outcome.FLYAWAY] and m.min_theta_rad[1] > 0.05
+
+
+def test_exit_above_the_stall_is_infeasible():
+    """alpha at the exit above the stall limit: the aircraft leaves the ramp stalled (infeasible, with the numbers),
+    as the RK4 fly-out says (outcome stall) at the speed the Q domain would have taken it to trim."""
+    ac = load_aircraft("F-4")
+    sol = solve(QCase(ac, 0.52, 15 * DEG, StickFixed(-7 * DEG, 26 * DEG, 0.0)), record_path=False)
+    assert not sol.feasible and "alpha at the exit 26 deg is above F-4's stall limit 25 deg" in sol.reason
+    flyout = _flyout(ac, 15.0, sol.case.law)
+    m = fly(flyout, Runs.nominal(flyout, [sol.v_trim_kt], 0.52), dt=DT_S).metrics
+    assert m.outcome[0] == Outcome.STALL
