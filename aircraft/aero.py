@@ -335,7 +335,9 @@ class TabulatedPitch:
                 + flat.take(k + nd) * ta * ud + flat.take(k + nd + 1) * ta * td)
 
     def cm(self, alpha_rad, delta_rad, qhat):
-        a, d = np.broadcast_arrays(np.asarray(alpha_rad, float), np.asarray(delta_rad, float))
+        a, d = np.asarray(alpha_rad, float), np.asarray(delta_rad, float)
+        if a.shape != d.shape:
+            a, d = np.broadcast_arrays(a, d)
         return self._grid(a, d) + self.cm_q_per_rad * np.asarray(qhat)
 
     def cm_delta(self, alpha_rad, delta_rad):

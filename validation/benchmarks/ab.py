@@ -13,6 +13,7 @@ import os
 import subprocess
 import sys
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 from .common import save
@@ -64,11 +65,28 @@ t0 = time.perf_counter(); run_study(study, workers=1); wall = time.perf_counter(
 }
 
 
-def _time(tree: Path, code: str) -> float:
+def run_in(tree: Path, code: str) -> str:
+    """The last line ``code`` prints, run in a fresh process importing ``tree``."""
     env = {**os.environ, "PYTHONPATH": str(tree)}
-    script = "import time\n" + code + "\nprint(wall)\n"
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True, cwd=tree, env=env)
-    return float(out.stdout.strip().splitlines()[-1])
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tree, env=env)
+    return out.stdout.strip().splitlines()[-1]
+
+
+def _time(tree: Path, code: str) -> float:
+    return float(run_in(tree, "import time\n" + code + "\nprint(wall)\n"))
+
+
+@contextmanager
+def base_tree(rev: str):
+    """REV checked out in a temporary git worktree (removed afterwards): (its path, its short hash)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        base = Path(tmp) / "base"
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "-q", "--detach", str(base), rev], check=True)
+        try:
+            yield base, subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", rev], capture_output=True,
+                                       text=True).stdout.strip()
+        finally:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(base)], check=True)
 
 
 def main():
@@ -76,19 +94,12 @@ def main():
     parser.add_argument("--base", required=True, help="the earlier commit (any git revision)")
     parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args()
-    with tempfile.TemporaryDirectory() as tmp:
-        base = Path(tmp) / "base"
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "-q", "--detach", str(base), args.base], check=True)
-        try:
-            times = {name: {"base": [], "this": []} for name in WORKLOADS}
-            for _ in range(args.rounds):
-                for name, code in WORKLOADS.items():
-                    for label, tree in (("base", base), ("this", ROOT)):
-                        times[name][label].append(_time(tree, code))
-        finally:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(base)], check=True)
-    rev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", args.base], capture_output=True,
-                         text=True).stdout.strip()
+    with base_tree(args.base) as (base, rev):
+        times = {name: {"base": [], "this": []} for name in WORKLOADS}
+        for _ in range(args.rounds):
+            for name, code in WORKLOADS.items():
+                for label, tree in (("base", base), ("this", ROOT)):
+                    times[name][label].append(_time(tree, code))
     print(f"{'workload':26s} {'base ' + rev + ' (s)':>16s} {'this tree (s)':>14s} {'this / base':>12s}")
     rows = {}
     for name, t in times.items():

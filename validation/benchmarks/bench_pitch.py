@@ -3,20 +3,27 @@
 The four aircraft at their nominal T/W, sea level, 9 effector settings each (evenly across the settings
 whose moment trim lies inside the aerodynamic data and below the stall) x 2 ramps (12 and 15 deg): 72
 launch-speed searches, each solving eq 2.28 with 2.21 many times, in one ``solve_batch``. Target: < 2 s.
-Prints the wall time (best of 3) with the load average and keeps them in
+Prints the wall and CPU times (best of 3) with the load average and keeps them in
 validation/benchmarks/results/bench_pitch.json.
+
+``--base REV``: the same family on an earlier commit too (a temporary git worktree, each tree in its own
+fresh process, alternating round after round, as ``validation.benchmarks.ab``), and the largest relative
+difference of the two trees' launch speeds, member by member (and the members whose verdict differs).
 """
 
+import argparse
+import json
 import os
 
 import numpy as np
 
 from aircraft import DEG, load_aircraft, shipped_aircraft_names
-from qdomain import QCase, solve_batch
+from qdomain import QCase
 from qdomain.best import TRIM_SCAN
 from qdomain.effector import StickFixed, moment_trim_alpha
 
-from .common import best_of, save
+from .ab import ROOT, base_tree, run_in
+from .common import save
 
 SETTINGS = 9
 RAMPS_DEG = (12.0, 15.0)
@@ -38,17 +45,68 @@ def family_cases():
             for d in trimmable_settings(ac) for r in RAMPS_DEG]
 
 
-def main():
-    cases = family_cases()
+WORKLOAD = """
+import json, time
+from validation.benchmarks.bench_pitch import family_cases
+from qdomain import solve_batch
+cases = family_cases()
+solve_batch(cases[:2])
+best, cpu = float("inf"), float("inf")
+for _ in range({repeat}):
+    t0, c0 = time.perf_counter(), time.process_time()
     sols = solve_batch(cases)
-    wall = best_of(lambda: solve_batch(cases), 3)
-    feasible = sum(s.feasible for s in sols)
+    best, cpu = min(best, time.perf_counter() - t0), min(cpu, time.process_time() - c0)
+v = [s.v_launch_kt if s.feasible else None for s in sols]
+print(json.dumps({{"wall_s": best, "cpu_s": cpu, "v_launch_kt": v}}))
+"""
+
+
+def _run(tree, repeat):
+    return json.loads(run_in(tree, WORKLOAD.format(repeat=repeat)))
+
+
+def _largest_difference(a, b):
+    """(largest |relative difference| of launch speeds feasible in both, members feasible in one only)."""
+    both = [(x, y) for x, y in zip(a, b, strict=True) if x is not None and y is not None]
+    return (max((abs(y / x - 1) for x, y in both), default=0.0),
+            sum((x is None) != (y is None) for x, y in zip(a, b, strict=True)))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--base", help="also time this earlier commit (any git revision), alternating with this tree")
+    parser.add_argument("--rounds", type=int, default=2, help="with --base: rounds of (base, this tree)")
+    args = parser.parse_args()
+    cases = family_cases()
     load = os.getloadavg()
-    results = {"cases": len(cases), "feasible": feasible, "wall_s": round(wall, 3), "target_s": TARGET_S,
-               "meets_target": wall < TARGET_S, "per_case_ms": round(1e3 * wall / len(cases), 2),
-               "loadavg_1_5_15": [round(x, 2) for x in load], "cpus": os.cpu_count()}
-    print(f"stick-fixed family: {len(cases)} cases ({feasible} feasible) in {wall:.3f} s (best of 3; target "
-          f"< {TARGET_S:g} s: {'met' if wall < TARGET_S else 'NOT met'}); load average {load[0]:.2f}")
+    results = {"cases": len(cases), "target_s": TARGET_S, "cpus": os.cpu_count()}
+    if args.base:
+        with base_tree(args.base) as (base, rev):
+            runs = {"base": [], "this": []}
+            for _ in range(args.rounds):
+                for label, tree in (("base", base), ("this", ROOT)):
+                    runs[label].append(_run(tree, 3))
+        this, old = (min(runs[k], key=lambda r: r["wall_s"]) for k in ("this", "base"))
+        rel, verdicts = _largest_difference(old["v_launch_kt"], this["v_launch_kt"])
+        results["base"] = {"rev": rev, "wall_s": round(old["wall_s"], 3), "cpu_s": round(old["cpu_s"], 3),
+                           "feasible": sum(v is not None for v in old["v_launch_kt"])}
+        results["launch_speed_largest_rel_difference"] = rel
+        results["members_whose_verdict_differs"] = verdicts
+    else:
+        this = _run(ROOT, 3)
+    wall, feasible = this["wall_s"], sum(v is not None for v in this["v_launch_kt"])
+    load = tuple(max(a, b) for a, b in zip(load, os.getloadavg(), strict=True))  # the busier of start and end
+    results.update({"feasible": feasible, "wall_s": round(wall, 3), "cpu_s": round(this["cpu_s"], 3),
+                    "meets_target": wall < TARGET_S, "per_case_ms": round(1e3 * wall / len(cases), 2),
+                    "loadavg_1_5_15": [round(x, 2) for x in load]})
+    print(f"stick-fixed family: {len(cases)} cases ({feasible} feasible) in {wall:.3f} s wall, {this['cpu_s']:.3f} s "
+          f"CPU (best of 3; target < {TARGET_S:g} s: {'met' if wall < TARGET_S else 'NOT met'}); load average "
+          f"{load[0]:.2f} on {os.cpu_count()} cores")
+    if args.base:
+        b = results["base"]
+        print(f"base {b['rev']}: {b['wall_s']:.3f} s wall, {b['cpu_s']:.3f} s CPU ({b['feasible']} feasible); this / "
+              f"base {wall / b['wall_s']:.3f} wall, {this['cpu_s'] / b['cpu_s']:.3f} CPU; launch speeds differ by at "
+              f"most {rel:.3g} relative, {verdicts} verdicts differ")
     print(f"kept in {save('bench_pitch', results)}")
 
 
