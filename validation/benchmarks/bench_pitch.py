@@ -65,10 +65,14 @@ def _run(tree, repeat):
     return json.loads(run_in(tree, WORKLOAD.format(repeat=repeat)))
 
 
+SAME_REL = 1e-9  # launch speeds closer than this (relative) count as unchanged
+
+
 def _largest_difference(a, b):
-    """(largest |relative difference| of launch speeds feasible in both, members feasible in one only)."""
-    both = [(x, y) for x, y in zip(a, b, strict=True) if x is not None and y is not None]
-    return (max((abs(y / x - 1) for x, y in both), default=0.0),
+    """(largest |relative difference| of launch speeds feasible in both, how many differ by more than SAME_REL,
+    members feasible in one only)."""
+    rel = [abs(y / x - 1) for x, y in zip(a, b, strict=True) if x is not None and y is not None]
+    return (max(rel, default=0.0), sum(r > SAME_REL for r in rel),
             sum((x is None) != (y is None) for x, y in zip(a, b, strict=True)))
 
 
@@ -87,10 +91,11 @@ def main():
                 for label, tree in (("base", base), ("this", ROOT)):
                     runs[label].append(_run(tree, 3))
         this, old = (min(runs[k], key=lambda r: r["wall_s"]) for k in ("this", "base"))
-        rel, verdicts = _largest_difference(old["v_launch_kt"], this["v_launch_kt"])
+        rel, changed, verdicts = _largest_difference(old["v_launch_kt"], this["v_launch_kt"])
         results["base"] = {"rev": rev, "wall_s": round(old["wall_s"], 3), "cpu_s": round(old["cpu_s"], 3),
                            "feasible": sum(v is not None for v in old["v_launch_kt"])}
         results["launch_speed_largest_rel_difference"] = rel
+        results["members_differing_over_1e-9"] = changed
         results["members_whose_verdict_differs"] = verdicts
     else:
         this = _run(ROOT, 3)
@@ -106,7 +111,7 @@ def main():
         b = results["base"]
         print(f"base {b['rev']}: {b['wall_s']:.3f} s wall, {b['cpu_s']:.3f} s CPU ({b['feasible']} feasible); this / "
               f"base {wall / b['wall_s']:.3f} wall, {this['cpu_s'] / b['cpu_s']:.3f} CPU; launch speeds differ by at "
-              f"most {rel:.3g} relative, {verdicts} verdicts differ")
+              f"most {rel:.3g} relative ({changed} by more than {SAME_REL:g}), {verdicts} verdicts differ")
     print(f"kept in {save('bench_pitch', results)}")
 
 
