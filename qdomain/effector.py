@@ -61,9 +61,12 @@ def _not_alpha(name):
                      "(controller held-effector), no pitch controller")
 
 
-def _check_exit(law) -> None:
+def _check_exit(law, aircraft: Aircraft) -> None:
     checks.angle("alpha_exit_rad", law.alpha_exit_rad, -ALPHA_EXIT_LIMIT_DEG, ALPHA_EXIT_LIMIT_DEG,
                  low_open=True, high_open=True)
+    aero = aircraft.aero  # alpha is free from the exit on: it starts inside the data its moment trim is found in
+    checks.angle("alpha_exit_rad", law.alpha_exit_rad, aero.alpha_min_rad / DEG, aero.alpha_max_rad / DEG,
+                 how_to_ask=f"alpha at the exit must lie inside {aircraft.name}'s aerodynamic data")
     checks.number("q_exit_rad_s", law.q_exit_rad_s, -Q_EXIT_LIMIT_DEG_S, Q_EXIT_LIMIT_DEG_S, unit="deg/s",
                   scale=1.0 / DEG)
 
@@ -137,7 +140,7 @@ class StickFixed(_EffectorLaw):
     def check(self, aircraft: Aircraft, ramp_rad: float) -> None:
         check_pitch_data(aircraft, self.name)
         _check_travel(aircraft, "elevator_deg", self.delta_rad, "")
-        _check_exit(self)
+        _check_exit(self, aircraft)
 
     def bind(self, aircraft: Aircraft) -> "StickFixed":
         if self.alpha_trim_rad is not None or aircraft.pitch is None or np.ndim(self.delta_rad):
@@ -239,7 +242,7 @@ class Scheduled(_EffectorLaw):
     def check(self, aircraft: Aircraft, ramp_rad: float) -> None:
         check_pitch_data(aircraft, self.name)
         _check_travel(aircraft, "elevator_schedule", self.delta_points_rad, f" in '{self.source}'")
-        _check_exit(self)
+        _check_exit(self, aircraft)
 
     def bind(self, aircraft: Aircraft) -> "Scheduled":
         if self.alpha_trim_rad is not None or aircraft.pitch is None:
@@ -267,7 +270,7 @@ class Scheduled(_EffectorLaw):
 
     @classmethod
     def stack(cls, laws, ramps_rad) -> "_ScheduleStack":
-        return _ScheduleStack(tuple(laws))
+        return _ScheduleStack.of(laws)
 
     def take(self, idx) -> "Scheduled":
         return self
@@ -275,21 +278,35 @@ class Scheduled(_EffectorLaw):
 
 @dataclass(frozen=True, eq=False)
 class _ScheduleStack:
-    """Scheduled laws of a batch, one per member (their tables differ in length)."""
+    """Scheduled laws of a batch: the distinct laws (their tables differ in length) and each member's index
+    into them (a search flies one law at many exit speeds: one interpolation per distinct law)."""
 
     laws: tuple
+    which: np.ndarray
+
+    @classmethod
+    def of(cls, laws) -> "_ScheduleStack":
+        distinct = list({id(law): law for law in laws}.values())
+        where = {id(law): j for j, law in enumerate(distinct)}
+        return cls(tuple(distinct), np.array([where[id(law)] for law in laws], dtype=int))
 
     @property
     def alpha_exit_rad(self):
-        return np.array([law.alpha_exit_rad for law in self.laws])
+        return np.array([law.alpha_exit_rad for law in self.laws])[self.which]
 
     @property
     def q_exit_rad_s(self):
-        return np.array([law.q_exit_rad_s for law in self.laws])
+        return np.array([law.q_exit_rad_s for law in self.laws])[self.which]
 
     def take(self, idx) -> "_ScheduleStack":
-        return _ScheduleStack(tuple(self.laws[i] for i in np.atleast_1d(idx)))
+        return _ScheduleStack(self.laws, self.which[np.atleast_1d(idx)])
 
     def effector_rad(self, q) -> np.ndarray:
         q = np.asarray(q, dtype=float)
-        return np.array([law.effector_rad(x) for law, x in zip(self.laws, q, strict=True)], dtype=float)
+        if len(self.laws) == 1:
+            return self.laws[0].effector_rad(q)
+        out = np.empty(q.shape)
+        for j, law in enumerate(self.laws):
+            sel = self.which == j
+            out[sel] = law.effector_rad(q[sel])
+        return out

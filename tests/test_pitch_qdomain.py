@@ -4,6 +4,7 @@ different independent variable and different equations), the constant-psi soluti
 limit, and the closed-form short period of the linear pitch model."""
 
 import math
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -17,6 +18,7 @@ from qdomain import ConstantPitch, QCase, make_law, solve, solve_batch
 from qdomain.effector import StickFixed, moment_trim_alpha
 from sim import Flyout, Runs, fly
 from sim.control import HeldEffector
+from sim.monitor import Outcome, pass_margin
 
 # (aircraft, T/W, ramp deg, elevator settings deg, exit pitch rates deg/s): settings that trim below the
 # stall and fly away. The A-10 at its nominal T/W 0.34 decelerates off any ramp (F <= 0: see
@@ -222,3 +224,102 @@ def test_decelerating_exit_is_infeasible():
     assert "F falls to 0 at Q = " in sol.reason and "theta = " in sol.reason
     sol = solve(QCase(load_aircraft("F-16"), 0.57, 15 * DEG, StickFixed(-2 * DEG, 20 * DEG, 40 * DEG)))
     assert not sol.feasible and "<= 0 at the exit at Q = " in sol.reason and "theta = 15.000 deg" in sol.reason
+
+
+@pytest.mark.parametrize(("allowed_ft", "decides"), [(2.0, "sink"), (150.0, "surface")])
+def test_sink_allowed_matches_rk4(allowed_ft, decides):
+    """--max-sink-ft in the Q domain (the height quadrature's peaks and troughs, where theta crosses zero): the RK4
+    fly-out with the same allowance (its monitor's sink and impact rules) 1e-6 below the Q-domain launch speed
+    fails and 1e-6 above it passes. With 2 ft the sink decides (the Q path loses exactly 2 ft; RK4 loses 2 ft to
+    within 1e-3 ft either side); with 150 ft the surface 60 ft below the exit does (the slower fly-out hits it)."""
+    ac = load_aircraft("F-4")
+    sol = solve(QCase(ac, 0.52, 15 * DEG, StickFixed(-7 * DEG, 0.0, 3 * DEG)), max_sink_ft=allowed_ft,
+                record_path=False)
+    assert sol.feasible, sol.reason
+    law = sol.case.law
+    flyout = replace(_flyout(ac, 15.0, law), max_sink_ft=allowed_ft)
+    v = sol.v_launch_kt
+    m = fly(flyout, Runs.nominal(flyout, [v * (1 - REL), v * (1 + REL)], 0.52), dt=DT_S).metrics
+    assert list(pass_margin(m, allowed_ft) >= 0) == [False, True], (m.outcome, m.max_sink_ft)
+    assert np.all(m.min_theta_rad < 0)  # the allowance is used: theta goes below zero on the way
+    if decides == "sink":
+        assert sol.sink_ft == pytest.approx(allowed_ft, abs=1e-6)
+        assert m.max_sink_ft == pytest.approx([allowed_ft, allowed_ft], abs=1e-3)
+    else:
+        assert sol.sink_ft < allowed_ft - 10 and m.outcome[0] == Outcome.IMPACT
+
+
+@pytest.mark.slow
+def test_scheduled_sink_allowed_matches_rk4(tmp_path):
+    """The scheduled law with a sink allowed: the RK4 fly-out brackets the Q-domain launch speed to 1e-6."""
+    ac = load_aircraft("F-4")
+    f = tmp_path / "s.csv"
+    f.write_text("q,delta_deg\n0.05,-8.0\n0.4,-6.5\n2.0,-5.0\n")
+    sol = solve(QCase(ac, 0.52, 15 * DEG, make_law("scheduled", elevator_schedule=f, q_exit_deg_s=2.0)),
+                max_sink_ft=5.0, record_path=False)
+    assert sol.feasible and sol.sink_ft == pytest.approx(5.0, abs=1e-6), sol.reason
+    flyout = replace(_flyout(ac, 15.0, sol.case.law), max_sink_ft=5.0)
+    v = sol.v_launch_kt
+    m = fly(flyout, Runs.nominal(flyout, [v * (1 - REL), v * (1 + REL)], 0.52), dt=DT_S).metrics
+    assert list(pass_margin(m, 5.0) >= 0) == [False, True], (m.outcome, m.max_sink_ft)
+
+
+def test_sink_needs_a_law_flown_forward():
+    """The ideal laws' Q-domain solution runs back from trim: a sink allowance there is refused, saying where it
+    is allowed."""
+    ac = load_aircraft("F-4")
+    with pytest.raises(InputError, match="stick-fixed, scheduled"):
+        solve(QCase(ac, 0.52, 15 * DEG, ConstantPitch()), max_sink_ft=5.0)
+    with pytest.raises(InputError, match="max_sink_ft"):
+        solve(QCase(ac, 0.52, 15 * DEG, StickFixed(-7 * DEG)), max_sink_ft=-1.0)
+
+
+def test_pitching_past_the_stall_is_infeasible_in_both_domains():
+    """The F-4 held at -11 deg (moment trim at alpha 24.2 deg, below its 25 deg stall) leaving the ramp with a nose-up
+    rate of 40 deg/s overshoots the stall on the way from every exit speed up to the trim speed: infeasible with
+    the reason (the Q and theta of the exit at the trim speed), no NaN in it; RK4 flown from 40 % to 100 % of the
+    trim speed stalls at every one, and from the trim speed it crosses the stall alpha at the same Q and theta."""
+    ac = load_aircraft("F-4")
+    sol = solve(QCase(ac, 0.52, 15 * DEG, StickFixed(-11 * DEG, 0.0, 40 * DEG)), record_path=False)
+    assert moment_trim_alpha(ac, -11 * DEG) < ac.alpha_stall_rad
+    assert not sol.feasible and "pitches past F-4's stall limit 25 deg at Q = " in sol.reason, sol.reason
+    assert "nan" not in sol.reason and math.isnan(sol.q_launch)
+    q_stall, theta_stall = (float(v) for v in re.search(r"Q = ([0-9.]+) \(theta = ([0-9.-]+) deg", sol.reason).groups())
+    law = sol.case.law
+    flyout = _flyout(ac, 15.0, law)
+    speeds = list(np.linspace(0.4, 1.0, 7) * sol.v_trim_kt)
+    res = fly(flyout, Runs.nominal(flyout, speeds, 0.52), dt=DT_S, record=[6])
+    assert np.all(res.metrics.outcome == Outcome.STALL), res.metrics.outcome
+    f = res.histories[6].frame
+    a = f["alpha_deg"].to_numpy() * DEG - ac.alpha_stall_rad
+    i = int(np.nonzero(a > 0)[0][0])  # the first sample past the stall: interpolate back to the crossing
+    w = -a[i - 1] / (a[i] - a[i - 1])
+    q_t = f["q_nd"].to_numpy()[i - 1:i + 1] @ [1 - w, w]
+    theta_t = f["theta_deg"].to_numpy()[i - 1:i + 1] @ [1 - w, w]
+    assert q_t == pytest.approx(q_stall, abs=6e-5) and theta_t == pytest.approx(theta_stall, abs=6e-4)
+
+
+def test_stall_limited_launch_matches_rk4():
+    """At -11 deg with 10 deg/s the slower exits overshoot the stall and the faster ones fly away with theta well above
+    zero: the launch speed is where the alpha overshoot just reaches the stall (the margin jumps there). Alpha's
+    maxima are events, so one above the stall inside a step is seen; RK4 1e-6 below the launch speed stalls and
+    1e-6 above it flies away."""
+    ac = load_aircraft("F-4")
+    sol = solve(QCase(ac, 0.52, 15 * DEG, StickFixed(-11 * DEG, 0.0, 10 * DEG)))
+    assert sol.feasible, sol.reason
+    assert ac.alpha_stall_rad - 1e-4 * DEG < np.max(sol.path.alpha_rad) <= ac.alpha_stall_rad
+    flyout = _flyout(ac, 15.0, sol.case.law)
+    v = sol.v_launch_kt
+    m = fly(flyout, Runs.nominal(flyout, [v * (1 - REL), v * (1 + REL)], 0.52), dt=DT_S).metrics
+    assert list(m.outcome) == [Outcome.STALL, Outcome.FLYAWAY] and m.min_theta_rad[1] > 0.05
+
+
+def test_exit_above_the_stall_is_infeasible():
+    """alpha at the exit above the stall limit: the aircraft leaves the ramp stalled (infeasible, with the numbers),
+    as the RK4 fly-out says (outcome stall) at the speed the Q domain would have taken it to trim."""
+    ac = load_aircraft("F-4")
+    sol = solve(QCase(ac, 0.52, 15 * DEG, StickFixed(-7 * DEG, 26 * DEG, 0.0)), record_path=False)
+    assert not sol.feasible and "alpha at the exit 26 deg is above F-4's stall limit 25 deg" in sol.reason
+    flyout = _flyout(ac, 15.0, sol.case.law)
+    m = fly(flyout, Runs.nominal(flyout, [sol.v_trim_kt], 0.52), dt=DT_S).metrics
+    assert m.outcome[0] == Outcome.STALL
