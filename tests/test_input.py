@@ -129,6 +129,17 @@ def _start_study(tmp_path, runs=2_000_000):
     raise AssertionError("the workers did not start")
 
 
+def _wait_for_its_temporary(folder, within_s=300.0):
+    """Until the command has reserved its output (a ``.part`` temporary in ``folder``): a fixed sleep is too
+    short on a loaded machine, where the interpreter's start alone can take seconds."""
+    end = time.monotonic() + within_s
+    while time.monotonic() < end:
+        if any(p.suffix == ".part" for p in folder.iterdir()):
+            return
+        time.sleep(0.1)
+    raise AssertionError("the command did not reserve its output")
+
+
 def _children(pid):
     """Every descendant of ``pid`` (Linux /proc; the workers are children of the pool's process)."""
     found, todo = [], [pid]
@@ -167,7 +178,7 @@ def test_a_signal_stops_the_workers_and_removes_temporaries(tmp_path, sig, statu
     proc, kids = _start_study(tmp_path)
     time.sleep(1.0)
     proc.send_signal(sig)
-    _, err = proc.communicate(timeout=60)
+    _, err = proc.communicate(timeout=180)  # the pool's workers are stopped and joined: slow on a loaded machine
     assert proc.returncode == status and err.strip() == f"skijump: error: {word}", err
     assert _gone(kids) and list(tmp_path.iterdir()) == []
 
@@ -178,7 +189,8 @@ def test_a_signal_stops_a_study_on_threads(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "skijump.cli", *MC, "--runs", "20000000", "--workers", "2",
                              "--out", str(tmp_path / "runs.csv")], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)
-    time.sleep(8.0)  # past the start (numba reads its compiled kernels from the disk cache)
+    _wait_for_its_temporary(tmp_path)  # the handler is in place before the output is reserved (skijump.cli.main)
+    time.sleep(1.0)  # into the flying (numba reads its compiled kernels from the disk cache)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 143 and err.strip() == "skijump: error: terminated", err
