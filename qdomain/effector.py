@@ -14,6 +14,7 @@ the law is the stable moment trim C_m(alpha, delta_trim, 0) = 0 of the aircraft'
 
 import csv
 import math
+from collections import namedtuple
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import ClassVar
@@ -24,6 +25,12 @@ from scipy.optimize import brentq
 from aircraft import Aircraft, InputError, checks
 from aircraft.constants import DEG, deg_out
 from aircraft.defaults import ALPHA_EXIT_LIMIT_DEG, Q_EXIT_LIMIT_DEG_S
+
+# How each effector law describes itself to the compiled fly-out kernel (sim.kernel), as the other laws do
+# (qdomain.laws): one named tuple class per law, its parameters in radians. The kernel reads the effector
+# position and its slope in Q from them, as ``effector_rad`` and ``effector_slope`` compute them.
+StickFixedModel = namedtuple("StickFixedModel", "delta_rad")
+ScheduledModel = namedtuple("ScheduledModel", "q_points delta_points_rad slopes")
 
 MOMENT_TRIM_SAMPLES = 601  # alpha samples over the aerodynamic range when looking for C_m = 0
 SCHEDULE_MAX_ROWS = 10_000
@@ -156,6 +163,10 @@ class StickFixed(_EffectorLaw):
         """d delta / dQ, rad per unit Q."""
         return np.zeros(np.shape(q))
 
+    def kernel_model(self, aircraft: Aircraft, ramp_rad: float) -> StickFixedModel:
+        """This law for the compiled kernel (sim.kernel): the held setting, rad."""
+        return StickFixedModel(float(self.delta_rad))
+
     def describe(self, ramp_rad: float | None) -> str:
         return f"stick fixed, elevator {self.delta_rad / DEG:g} deg from the exit, {self._exit_text()}"
 
@@ -250,10 +261,20 @@ class Scheduled(_EffectorLaw):
         return np.interp(q, self.q_points, self.delta_points_rad)
 
     def effector_slope(self, q) -> np.ndarray:
-        slopes = np.diff(self.delta_points_rad) / np.diff(self.q_points)
+        slopes = self._slopes()
         k = np.searchsorted(self.q_points, q, side="right") - 1
         inside = (k >= 0) & (k < slopes.size)
         return np.where(inside, slopes[np.clip(k, 0, slopes.size - 1)], 0.0)
+
+    def _slopes(self) -> np.ndarray:
+        """d delta / dQ of each segment of the table, rad per unit Q (as np.interp forms them)."""
+        return np.diff(self.delta_points_rad) / np.diff(self.q_points)
+
+    def kernel_model(self, aircraft: Aircraft, ramp_rad: float) -> ScheduledModel:
+        """This law for the compiled kernel (sim.kernel): the table (Q, rad) and its segment slopes."""
+        return ScheduledModel(np.ascontiguousarray(self.q_points, dtype=float),
+                              np.ascontiguousarray(self.delta_points_rad, dtype=float),
+                              np.ascontiguousarray(self._slopes(), dtype=float))
 
     def describe(self, ramp_rad: float | None) -> str:
         lo, hi = self.q_range

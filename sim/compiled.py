@@ -40,8 +40,9 @@ def kernel_inputs(flyout: Flyout, runs: Runs, chunk: int = ENGINE_CHUNK_RUNS):
 
 def kernel_supports(flyout: Flyout) -> bool:
     """Whether the kernel has compiled counterparts of this fly-out's law, controller and models: each describes
-    itself with ``kernel_model`` (sim.kernel.models). Those that do not yet (issue 14's stick-fixed and
-    scheduled laws, the held effector) are flown by the numpy engine."""
+    itself with ``kernel_model`` (sim.kernel.models). Those that do not (the open-loop effector histories and
+    the reference-following controller of sim.control, which schedule against distance) are flown by the numpy
+    engine."""
     parts = (flyout.law, flyout.controller, flyout.aircraft.aero, flyout.propulsion)
     return all(callable(getattr(part, "kernel_model", None)) for part in parts)
 

@@ -24,6 +24,7 @@ PSI, QRATE, DELTA = 4, 5, 6
 IdealModel = namedtuple("IdealModel", "")
 PitchControllerModel = namedtuple("PitchControllerModel", (
     "omega_sq damping inv_tau iyy inv_iyy chord half_chord delta_min delta_max rate_max moment"))
+HeldEffectorModel = namedtuple("HeldEffectorModel", "inv_iyy chord half_chord moment")
 
 
 class Controller(Protocol):
@@ -152,6 +153,12 @@ class HeldEffector:
         if aircraft.pitch is None or aircraft.iyy_slug_ft2 is None:
             raise InputError(f"{aircraft.name} has no pitch data ([pitch] and mass.iyy_slug_ft2): the held "
                              "effector needs them")
+
+    def kernel_model(self, aircraft) -> HeldEffectorModel:
+        """The aircraft's pitch inertia and chord as ``pitch_rates`` forms them, and its pitch model's own
+        description (the effector position comes from the law's own description)."""
+        return HeldEffectorModel(1.0 / aircraft.iyy_slug_ft2, aircraft.mean_chord_ft, 0.5 * aircraft.mean_chord_ft,
+                                 aircraft.pitch.moment.kernel_model())
 
     def alpha(self, flyout, plant, s, tau, q_nd, theta):
         return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad

@@ -16,11 +16,23 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from aircraft import DEG, SEA_LEVEL, InputError, TabulatedAero, TabulatedPitch, TabulatedThrust, ThrustTable
-from montecarlo import ErrorModel, Study, run_study
-from qdomain import ConstantPitch, OptimumAlpha
+from aircraft import (
+    DEG,
+    SEA_LEVEL,
+    InputError,
+    TabulatedAero,
+    TabulatedPitch,
+    TabulatedThrust,
+    ThrustTable,
+    make_propulsion,
+)
+from montecarlo import ErrorModel, Study, margin_study, run_study
+from qdomain import ConstantPitch, OptimumAlpha, QCase, solve
+from qdomain.effector import Scheduled, StickFixed
 from sim import Flyout, Ideal, PitchController, Runs, fly, fly_batch, fly_rk4, launch_speed, resolve_engine
 from sim import engine as engine_module
+from sim.compiled import kernel_supports
+from sim.control import HeldEffector
 from sim.kernel.fastmath import MAX_ULP, atan2, sincos
 from tests.conftest import NAMES
 
@@ -56,6 +68,7 @@ def test_fastmath_within_its_bound_of_numpy():
 
 def agree(flyout, runs, dt=0.02):
     """The kernel's metrics against the numpy engine's: outcomes identical, theta_min and the rest in bounds."""
+    assert kernel_supports(flyout)  # else fly_batch would fly numpy against itself
     ref = fly_rk4(flyout, runs, dt=dt).metrics
     got = fly_batch(flyout, runs, dt=dt, engine="compiled")
     bad = np.nonzero(ref.outcome != got.outcome)[0]
@@ -91,6 +104,46 @@ def test_kernel_agrees_quick(fleet, law):
 def test_kernel_agrees_on_10000_runs(fleet, name, law):
     ac = fleet[name]
     check_around_launch(Flyout(ac, 15 * DEG, law, PitchController()), ac.nominal_tw, 10_000)
+
+
+# The laws that set the effector, flown by the held effector (sim.control.HeldEffector): per aircraft the T/W,
+# ramp (deg) and a setting (deg) that trims below the stall and flies away (tests/test_pitch_qdomain.py's cases;
+# the A-10 decelerates off any ramp at its nominal T/W 0.34), from an exit alpha and nose-up rate of their own.
+EFFECTOR_CASES = {"F-4": (0.52, 15.0, -5.0), "A-10": (0.45, 12.0, -3.0), "F-15": (0.71, 15.0, -10.0),
+                  "F-16": (0.57, 15.0, -2.0)}
+ALPHA_EXIT_DEG, Q_EXIT_DEG_S = 1.0, 3.0
+
+
+def effector_law(name, kind):
+    """Stick fixed at the case's setting, or a schedule that moves the effector 3 deg nose-up to it as Q rises
+    (three rows: two segments and the held ends), with the exit alpha and rate."""
+    _, _, setting = EFFECTOR_CASES[name]
+    exit_conditions = (ALPHA_EXIT_DEG * DEG, Q_EXIT_DEG_S * DEG)
+    if kind == "stick-fixed":
+        return StickFixed(setting * DEG, *exit_conditions)
+    return Scheduled(np.array([0.1, 0.5, 2.0]), np.array([setting - 3.0, setting - 1.5, setting]) * DEG,
+                     *exit_conditions)
+
+
+def effector_flyout(ac, kind, **kwargs):
+    tw, ramp, _ = EFFECTOR_CASES[ac.name]
+    law = effector_law(ac.name, kind)
+    return Flyout(ac, ramp * DEG, law, HeldEffector(), law.alpha_exit_rad, law.q_exit_rad_s, **kwargs), tw
+
+
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("kind", ["stick-fixed", "scheduled"])
+def test_kernel_agrees_with_the_effector_laws_on_10000_runs(fleet, name, kind):
+    """Every shipped aircraft (linear and tabulated pitch models), each law that sets the effector."""
+    flyout, tw = effector_flyout(fleet[name], kind)
+    check_around_launch(flyout, tw, 10_000)
+
+
+@pytest.mark.parametrize("kind", ["stick-fixed", "scheduled"])
+def test_kernel_agrees_with_the_effector_laws_on_a_thrust_table(fleet, kind):
+    ac = fleet["F-16"]
+    flyout, tw = effector_flyout(ac, kind, propulsion=make_propulsion("table", ac))
+    check_around_launch(flyout, tw, 2000)
 
 
 def tabulated_variants(ac):
@@ -150,18 +203,46 @@ def test_threads_and_groups_do_not_change_results(f16):
 
 
 def test_monte_carlo_tables_agree(f16):
+    """A seeded study flown by both engines: the drawn inputs, the outcomes, the failures and everything the
+    summary derives from them (failure probability, its interval, outcome counts, sensitivity) are identical;
+    the metrics (and their percentiles) differ by what sin, cos and atan2 allow: theta_min within 1e-13 rad,
+    the rest within 1e-10."""
     fo = Flyout(f16, 15 * DEG, ConstantPitch(), PitchController())
     study = Study(fo, 0.57, f16.weight_lb, SEA_LEVEL, 111.26,
                   ErrorModel(0.03, 0.02, 3.0, 5.0), 3000, seed=4)
-    a = run_study(study, workers=2, keep_table=True, engine="compiled").table
-    b = run_study(study, workers=1, keep_table=True, engine="numpy").table
+    ra = run_study(study, workers=2, keep_table=True, engine="compiled")
+    rb = run_study(study, workers=1, keep_table=True, engine="numpy")
+    a, b = ra.table, rb.table
     assert a.columns.equals(b.columns)
-    assert a["outcome"].equals(b["outcome"]) and a["failed"].equals(b["failed"])
+    flown = ("max_sink_ft", "drop_below_exit_ft", "min_theta_deg", "max_alpha_deg", "max_nz_g", "t_trim_s",
+             "x_trim_ft", "t_end_s", "saturation_s")
     for col in a.columns:
-        if col in ("outcome", "failed"):
+        if col not in flown:  # the inputs, the outcome and the failure: identical
+            assert a[col].equals(b[col]), col
             continue
         tol = {"atol": THETA_TOL_RAD / DEG, "rtol": 0} if col == "min_theta_deg" else {"rtol": REL_TOL, "atol": 0}
         np.testing.assert_allclose(a[col].to_numpy(float), b[col].to_numpy(float), err_msg=col, **tol)
+    assert 0 < ra.summary["failures"] < study.runs
+    run_only = ("elapsed_s", "runs_per_s", "workers", "percentiles")
+    assert {k: v for k, v in ra.summary.items() if k not in run_only} == \
+        {k: v for k, v in rb.summary.items() if k not in run_only}
+    for metric, at in ra.summary["percentiles"].items():
+        tol = THETA_TOL_RAD / DEG if metric == "min_theta_deg" else 0.0
+        for p, value in at.items():
+            assert value == pytest.approx(rb.summary["percentiles"][metric][p], rel=REL_TOL, abs=tol), (metric, p)
+
+
+def test_margin_tables_are_identical(f16):
+    """The margin study's launch-speed searches decide on the sign of each fly-out's margin only (the lowest
+    passing speed, bracket by bracket), and no margin flown comes within the engines' difference of zero: the
+    per-run critical margins, the failure curve and the required margin are the same numbers."""
+    fo = Flyout(f16, 15 * DEG, ConstantPitch(), PitchController())
+    v_q = solve(QCase(f16, 0.57, 15 * DEG, fo.law)).v_launch_kt
+    study = Study(fo, 0.57, f16.weight_lb, SEA_LEVEL, v_q, ErrorModel(0.03, 0.02, 3.0, 5.0), 40, seed=5)
+    a = margin_study(study, 0.2, workers=1, engine="compiled")
+    b = margin_study(study, 0.2, workers=1, engine="numpy")
+    assert a.table.equals(b.table) and a.curve.equals(b.curve)
+    assert a.margin_kt == b.margin_kt and np.isfinite(a.table["critical_margin_kt"]).all()
 
 
 def test_fly_keeps_histories_from_the_numpy_engine(f16):

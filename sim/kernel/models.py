@@ -29,9 +29,10 @@ from aircraft.aero import (
 )
 from aircraft.constants import DEG, FT_S_PER_KT
 from aircraft.propulsion import ConstantThrustModel, ThrustTableModel
+from qdomain.effector import ScheduledModel, StickFixedModel
 from qdomain.laws import ConstantPitchModel, OptimumAlphaModel
 
-from ..control import IdealModel, PitchControllerModel
+from ..control import HeldEffectorModel, IdealModel, PitchControllerModel
 from .fastmath import sincos
 
 JIT = {"cache": True, "error_model": "numpy", "nogil": True}
@@ -305,10 +306,50 @@ def _flown_alpha_each(law, aero, alpha_e, w, n, lanes, tau_row, q_row, theta_row
                                              w[theta_row * lanes + i], w[q_trim_row * lanes + i])
 
 
+def effector_rad(law, q):
+    """The effector position the law sets at Q, rad (``effector_rad`` of the laws that set the effector)."""
+
+
+def effector_slope(law, q):
+    """d delta / dQ of the law's effector position at Q, rad per unit Q (``effector_slope``)."""
+
+
+class _EffectorLaw:
+    """The laws that set the effector (qdomain.effector): the aircraft's pitching moment decides alpha, flown
+    by the held effector (``_HeldEffector``); they command no alpha."""
+
+    per_run = False  # closed form: fused into the vectorised loop
+
+    def flown_alpha(law, aero, tau, alpha_e, q, theta, q_trim):
+        return np.nan  # not read: the held effector's alpha is psi - theta
+
+
+class _StickFixed(_EffectorLaw):
+    def effector_rad(law, q):
+        return law.delta_rad
+
+    def effector_slope(law, q):
+        return 0.0
+
+
+class _Scheduled(_EffectorLaw):
+    def effector_rad(law, q):
+        return _interp(q, law.q_points, law.delta_points_rad, law.slopes)  # np.interp, ends held
+
+    def effector_slope(law, q):
+        """The slope of the segment Q is in (Scheduled.effector_slope: 0 outside the table and from its last
+        point on, and for NaN)."""
+        xp = law.q_points
+        if not (q >= xp[0]) or q >= xp[-1]:
+            return 0.0
+        return law.slopes[_segment(xp, q)]
+
+
 _ConstantPitch.flown_alpha_rows = _flown_alpha_each  # _OptimumAlpha's: optimum_alpha_rows, below
 
-LAWS = {ConstantPitchModel: _ConstantPitch, OptimumAlphaModel: _OptimumAlpha}
-for _op in (flown_alpha, attitude_command, flown_alpha_rows):
+LAWS = {ConstantPitchModel: _ConstantPitch, OptimumAlphaModel: _OptimumAlpha, StickFixedModel: _StickFixed,
+        ScheduledModel: _Scheduled}
+for _op in (flown_alpha, attitude_command, flown_alpha_rows, effector_rad, effector_slope):
     _dispatch(_op, LAWS)
 
 
@@ -322,8 +363,9 @@ def attitude(ctl, alpha, theta, psi):
     """The pitch attitude of the state (``Controller.attitude``)."""
 
 
-def pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v):
-    """(psi', q', delta', delta_cmd, saturated) (``Controller.pitch_rates``; delta_cmd NaN when exact)."""
+def pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
+    """(psi', q', delta', delta_cmd, saturated) (``Controller.pitch_rates``; delta_cmd NaN when exact), given
+    also Q and dQ/dt (the held effector's; LLVM drops them where a controller does not read them)."""
 
 
 class _Ideal:
@@ -333,7 +375,7 @@ class _Ideal:
     def attitude(ctl, alpha, theta, psi):
         return alpha + theta
 
-    def pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v):
+    def pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
         return 0.0, 0.0, 0.0, np.nan, False
 
 
@@ -344,7 +386,7 @@ class _PitchController:
     def attitude(ctl, alpha, theta, psi):
         return psi
 
-    def pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v):
+    def pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
         psi_cmd, psi_dot_cmd = attitude_command(law, law_alpha, theta, theta_dot)
         psi_err = psi_cmd - psi
         moment_scale = qbar_s * ctl.chord
@@ -358,7 +400,17 @@ class _PitchController:
         return q, cm_now * moment_scale * ctl.inv_iyy, delta_rate, delta_cmd, saturated
 
 
-CONTROLLERS = {IdealModel: _Ideal, PitchControllerModel: _PitchController}
+class _HeldEffector(_PitchController):
+    """sim.control.HeldEffector: the effector where the law puts it at Q, the aircraft's own moment (eq 2.4).
+    Its alpha and attitude are the pitch controller's (alpha = psi - theta)."""
+
+    def pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
+        held = effector_rad(law, q_nd)
+        cm = pitch_cm(ctl.moment, alpha, held, q * ctl.half_chord * inv_v)
+        return q, cm * (qbar_s * ctl.chord) * ctl.inv_iyy, effector_slope(law, q_nd) * q_dot, held, False
+
+
+CONTROLLERS = {IdealModel: _Ideal, PitchControllerModel: _PitchController, HeldEffectorModel: _HeldEffector}
 for _op in (alpha_of, attitude, pitch_rates):
     _dispatch(_op, CONTROLLERS)
 

@@ -2,13 +2,16 @@
 
 numba compiles one kernel per combination of the classes of the law, controller, aerodynamic and pitch models
 and thrust model, and keeps it on disk (``cache=True``); a cold compile takes tens of seconds each. This flies
-one short run of every combination the shipped aircraft use (both laws, both controllers, constant and
-tabulated thrust where the aircraft has a table), so that the first `skijump demo`, `report` or test run of
-an installed checkout starts at once. Already-compiled combinations are read from the cache in milliseconds.
+one short run of every combination the shipped aircraft use (the ideal laws with both controllers, the
+effector laws with the held effector, constant and tabulated thrust where the aircraft has a table), so that
+the first `skijump demo`, `report` or test run of an installed checkout starts at once. Already-compiled
+combinations are read from the cache in milliseconds.
 """
 
 import sys
 import time
+
+import numpy as np
 
 from aircraft import load_aircraft, make_propulsion, shipped_aircraft_names
 from aircraft.constants import DEG
@@ -17,21 +20,34 @@ from ..control import CONTROLLERS
 from ..setup import Flyout, Runs
 
 
+def _example_laws():
+    """One law of each class, by name (numba specialises on the classes, not on the numbers): the defaults, and
+    for the laws that set the effector the setting 0 (inside every shipped aircraft's travel), held or as a
+    schedule."""
+    from qdomain import LAWS
+    from qdomain.effector import Scheduled, StickFixed
+    examples = {StickFixed: StickFixed(0.0), Scheduled: Scheduled(np.array([0.01, 100.0]), np.zeros(2))}
+    return {name: examples[law] if law in examples else law() for name, law in LAWS.items()}
+
+
+def _controllers_for(law):
+    """The controllers the shipped aircraft fly ``law`` with: the held effector for a law that sets the effector
+    (open loop), the default and ideal controllers for the others."""
+    return {name: controller for name, controller in CONTROLLERS.items()
+            if (getattr(controller, "open_loop", False) if type(law).pitch_dynamics else name in ("default", "ideal"))}
+
+
 def combinations():
     """(label, Flyout) for every kernel the shipped aircraft use."""
-    from qdomain import LAWS
     seen = set()
+    laws = _example_laws()
     for name in shipped_aircraft_names():
         ac = load_aircraft(name)
         thrust_models = ["constant"] + (["table"] if ac.thrust_table is not None else [])
-        for law_name, law in LAWS.items():
-            if law.pitch_dynamics:  # the pitch-equation laws fly on the numpy engine (sim.compiled.kernel_supports)
-                continue
-            for controller_name, controller in CONTROLLERS.items():
-                if getattr(controller, "open_loop", False) or controller_name not in ("default", "ideal"):
-                    continue
+        for law_name, law in laws.items():
+            for controller_name, controller in _controllers_for(law).items():
                 for thrust in thrust_models:
-                    flyout = Flyout(ac, 15 * DEG, law(), controller(), propulsion=make_propulsion(thrust, ac),
+                    flyout = Flyout(ac, 15 * DEG, law, controller(), propulsion=make_propulsion(thrust, ac),
                                     t_max_s=0.5)
                     # the classes numba specialises on (the pitch model enters through the controller)
                     key = (law_name, controller_name, type(ac.aero).__name__, type(ac.pitch.moment).__name__, thrust)
