@@ -38,7 +38,13 @@ class AlphaChoice:
 def _safeguarded_newton(fun, lo, hi, x, lo_sign, iterations=60, xtol=1e-14):
     """Root of g in [lo, hi] (elementwise), g(lo) having sign ``lo_sign`` and g(hi) the other:
     Newton steps from x, replaced by bisection wherever they leave the shrinking bracket.
-    ``fun(x)`` returns (g, dg/dx)."""
+    ``fun(x)`` returns (g, dg/dx).
+
+    Each element stops at its own first step of at most ``xtol``: its root is what it would be solved
+    alone, whatever else is in the batch (and the compiled kernel's, which solves run by run). Stepping on
+    after convergence is not harmless: at the root the sign of g is noise, the bracket closes on x from
+    either side, and a Newton step that then leaves it is replaced by a bisection far from the root."""
+    active = np.ones(np.shape(x), dtype=bool)
     for _ in range(iterations):
         value, slope = fun(x)
         same = np.sign(value) == lo_sign
@@ -48,8 +54,9 @@ def _safeguarded_newton(fun, lo, hi, x, lo_sign, iterations=60, xtol=1e-14):
         new = np.where(~np.isfinite(new) | (new <= lo) | (new >= hi), 0.5 * (lo + hi), new)
         new = np.where(value == 0.0, x, new)
         done = np.abs(new - x) <= xtol
-        x = new
-        if np.all(done):
+        x = np.where(active, new, x)
+        active &= ~done
+        if not active.any():
             break
     return x
 

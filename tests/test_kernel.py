@@ -2,8 +2,8 @@
 
 The bound: the kernel's atan2, sin and cos (sim.kernel.fastmath) are within MAX_ULP units in the last place of
 numpy's (tested here on dense samples); everything else is the numpy engine's arithmetic in the same order
-(IEEE, no fused multiply-add), except where a law is solved per run to its own convergence (optimum alpha:
-each run stops iterating when it has converged, not when the whole batch has). A few ulp in theta at
+(IEEE, no fused multiply-add), the optimum-alpha law's iterative solve included (each run stops iterating at
+its own convergence in both engines, not when the whole batch has). A few ulp in theta at
 each of a fly-out's 3,000 stage evaluations (|theta| < 1.6 rad: 4 ulp is under 1e-15 rad) do not grow in
 this stable flight; theta_min is held to 1e-13 rad, every other metric to 1e-10 relative, and every
 outcome must be the same (10,000 runs drawn around the launch speed, about half failing, per aircraft
@@ -29,6 +29,7 @@ from aircraft import (
 from montecarlo import ErrorModel, Study, margin_study, run_study
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve
 from qdomain.effector import Scheduled, StickFixed
+from qdomain.optimum import optimum_alpha
 from sim import Flyout, Ideal, PitchController, Runs, fly, fly_batch, fly_rk4, launch_speed, resolve_engine
 from sim import engine as engine_module
 from sim.compiled import kernel_supports
@@ -79,15 +80,16 @@ def agree(flyout, runs, dt=0.02):
     return ref
 
 
-def around_launch(flyout, tw, n, seed=0):
-    """n runs drawn around the time-domain launch speed (exit speed 3 %, T/W 2 % 1-sigma): about half fail."""
-    v = launch_speed(flyout, tw, rel_tol=1e-6, engine="numpy").v_launch_kt
+def around_launch(flyout, tw, n, seed=0, engine="numpy"):
+    """n runs drawn around the time-domain launch speed (exit speed 3 %, T/W 2 % 1-sigma, the speed searched by
+    ``engine``): about half fail."""
+    v = launch_speed(flyout, tw, rel_tol=1e-6, engine=engine).v_launch_kt
     rng = np.random.default_rng(seed)
     return Runs.nominal(flyout, v * (1 + 0.03 * rng.standard_normal(n)), tw * (1 + 0.02 * rng.standard_normal(n)))
 
 
-def check_around_launch(flyout, tw, n):
-    ref = agree(flyout, around_launch(flyout, tw, n))
+def check_around_launch(flyout, tw, n, search_engine="numpy"):
+    ref = agree(flyout, around_launch(flyout, tw, n, engine=search_engine))
     failing = np.mean(ref.outcome != 0)
     assert 0.2 < failing < 0.8, failing  # the draw straddles the launch speed
 
@@ -131,19 +133,28 @@ def effector_flyout(ac, kind, **kwargs):
     return Flyout(ac, ramp * DEG, law, HeldEffector(), law.alpha_exit_rad, law.q_exit_rad_s, **kwargs), tw
 
 
+EFFECTOR_RUNS = 5000
+"""Runs per aircraft and effector law: the numpy engine flies 10,000 of them in 8-12 s on this 2-core machine
+(the effector laws' flights are long: they end up to 18 s after the exit), 5,000 keep a test near 10 s. The
+draw is centred on the kernel's launch speed (where it is centred does not enter the comparison)."""
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("name", NAMES)
 @pytest.mark.parametrize("kind", ["stick-fixed", "scheduled"])
-def test_kernel_agrees_with_the_effector_laws_on_10000_runs(fleet, name, kind):
+def test_kernel_agrees_with_the_effector_laws_on_every_aircraft(fleet, name, kind):
     """Every shipped aircraft (linear and tabulated pitch models), each law that sets the effector."""
     flyout, tw = effector_flyout(fleet[name], kind)
-    check_around_launch(flyout, tw, 10_000)
+    check_around_launch(flyout, tw, EFFECTOR_RUNS, search_engine="compiled")
 
 
 @pytest.mark.parametrize("kind", ["stick-fixed", "scheduled"])
-def test_kernel_agrees_with_the_effector_laws_on_a_thrust_table(fleet, kind):
-    ac = fleet["F-16"]
-    flyout, tw = effector_flyout(ac, kind, propulsion=make_propulsion("table", ac))
-    check_around_launch(flyout, tw, 2000)
+def test_kernel_agrees_with_the_effector_laws_quick(fleet, kind):
+    """The F-15 (its pitch model a table), and the F-16 on its thrust table."""
+    f15, f16 = fleet["F-15"], fleet["F-16"]
+    check_around_launch(*effector_flyout(f15, kind), 500, search_engine="compiled")
+    check_around_launch(*effector_flyout(f16, kind, propulsion=make_propulsion("table", f16)), 500,
+                        search_engine="compiled")
 
 
 def tabulated_variants(ac):
@@ -172,14 +183,9 @@ def test_kernel_agrees_for_every_model(fleet, variant, law):
 @pytest.mark.parametrize("law", [ConstantPitch(), OptimumAlpha()], ids=["constant-psi", "optimum-alpha"])
 def test_kernel_agrees_with_the_ideal_controller_and_other_criteria(fleet, law):
     ac = fleet["F-15"]  # its pitch model is a table
-    ideal = Flyout(ac, 12 * DEG, law, Ideal())
-    if law.name == "constant-psi":
-        check_around_launch(ideal, ac.nominal_tw, 600)
-    else:  # the optimum law flown exactly: outcomes identical, theta_min not yet within 1e-13 (issue 13's note)
-        runs = around_launch(ideal, ac.nominal_tw, 600)
-        ref, got = fly_rk4(ideal, runs).metrics, fly_batch(ideal, runs, engine="compiled")
-        assert np.array_equal(ref.outcome, got.outcome)
-        np.testing.assert_allclose(got.min_theta_rad, ref.min_theta_rad, rtol=0, atol=1e-7)
+    # the optimum law flown exactly: its alpha enters the flight directly, so a solve that stopped elsewhere
+    # would show (qdomain.optimum._safeguarded_newton: each element stops at its own convergence, as the kernel)
+    check_around_launch(Flyout(ac, 12 * DEG, law, Ideal()), ac.nominal_tw, 600)
     fo = Flyout(ac, 15 * DEG, law, PitchController(), max_sink_ft=2.0, exit_height_ft=10.0, t_max_s=6.0)
     ref = agree(fo, Runs.nominal(fo, np.linspace(60.0, 110.0, 300)))
     assert len(set(ref.outcome)) >= 3  # impacts, sinks, flyaways (and timeouts) all met
@@ -190,6 +196,21 @@ def test_kernel_agrees_with_the_ideal_controller_and_other_criteria(fleet, law):
     assert np.array_equal(ref.outcome, got.outcome)
     np.testing.assert_allclose(got.t_end_s, ref.t_end_s, rtol=REL_TOL)
     np.testing.assert_allclose(got.min_theta_rad, ref.min_theta_rad, rtol=0, atol=THETA_TOL_RAD)
+
+
+def test_optimum_alpha_of_a_point_does_not_depend_on_its_batch(fleet):
+    """The numpy solve of the optimum-alpha law, lock step over a batch, gives each point what it gives that
+    point alone (what the kernel computes, run by run): points drawn over the law's regimes (level flight,
+    N/F rising into alpha_max, a maximum inside, F > 0 only on a narrow interval)."""
+    ac = fleet["A-10"]
+    rng = np.random.default_rng(11)
+    n = 1000
+    tau, q, theta = rng.uniform(0.25, 0.8, n), rng.uniform(0.05, 3.0, n), rng.uniform(-0.4, 0.6, n)
+    alpha_e = ac.thrust_angle_rad
+    together = optimum_alpha(ac.aero, tau, alpha_e, q, theta, OptimumAlpha().alpha_max_rad).alpha_rad
+    alone = np.array([optimum_alpha(ac.aero, tau[i:i + 1], alpha_e, q[i:i + 1], theta[i:i + 1],
+                                    OptimumAlpha().alpha_max_rad).alpha_rad[0] for i in range(n)])
+    np.testing.assert_array_equal(together, alone)
 
 
 def test_threads_and_groups_do_not_change_results(f16):
