@@ -80,16 +80,16 @@ def agree(flyout, runs, dt=0.02):
     return ref
 
 
-def around_launch(flyout, tw, n, seed=0, engine="numpy"):
+def around_launch(flyout, tw, n, seed=0, engine="numpy", **search):
     """n runs drawn around the time-domain launch speed (exit speed 3 %, T/W 2 % 1-sigma, the speed searched by
-    ``engine``): about half fail."""
-    v = launch_speed(flyout, tw, rel_tol=1e-6, engine=engine).v_launch_kt
+    ``engine``, ``search`` as launch_speed's options): about half fail."""
+    v = launch_speed(flyout, tw, **{"rel_tol": 1e-6, **search}, engine=engine).v_launch_kt
     rng = np.random.default_rng(seed)
     return Runs.nominal(flyout, v * (1 + 0.03 * rng.standard_normal(n)), tw * (1 + 0.02 * rng.standard_normal(n)))
 
 
-def check_around_launch(flyout, tw, n, search_engine="numpy"):
-    ref = agree(flyout, around_launch(flyout, tw, n, engine=search_engine))
+def check_around_launch(flyout, tw, n, search_engine="numpy", **search):
+    ref = agree(flyout, around_launch(flyout, tw, n, engine=search_engine, **search))
     failing = np.mean(ref.outcome != 0)
     assert 0.2 < failing < 0.8, failing  # the draw straddles the launch speed
 
@@ -133,10 +133,14 @@ def effector_flyout(ac, kind, **kwargs):
     return Flyout(ac, ramp * DEG, law, HeldEffector(), law.alpha_exit_rad, law.q_exit_rad_s, **kwargs), tw
 
 
-EFFECTOR_RUNS = 5000
-"""Runs per aircraft and effector law: the numpy engine flies 10,000 of them in 8-12 s on this 2-core machine
-(the effector laws' flights are long: they end up to 18 s after the exit), 5,000 keep a test near 10 s. The
-draw is centred on the kernel's launch speed (where it is centred does not enter the comparison)."""
+EFFECTOR_RUNS = 10_000
+"""Runs per aircraft and effector law, the issue's number: a test takes 4-6 s (stick fixed) and 7-14 s (scheduled)
+on this 2-core machine shared at a load of 4-5, nearly all of it the numpy engine's (the effector laws' flights
+are long: they end up to 18 s after the exit)."""
+EFFECTOR_SEARCH = {"search_engine": "compiled", "guess_kt": 120.0, "rel_tol": 1e-4}
+"""Where the effector laws' draws are centred: the kernel's launch speed from one first guess for every aircraft
+(the Q-domain solution of eq 2.28, the search's own first guess, takes longer than the fly-outs compared; where
+the draw is centred does not enter the comparison, only that it straddles the launch speed)."""
 
 
 @pytest.mark.slow
@@ -145,16 +149,16 @@ draw is centred on the kernel's launch speed (where it is centred does not enter
 def test_kernel_agrees_with_the_effector_laws_on_every_aircraft(fleet, name, kind):
     """Every shipped aircraft (linear and tabulated pitch models), each law that sets the effector."""
     flyout, tw = effector_flyout(fleet[name], kind)
-    check_around_launch(flyout, tw, EFFECTOR_RUNS, search_engine="compiled")
+    check_around_launch(flyout, tw, EFFECTOR_RUNS, **EFFECTOR_SEARCH)
 
 
 @pytest.mark.parametrize("kind", ["stick-fixed", "scheduled"])
 def test_kernel_agrees_with_the_effector_laws_quick(fleet, kind):
     """The F-15 (its pitch model a table), and the F-16 on its thrust table."""
     f15, f16 = fleet["F-15"], fleet["F-16"]
-    check_around_launch(*effector_flyout(f15, kind), 500, search_engine="compiled")
+    check_around_launch(*effector_flyout(f15, kind), 500, **EFFECTOR_SEARCH)
     check_around_launch(*effector_flyout(f16, kind, propulsion=make_propulsion("table", f16)), 500,
-                        search_engine="compiled")
+                        **EFFECTOR_SEARCH)
 
 
 def tabulated_variants(ac):
