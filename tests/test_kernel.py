@@ -257,17 +257,25 @@ def test_monte_carlo_tables_agree(f16):
             assert value == pytest.approx(rb.summary["percentiles"][metric][p], rel=REL_TOL, abs=tol), (metric, p)
 
 
-def test_margin_tables_are_identical(f16):
-    """The margin study's launch-speed searches decide on the sign of each fly-out's margin only (the lowest
-    passing speed, bracket by bracket), and no margin flown comes within the engines' difference of zero: the
-    per-run critical margins, the failure curve and the required margin are the same numbers."""
+def test_margin_tables_agree(f16):
+    """The margin study's launch-speed searches decide on the sign of each fly-out's margin (the lowest passing
+    speed, bracket by bracket), and no margin flown comes within the engines' difference of zero: the brackets
+    are the same and so is how many runs fail at each margin. The last step interpolates linearly in the two
+    margins of the bracket's ends, theta_min, so each needed speed carries the engines' 1e-16-rad difference:
+    an ulp or so of the speed."""
     fo = Flyout(f16, 15 * DEG, ConstantPitch(), PitchController())
     v_q = solve(QCase(f16, 0.57, 15 * DEG, fo.law)).v_launch_kt
     study = Study(fo, 0.57, f16.weight_lb, SEA_LEVEL, v_q, ErrorModel(0.03, 0.02, 3.0, 5.0), 40, seed=5)
     a = margin_study(study, 0.2, workers=1, engine="compiled")
     b = margin_study(study, 0.2, workers=1, engine="numpy")
-    assert a.table.equals(b.table) and a.curve.equals(b.curve)
-    assert a.margin_kt == b.margin_kt and np.isfinite(a.table["critical_margin_kt"]).all()
+    searched = ("v_needed_kt", "critical_margin_kt")
+    for col in a.table.columns.drop(list(searched)):
+        assert a.table[col].equals(b.table[col]), col
+    assert np.isfinite(a.table["critical_margin_kt"]).all()
+    np.testing.assert_allclose(a.table["v_needed_kt"], b.table["v_needed_kt"], rtol=1e-13, atol=0)
+    np.testing.assert_allclose(a.table["critical_margin_kt"], b.table["critical_margin_kt"], rtol=0, atol=1e-11)
+    assert a.curve["p_fail"].equals(b.curve["p_fail"]) and 0 < a.curve["p_fail"].iloc[0] < 1
+    assert a.margin_kt == pytest.approx(b.margin_kt, rel=1e-13, abs=1e-11)
 
 
 def test_fly_keeps_histories_from_the_numpy_engine(f16):
