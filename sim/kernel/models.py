@@ -418,8 +418,9 @@ for _op in (alpha_of, attitude, pitch_rates):
 # ---- the optimum-alpha law, one run at a time (qdomain.optimum, restated per run) ---------------------------
 # The same algorithm as qdomain.optimum.optimum_alpha, element by element: the same grid (evaluated once,
 # by numpy, in OptimumAlpha.kernel_model), the same safeguarded Newton and golden-section steps and
-# tolerances; each run stops iterating when it has converged instead of when the whole batch has, which
-# moves a converged alpha by an ulp or so. What the kernel's agreement tests hold it to: tests/test_kernel.py.
+# tolerances; each run stops iterating at its own convergence, as each element of the numpy solve does
+# (qdomain.optimum._safeguarded_newton), so a run's alpha is the numpy one's but for sin, cos and atan2's
+# last bits. What the kernel's agreement tests hold it to: tests/test_kernel.py.
 
 _NEWTON_ITERATIONS = 60
 _LEVEL_XTOL_RAD = 1e-14
