@@ -2,8 +2,8 @@
 
 The bound: the kernel's atan2, sin and cos (sim.kernel.fastmath) are within MAX_ULP units in the last place of
 numpy's (tested here on dense samples); everything else is the numpy engine's arithmetic in the same order
-(IEEE, no fused multiply-add), except where a law is solved per run to its own convergence (optimum alpha:
-each run stops iterating when it has converged, not when the whole batch has). A few ulp in theta at
+(IEEE, no fused multiply-add), the optimum-alpha law's iterative solve included (each run stops iterating at
+its own convergence in both engines, not when the whole batch has). A few ulp in theta at
 each of a fly-out's 3,000 stage evaluations (|theta| < 1.6 rad: 4 ulp is under 1e-15 rad) do not grow in
 this stable flight; theta_min is held to 1e-13 rad, every other metric to 1e-10 relative, and every
 outcome must be the same (10,000 runs drawn around the launch speed, about half failing, per aircraft
@@ -16,11 +16,24 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from aircraft import DEG, SEA_LEVEL, InputError, TabulatedAero, TabulatedPitch, TabulatedThrust, ThrustTable
-from montecarlo import ErrorModel, Study, run_study
-from qdomain import ConstantPitch, OptimumAlpha
+from aircraft import (
+    DEG,
+    SEA_LEVEL,
+    InputError,
+    TabulatedAero,
+    TabulatedPitch,
+    TabulatedThrust,
+    ThrustTable,
+    make_propulsion,
+)
+from montecarlo import ErrorModel, Study, margin_study, run_study
+from qdomain import ConstantPitch, OptimumAlpha, QCase, solve
+from qdomain.effector import Scheduled, StickFixed
+from qdomain.optimum import optimum_alpha
 from sim import Flyout, Ideal, PitchController, Runs, fly, fly_batch, fly_rk4, launch_speed, resolve_engine
 from sim import engine as engine_module
+from sim.compiled import kernel_supports
+from sim.control import HeldEffector
 from sim.kernel.fastmath import MAX_ULP, atan2, sincos
 from tests.conftest import NAMES
 
@@ -56,6 +69,7 @@ def test_fastmath_within_its_bound_of_numpy():
 
 def agree(flyout, runs, dt=0.02):
     """The kernel's metrics against the numpy engine's: outcomes identical, theta_min and the rest in bounds."""
+    assert kernel_supports(flyout)  # else fly_batch would fly numpy against itself
     ref = fly_rk4(flyout, runs, dt=dt).metrics
     got = fly_batch(flyout, runs, dt=dt, engine="compiled")
     bad = np.nonzero(ref.outcome != got.outcome)[0]
@@ -66,17 +80,18 @@ def agree(flyout, runs, dt=0.02):
     return ref
 
 
-def around_launch(flyout, tw, n, seed=0):
-    """n runs drawn around the time-domain launch speed (exit speed 3 %, T/W 2 % 1-sigma): about half fail. (The
-    draw's centre is found by the kernel: where it lies does not matter to the comparison, only that it
-    straddles the launch speed, which check_around_launch asserts from the numpy engine's outcomes.)"""
-    v = launch_speed(flyout, tw, rel_tol=1e-4, engine="compiled").v_launch_kt
+def around_launch(flyout, tw, n, seed=0, engine="compiled", **search):
+    """n runs drawn around the time-domain launch speed (exit speed 3 %, T/W 2 % 1-sigma, the speed searched by
+    ``engine``, ``search`` as launch_speed's options): about half fail. Where the draw is centred does not enter
+    the comparison, only that it straddles the launch speed (check_around_launch asserts that from the numpy
+    engine's outcomes), so the kernel's search finds it, to 1e-4."""
+    v = launch_speed(flyout, tw, **{"rel_tol": 1e-4, **search}, engine=engine).v_launch_kt
     rng = np.random.default_rng(seed)
     return Runs.nominal(flyout, v * (1 + 0.03 * rng.standard_normal(n)), tw * (1 + 0.02 * rng.standard_normal(n)))
 
 
-def check_around_launch(flyout, tw, n):
-    ref = agree(flyout, around_launch(flyout, tw, n))
+def check_around_launch(flyout, tw, n, search_engine="compiled", **search):
+    ref = agree(flyout, around_launch(flyout, tw, n, engine=search_engine, **search))
     failing = np.mean(ref.outcome != 0)
     assert 0.2 < failing < 0.8, failing  # the draw straddles the launch speed
 
@@ -93,6 +108,59 @@ def test_kernel_agrees_quick(fleet, law):
 def test_kernel_agrees_on_10000_runs(fleet, name, law):
     ac = fleet[name]
     check_around_launch(Flyout(ac, 15 * DEG, law, PitchController()), ac.nominal_tw, 10_000)
+
+
+# The laws that set the effector, flown by the held effector (sim.control.HeldEffector): per aircraft the T/W,
+# ramp (deg) and a setting (deg) that trims below the stall and flies away (tests/test_pitch_qdomain.py's cases;
+# the A-10 decelerates off any ramp at its nominal T/W 0.34), from an exit alpha and nose-up rate of their own.
+EFFECTOR_CASES = {"F-4": (0.52, 15.0, -5.0), "A-10": (0.45, 12.0, -3.0), "F-15": (0.71, 15.0, -10.0),
+                  "F-16": (0.57, 15.0, -2.0)}
+ALPHA_EXIT_DEG, Q_EXIT_DEG_S = 1.0, 3.0
+
+
+def effector_law(name, kind):
+    """Stick fixed at the case's setting, or a schedule that moves the effector 3 deg nose-up to it as Q rises
+    (three rows: two segments and the held ends), with the exit alpha and rate."""
+    _, _, setting = EFFECTOR_CASES[name]
+    exit_conditions = (ALPHA_EXIT_DEG * DEG, Q_EXIT_DEG_S * DEG)
+    if kind == "stick-fixed":
+        return StickFixed(setting * DEG, *exit_conditions)
+    return Scheduled(np.array([0.1, 0.5, 2.0]), np.array([setting - 3.0, setting - 1.5, setting]) * DEG,
+                     *exit_conditions)
+
+
+def effector_flyout(ac, kind, **kwargs):
+    tw, ramp, _ = EFFECTOR_CASES[ac.name]
+    law = effector_law(ac.name, kind)
+    return Flyout(ac, ramp * DEG, law, HeldEffector(), law.alpha_exit_rad, law.q_exit_rad_s, **kwargs), tw
+
+
+EFFECTOR_RUNS = 10_000
+"""Runs per aircraft and effector law, the issue's number: a test takes 4-6 s (stick fixed) and 7-14 s (scheduled)
+on this 2-core machine shared at a load of 4-5, nearly all of it the numpy engine's (the effector laws' flights
+are long: they end up to 18 s after the exit)."""
+EFFECTOR_SEARCH = {"search_engine": "compiled", "guess_kt": 120.0, "rel_tol": 1e-4}
+"""Where the effector laws' draws are centred: the kernel's launch speed from one first guess for every aircraft
+(the Q-domain solution of eq 2.28, the search's own first guess, takes longer than the fly-outs compared; where
+the draw is centred does not enter the comparison, only that it straddles the launch speed)."""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("kind", ["stick-fixed", "scheduled"])
+def test_kernel_agrees_with_the_effector_laws_on_every_aircraft(fleet, name, kind):
+    """Every shipped aircraft (linear and tabulated pitch models), each law that sets the effector."""
+    flyout, tw = effector_flyout(fleet[name], kind)
+    check_around_launch(flyout, tw, EFFECTOR_RUNS, **EFFECTOR_SEARCH)
+
+
+@pytest.mark.parametrize("kind", ["stick-fixed", "scheduled"])
+def test_kernel_agrees_with_the_effector_laws_quick(fleet, kind):
+    """The F-15 (its pitch model a table), and the F-16 on its thrust table."""
+    f15, f16 = fleet["F-15"], fleet["F-16"]
+    check_around_launch(*effector_flyout(f15, kind), 500, **EFFECTOR_SEARCH)
+    check_around_launch(*effector_flyout(f16, kind, propulsion=make_propulsion("table", f16)), 500,
+                        **EFFECTOR_SEARCH)
 
 
 def tabulated_variants(ac):
@@ -121,14 +189,9 @@ def test_kernel_agrees_for_every_model(fleet, variant, law):
 @pytest.mark.parametrize("law", [ConstantPitch(), OptimumAlpha()], ids=["constant-psi", "optimum-alpha"])
 def test_kernel_agrees_with_the_ideal_controller_and_other_criteria(fleet, law):
     ac = fleet["F-15"]  # its pitch model is a table
-    ideal = Flyout(ac, 12 * DEG, law, Ideal())
-    if law.name == "constant-psi":
-        check_around_launch(ideal, ac.nominal_tw, 600)
-    else:  # the optimum law flown exactly: outcomes identical, theta_min not yet within 1e-13 (issue 13's note)
-        runs = around_launch(ideal, ac.nominal_tw, 600)
-        ref, got = fly_rk4(ideal, runs).metrics, fly_batch(ideal, runs, engine="compiled")
-        assert np.array_equal(ref.outcome, got.outcome)
-        np.testing.assert_allclose(got.min_theta_rad, ref.min_theta_rad, rtol=0, atol=1e-7)
+    # the optimum law flown exactly: its alpha enters the flight directly, so a solve that stopped elsewhere
+    # would show (qdomain.optimum._safeguarded_newton: each element stops at its own convergence, as the kernel)
+    check_around_launch(Flyout(ac, 12 * DEG, law, Ideal()), ac.nominal_tw, 600)
     fo = Flyout(ac, 15 * DEG, law, PitchController(), max_sink_ft=2.0, exit_height_ft=10.0, t_max_s=6.0)
     ref = agree(fo, Runs.nominal(fo, np.linspace(60.0, 110.0, 300)))
     assert len(set(ref.outcome)) >= 3  # impacts, sinks, flyaways (and timeouts) all met
@@ -139,6 +202,21 @@ def test_kernel_agrees_with_the_ideal_controller_and_other_criteria(fleet, law):
     assert np.array_equal(ref.outcome, got.outcome)
     np.testing.assert_allclose(got.t_end_s, ref.t_end_s, rtol=REL_TOL)
     np.testing.assert_allclose(got.min_theta_rad, ref.min_theta_rad, rtol=0, atol=THETA_TOL_RAD)
+
+
+def test_optimum_alpha_of_a_point_does_not_depend_on_its_batch(fleet):
+    """The numpy solve of the optimum-alpha law, lock step over a batch, gives each point what it gives that
+    point alone (what the kernel computes, run by run): points drawn over the law's regimes (level flight,
+    N/F rising into alpha_max, a maximum inside, F > 0 only on a narrow interval)."""
+    ac = fleet["A-10"]
+    rng = np.random.default_rng(11)
+    n = 1000
+    tau, q, theta = rng.uniform(0.25, 0.8, n), rng.uniform(0.05, 3.0, n), rng.uniform(-0.4, 0.6, n)
+    alpha_e = ac.thrust_angle_rad
+    together = optimum_alpha(ac.aero, tau, alpha_e, q, theta, OptimumAlpha().alpha_max_rad).alpha_rad
+    alone = np.array([optimum_alpha(ac.aero, tau[i:i + 1], alpha_e, q[i:i + 1], theta[i:i + 1],
+                                    OptimumAlpha().alpha_max_rad).alpha_rad[0] for i in range(n)])
+    np.testing.assert_array_equal(together, alone)
 
 
 def test_threads_and_groups_do_not_change_results(f16):
@@ -152,18 +230,54 @@ def test_threads_and_groups_do_not_change_results(f16):
 
 
 def test_monte_carlo_tables_agree(f16):
+    """A seeded study flown by both engines: the drawn inputs, the outcomes, the failures and everything the
+    summary derives from them (failure probability, its interval, outcome counts, sensitivity) are identical;
+    the metrics (and their percentiles) differ by what sin, cos and atan2 allow: theta_min within 1e-13 rad,
+    the rest within 1e-10."""
     fo = Flyout(f16, 15 * DEG, ConstantPitch(), PitchController())
     study = Study(fo, 0.57, f16.weight_lb, SEA_LEVEL, 111.26,
                   ErrorModel(0.03, 0.02, 3.0, 5.0), 3000, seed=4)
-    a = run_study(study, workers=2, keep_table=True, engine="compiled").table
-    b = run_study(study, workers=1, keep_table=True, engine="numpy").table
+    ra = run_study(study, workers=2, keep_table=True, engine="compiled")
+    rb = run_study(study, workers=1, keep_table=True, engine="numpy")
+    a, b = ra.table, rb.table
     assert a.columns.equals(b.columns)
-    assert a["outcome"].equals(b["outcome"]) and a["failed"].equals(b["failed"])
+    flown = ("max_sink_ft", "drop_below_exit_ft", "min_theta_deg", "max_alpha_deg", "max_nz_g", "t_trim_s",
+             "x_trim_ft", "t_end_s", "saturation_s")
     for col in a.columns:
-        if col in ("outcome", "failed"):
+        if col not in flown:  # the inputs, the outcome and the failure: identical
+            assert a[col].equals(b[col]), col
             continue
         tol = {"atol": THETA_TOL_RAD / DEG, "rtol": 0} if col == "min_theta_deg" else {"rtol": REL_TOL, "atol": 0}
         np.testing.assert_allclose(a[col].to_numpy(float), b[col].to_numpy(float), err_msg=col, **tol)
+    assert 0 < ra.summary["failures"] < study.runs
+    run_only = ("elapsed_s", "runs_per_s", "workers", "percentiles")
+    assert {k: v for k, v in ra.summary.items() if k not in run_only} == \
+        {k: v for k, v in rb.summary.items() if k not in run_only}
+    for metric, at in ra.summary["percentiles"].items():
+        tol = THETA_TOL_RAD / DEG if metric == "min_theta_deg" else 0.0
+        for p, value in at.items():
+            assert value == pytest.approx(rb.summary["percentiles"][metric][p], rel=REL_TOL, abs=tol), (metric, p)
+
+
+def test_margin_tables_agree(f16):
+    """The margin study's launch-speed searches decide on the sign of each fly-out's margin (the lowest passing
+    speed, bracket by bracket), and no margin flown comes within the engines' difference of zero: the brackets
+    are the same and so is how many runs fail at each margin. The last step interpolates linearly in the two
+    margins of the bracket's ends, theta_min, so each needed speed carries the engines' 1e-16-rad difference:
+    an ulp or so of the speed."""
+    fo = Flyout(f16, 15 * DEG, ConstantPitch(), PitchController())
+    v_q = solve(QCase(f16, 0.57, 15 * DEG, fo.law)).v_launch_kt
+    study = Study(fo, 0.57, f16.weight_lb, SEA_LEVEL, v_q, ErrorModel(0.03, 0.02, 3.0, 5.0), 40, seed=5)
+    a = margin_study(study, 0.2, workers=1, engine="compiled")
+    b = margin_study(study, 0.2, workers=1, engine="numpy")
+    searched = ("v_needed_kt", "critical_margin_kt")
+    for col in a.table.columns.drop(list(searched)):
+        assert a.table[col].equals(b.table[col]), col
+    assert np.isfinite(a.table["critical_margin_kt"]).all()
+    np.testing.assert_allclose(a.table["v_needed_kt"], b.table["v_needed_kt"], rtol=1e-13, atol=0)
+    np.testing.assert_allclose(a.table["critical_margin_kt"], b.table["critical_margin_kt"], rtol=0, atol=1e-11)
+    assert a.curve["p_fail"].equals(b.curve["p_fail"]) and 0 < a.curve["p_fail"].iloc[0] < 1
+    assert a.margin_kt == pytest.approx(b.margin_kt, rel=1e-13, abs=1e-11)
 
 
 def test_fly_keeps_histories_from_the_numpy_engine(f16):
