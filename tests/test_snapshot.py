@@ -3,7 +3,13 @@ launch speed for both controllers, simulate with both integrators, the JSBSim cr
 Monte Carlo studies and a margin) against what they printed when recorded (``tests/snapshots/redesign.json``,
 by ``python -m tests.snapshots.cases``; its docstring says when and what changed on purpose).
 
-A restructuring that moves no arithmetic reproduces them bit for bit; the test allows 1e-12 relative.
+A restructuring that moves no arithmetic reproduces them bit for bit on the machine that recorded them; the
+test allows 1e-12 relative, and REL_OPTIMUM_ALPHA for the optimum-alpha law. That law's alpha is the argmax of
+a flat maximum, found to about the square root of the machine epsilon, so the last-ulp differences between
+machines' math libraries (the same code and library versions on an AMD EPYC without AVX-512, 2026-12-17) move
+it within that and its results by up to 3e-11 relative in the Q domain, 2.4e-12 in the time-domain launch
+speed and 1.8e-9 with DOP853 (whose step-size control follows the trajectory); every constant-psi record was
+still bit-equal there.
 """
 
 import json
@@ -14,28 +20,38 @@ from tests.snapshots.cases import SNAPSHOT, run_json, strip
 
 RECORDS = json.loads(SNAPSHOT.read_text())
 REL = 1e-12
+REL_OPTIMUM_ALPHA = 1e-8
 
 
-def differences(want, got, path=""):
-    """Where ``got`` differs from ``want``: keys, lengths, strings exactly, numbers beyond REL."""
+def differences(want, got, path="", rel=REL):
+    """Where ``got`` differs from ``want``: keys, lengths, strings exactly, numbers beyond ``rel``."""
     if isinstance(want, dict):
         out = [f"{path}: keys differ {sorted(set(want) ^ set(got))}"] if set(want) != set(got) else []
-        return out + [d for k in want.keys() & got.keys() for d in differences(want[k], got[k], f"{path}.{k}")]
+        return out + [d for k in want.keys() & got.keys() for d in differences(want[k], got[k], f"{path}.{k}", rel)]
     if isinstance(want, list):
         if len(want) != len(got):
             return [f"{path}: {len(got)} items, not {len(want)}"]
-        return [d for i, (a, b) in enumerate(zip(want, got, strict=True)) for d in differences(a, b, f"{path}[{i}]")]
+        return [d for i, (a, b) in enumerate(zip(want, got, strict=True))
+                for d in differences(a, b, f"{path}[{i}]", rel)]
     if isinstance(want, float) and isinstance(got, int | float) and not isinstance(got, bool):
-        if want == got or abs(want - got) <= REL * max(abs(want), abs(got)):
+        if want == got or abs(want - got) <= rel * max(abs(want), abs(got)):
             return []
         return [f"{path}: {got!r}, not {want!r}"]
     return [] if want == got else [f"{path}: {got!r}, not {want!r}"]
+
+
+def tolerance(argv) -> float:
+    """The relative bound of a record: REL_OPTIMUM_ALPHA for the optimum-alpha law, REL otherwise."""
+    return REL_OPTIMUM_ALPHA if "optimum-alpha" in argv else REL
 
 
 def test_differences_sees_a_change():
     assert differences({"a": [1.0, "x"]}, {"a": [1.0 + 1e-11, "x"]}) == [".a[0]: 1.00000000001, not 1.0"]
     assert differences({"a": 1.0}, {"a": 1.0 + 1e-13}) == []
     assert differences({"a": 1}, {"b": 1})
+    assert differences({"a": 1.0}, {"a": 1.0 + 1e-9}, rel=REL_OPTIMUM_ALPHA) == []
+    assert differences({"a": 1.0}, {"a": 1.0 + 1e-7}, rel=REL_OPTIMUM_ALPHA)
+    assert tolerance(["qsolve", "--law", "optimum-alpha"]) == REL_OPTIMUM_ALPHA and tolerance(["qsolve"]) == REL
 
 
 @pytest.mark.slow
@@ -43,7 +59,7 @@ def test_differences_sees_a_change():
 def test_output_unchanged(record):
     raw = run_json(record["argv"])
     got = strip(raw, record["argv"][0])
-    assert differences(record["output"], got) == []
+    assert differences(record["output"], got, rel=tolerance(record["argv"])) == []
     for row in raw.get("rows", [raw]):  # the key added after the recording restates recorded numbers
         if row.get("psi_launch_deg") is not None:
             assert row["psi_launch_deg"] == pytest.approx(row["ramp_deg"] + row["alpha_launch_deg"], abs=1e-9)

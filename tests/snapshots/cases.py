@@ -18,6 +18,13 @@ domain; ``q_launch_kt``, ``v_q_launch_kt`` -> ``v_launch_kt_q``; ``v_nominal_kt`
 family's list under ``rows``), so the test still shows every number unchanged. The keys it added are left out
 of the comparison (``ADDED``): ``inputs`` (the command line echoed) and the margin's case description; and
 issue 14's ``psi_launch_deg`` (the ramp angle plus the recorded alpha at launch).
+
+Issue 14 (JSBSim flying the stick-fixed law) changed the JSBSim cross-check on purpose and its record alone was
+re-recorded (2026-12-17): the generated model's pitch-damping term now uses this step's c/2V (JSBSim updated
+``aero/ci2vel`` after the aerodynamics, a one-step lag: 5e-10 in the launch speed), the JSBSim searches start
+from a +-0.2 % bracket and reuse their JSBSim instances (other points inside the last bracket, so the
+interpolated speeds move within it: 3e-11 relative in the launch speed, 1e-4 in the step-convergence study's
+observed orders). The other 50 records were not re-recorded.
 """
 
 import contextlib
