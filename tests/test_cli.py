@@ -203,7 +203,8 @@ def test_default_controller_needs_pitch_data(no_pitch_file):
 def test_launch_speed_bad_combinations():
     base = ["launch-speed", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"]
     r = run(*base, "--method", "q", "--max-sink-ft", "3")
-    assert r.returncode == 2 and "use --method time" in r.stderr
+    assert r.returncode == 2 and "runs back from its trim point" in r.stderr
+    assert "launch-speed --method time" in r.stderr
     r = run(*base, "--method", "time", "--max-sink-ft", "-1")
     assert r.returncode == 2 and "--max-sink-ft -1 ft is not allowed: it must be in [0, 10000] ft" in r.stderr
 
