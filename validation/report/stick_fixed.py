@@ -58,7 +58,7 @@ def _held_flyout(ac, ramp_rad, law) -> Flyout:
 
 def time_domain_rows(names) -> pd.DataFrame:
     """Each aircraft's case of ``TIME_CASES``: the Q-domain launch speed and time to trim against the RK4
-    fly-out's (effector held, dt ``DT_S``, the numpy engine: the kernel has no held effector yet). The RK4
+    fly-out's (effector held, dt ``DT_S``, on the default engine: the compiled kernel flies it). The RK4
     launch speed is where its smallest theta crosses zero, interpolated linearly between fly-outs
     ``BRACKET_REL`` either side of the Q-domain speed (the smallest theta is smooth in the exit speed there:
     the interpolation error is ~BRACKET_REL^2); the time to trim is flown at the Q-domain launch speed.
