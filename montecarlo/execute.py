@@ -94,12 +94,18 @@ def _die_with_parent(parent_pid: int) -> None:
 
 
 def _stop(pool: ProcessPoolExecutor) -> None:
-    """Stop a pool now: cancel what has not started, end the worker processes."""
-    pool.shutdown(wait=False, cancel_futures=True)
+    """Stop a pool now: end the worker processes, then cancel what has not started.
+
+    The workers go first and the pool's own shutdown runs in a thread that is waited for at most a few
+    seconds: an interrupt (Ctrl-C raises wherever this thread is) can land inside ``pool.submit`` while it
+    holds the pool's lock, and a shutdown here would then wait for that lock for ever."""
     for child in multiprocessing.active_children():
         child.terminate()
     for child in multiprocessing.active_children():
         child.join(timeout=5)
+    closer = threading.Thread(target=pool.shutdown, kwargs={"wait": False, "cancel_futures": True}, daemon=True)
+    closer.start()
+    closer.join(timeout=5)
 
 
 def run_local(fun: Callable, ranges: Sequence, workers: int, threads: bool = False) -> Iterator:

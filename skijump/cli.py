@@ -840,5 +840,20 @@ def main(argv=None) -> int:
     return EXIT_OK
 
 
+def entry() -> None:
+    """The ``skijump`` command: ``main``, then exit with its status. Interrupted or terminated, the process
+    ends at once once ``main`` has removed its outputs' temporaries and stopped its workers, without waiting
+    for the interpreter's exit handlers (a process pool's threads, which an interrupt can leave waiting)."""
+    try:
+        code = main()
+    except SystemExit as exc:
+        code = exc.code
+    if code in (EXIT_INTERRUPTED, EXIT_TERMINATED):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

@@ -9,7 +9,9 @@ a flat maximum, found to about the square root of the machine epsilon, so the la
 machines' math libraries (the same code and library versions on an AMD EPYC without AVX-512, 2026-12-17) move
 it within that and its results by up to 3e-11 relative in the Q domain, 2.4e-12 in the time-domain launch
 speed and 1.8e-9 with DOP853 (whose step-size control follows the trajectory); every constant-psi record was
-still bit-equal there.
+still bit-equal there. The JSBSim cross-check's record was re-recorded on that machine (tests/snapshots/cases.py
+says why) while the others come from the first; JSBSim is a separate program whose math-library calls are the
+machine's, so that record is held to REL_JSBSIM, a precaution (whether it moves between machines was not measured).
 """
 
 import json
@@ -21,6 +23,7 @@ from tests.snapshots.cases import SNAPSHOT, run_json, strip
 RECORDS = json.loads(SNAPSHOT.read_text())
 REL = 1e-12
 REL_OPTIMUM_ALPHA = 1e-8
+REL_JSBSIM = 1e-9
 
 
 def differences(want, got, path="", rel=REL):
@@ -41,8 +44,11 @@ def differences(want, got, path="", rel=REL):
 
 
 def tolerance(argv) -> float:
-    """The relative bound of a record: REL_OPTIMUM_ALPHA for the optimum-alpha law, REL otherwise."""
-    return REL_OPTIMUM_ALPHA if "optimum-alpha" in argv else REL
+    """The relative bound of a record: REL_OPTIMUM_ALPHA for the optimum-alpha law, REL_JSBSIM for the JSBSim
+    cross-check, REL otherwise."""
+    if "optimum-alpha" in argv:
+        return REL_OPTIMUM_ALPHA
+    return REL_JSBSIM if argv[0] == "crosscheck" else REL
 
 
 def test_differences_sees_a_change():
@@ -52,6 +58,7 @@ def test_differences_sees_a_change():
     assert differences({"a": 1.0}, {"a": 1.0 + 1e-9}, rel=REL_OPTIMUM_ALPHA) == []
     assert differences({"a": 1.0}, {"a": 1.0 + 1e-7}, rel=REL_OPTIMUM_ALPHA)
     assert tolerance(["qsolve", "--law", "optimum-alpha"]) == REL_OPTIMUM_ALPHA and tolerance(["qsolve"]) == REL
+    assert tolerance(["crosscheck", "jsbsim", "--law", "constant-psi"]) == REL_JSBSIM
 
 
 @pytest.mark.slow
