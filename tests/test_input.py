@@ -115,12 +115,21 @@ def test_unbounded_work_is_refused_with_how_to_ask_for_more(argv, text):
 
 # ---- 4. signals ------------------------------------------------------------------------------------
 
+def _as_from_a_shell():
+    """In the child before it starts: SIGINT and SIGTERM at their defaults and unblocked, as a user's shell
+    starts a command (a child inherits an ignored signal and the signal mask from this test process, whatever
+    the tests before left there)."""
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def _start_study(tmp_path, runs=2_000_000):
     """A long study on two worker *processes* (the numpy engine's pool; the compiled engine flies threads of
     this process, which end with it: see test_a_signal_stops_a_study_on_threads)."""
     proc = subprocess.Popen([sys.executable, "-m", "skijump.cli", *MC, "--runs", str(runs), "--workers", "2",
                              "--engine", "numpy", "--out", str(tmp_path / "runs.csv")], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=_as_from_a_shell)
     for _ in range(600):  # wait for its two workers
         kids = _children(proc.pid)
         if len(kids) >= 2:
