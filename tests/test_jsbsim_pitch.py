@@ -20,6 +20,7 @@ import pytest
 from aircraft import DEG, InputError, load_aircraft
 from qdomain import QCase, make_law, solve, solve_batch
 from qdomain.effector import StickFixed
+from tests.cli import run_in_process
 from validation.jsbsim.compare import STICK_FIXED_CASES, flyout_of, stick_fixed_rows
 from validation.jsbsim.fly import JSBSIM_NEAR_BRACKETING, JsbsimSetup, SessionPool, fly, launch_speed, model_files
 from validation.jsbsim.model import DELTA_PROPERTY, Q_PROPERTY, SCHEDULED_DELTA_PROPERTY, Planet
@@ -143,13 +144,8 @@ def test_rows_reject_bad_input():
 
 
 def _cli(capsys, *argv):
-    from skijump.cli import main
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
+    done = run_in_process(*argv)
+    return done.returncode, done.stdout, done.stderr
 
 
 BASE = ["crosscheck", "jsbsim", "--tw", "0.57", "--ramp", "15", "--quiet"]

@@ -11,7 +11,7 @@ import pytest
 
 from aircraft import load_aircraft
 from aircraft.vocabulary import TERMS, markdown_table
-from skijump.cli import main
+from tests.cli import run_in_process
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 F16 = ["--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"]
@@ -19,12 +19,8 @@ F16 = ["--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-
 
 def run(capsys, *argv):
     """A command in this process: its exit status, stdout and stderr."""
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
+    done = run_in_process(*argv)
+    return done.returncode, done.stdout, done.stderr
 
 
 def keys_of(obj, found=None):
