@@ -15,6 +15,7 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
 	# compile the fly-out kernels once (numba keeps them on disk): the first demo and tests start at once
 	$(BIN)/python -m sim.kernel.warm
+	$(BIN)/python -m sim.qkernel
 	touch $(STAMP)
 
 install: $(STAMP)

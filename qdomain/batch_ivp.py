@@ -19,6 +19,9 @@ _A, _B, _C, _E, _P = RK45.A, RK45.B, RK45.C, RK45.E, RK45.P
 _STAGES = RK45.n_stages
 _ERR_EXP = -1.0 / (RK45.error_estimator_order + 1)
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
+MAX_STEPS = 20000  # attempted steps of a member before it stops (TOO_MANY_STEPS)
+TINY_STEP = 1e-13  # a refused step below this, relative to max(1, |x|), stops its member (SINGULAR)
+LOCATE_ITERATIONS, LOCATE_TOL = 100, 1e-15  # the event search: at most this many iterations, to this width of sigma
 
 REACHED_END, TERMINAL_EVENT, SINGULAR, TOO_MANY_STEPS = 0, 1, -1, -2
 
@@ -92,13 +95,13 @@ def _dense_eval(y0, h, coef, sigma):
     return y0 + h[:, None] * np.einsum("kmj,kj->km", coef, powers)
 
 
-def _locate(event, x0, h, y0, coef, idx, g0, g1, tol=1e-15):
+def _locate(event, x0, h, y0, coef, idx, g0, g1, tol=LOCATE_TOL):
     """Illinois root search of event g on each member's interpolant, sigma in (0, 1]."""
     a, b = np.zeros_like(x0), np.ones_like(x0)
     ga, gb = g0.copy(), g1.copy()  # weighted end values (Illinois)
     ta, tb = np.abs(g0), np.abs(g1)  # true |g| at the ends
     side = np.zeros(x0.shape, dtype=int)
-    for _ in range(100):
+    for _ in range(LOCATE_ITERATIONS):
         denom = gb - ga
         s = np.where(denom != 0, b - gb * (b - a) / np.where(denom != 0, denom, 1.0), 0.5 * (a + b))
         s = np.minimum(np.maximum(s, a), b)
@@ -133,7 +136,7 @@ def _initial_step(fun, x0, y0, f0, direction, span, rtol, atol, idx):
 
 
 def solve_batch_ivp(fun: Callable, x0, y0, x_end, events: Sequence[Event] = (), rtol: float = 1e-10,
-                    atol: float = 1e-12, max_steps: int = 20000, dense_output: bool = False) -> BatchSolution:
+                    atol: float = 1e-12, max_steps: int = MAX_STEPS, dense_output: bool = False) -> BatchSolution:
     """Integrate n independent problems y' = fun(x, y) from x0 to x_end (either direction).
 
     x0, x_end: (n,); y0: (n, m). A member stops at x_end, at its first terminal event, when its
@@ -200,7 +203,7 @@ def _solve(fun, x0, y0, x_end, events, rtol, atol, max_steps, dense_output) -> B
         h[ia] = hh * factor
         rejected_last[ia] = ~accept
 
-        tiny = 1e-13 * np.maximum(1.0, np.abs(xa))
+        tiny = TINY_STEP * np.maximum(1.0, np.abs(xa))
         underflow = ~accept & (h[ia] < tiny)
         status[ia[underflow]] = SINGULAR
         active[ia[underflow]] = False

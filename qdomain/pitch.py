@@ -32,7 +32,7 @@ from aircraft import InputError, checks
 from aircraft.constants import DEG, G0_FT_S2
 from aircraft.defaults import EXIT_HEIGHT_FT, MAX_SINK_LIMIT_FT, SPEEDS_PER_ROUND
 
-from .batch_ivp import SINGULAR, TERMINAL_EVENT, DenseSegments, Event, solve_batch_ivp
+from .batch_ivp import MAX_STEPS, SINGULAR, TERMINAL_EVENT, DenseSegments, Event, solve_batch_ivp
 from .equations import dtheta_dq, path_accels_g, trim_q
 from .search import Bracketing, lowest_passing
 from .solution import PATH_SAMPLES, QPath, QSolution, _infeasible, _trim_check
@@ -46,6 +46,9 @@ X_LIMITS = (1e-3, 1.0)  # the launch search's range of Q_exit / Q_trim
 Q_END_FACTOR = 4.0  # a path still falling at this multiple of Q_trim has not settled (fails)
 N_STATE = 7  # theta, psi, u, s~, t~, x~, h~
 STALL, THETA_MIN, ALPHA_PEAK, AT_TRIM = range(4)  # the events of a flight; END after them (``_Flight.end_event``)
+# The columns of ``SearchFlights.constants``: T/W, thrust angle, stall alpha, ramp (rad), eps, 2 eps r^2, trim Q, the
+# Q where a flight still falling ends, alpha at the exit (rad), u at the exit, the allowed sink and the surface / l*
+TAU, ALPHA_E, ALPHA_STALL, RAMP, EPS, TWO_EPS_R2, Q_TRIM, Q_END, ALPHA_EXIT, U_EXIT, SINK_ND, FLOOR_ND = range(12)
 
 
 def pitch_constants(case) -> tuple[float, float, float]:
@@ -104,6 +107,31 @@ class _Group:
 
     def accels(self, mem, q, theta, alpha):
         return self.select(mem).accels(q, theta, alpha)
+
+
+@dataclass(frozen=True, eq=False)
+class SearchFlights:
+    """What an engine needs to fly the launch search's flights of a group (``engine.margins``): per case its
+    aerodynamic model, pitch model and law as the compiled kernel takes them (their ``kernel_model``), and a
+    row of constants (columns ``TAU`` ... ``FLOOR_ND``); ``sink``: the criterion is the sink allowance (else
+    theta >= 0)."""
+
+    models: tuple
+    constants: np.ndarray
+    sink: bool
+
+    @classmethod
+    def of(cls, group: _Group) -> "SearchFlights":
+        cases = group.cases
+        models = tuple((c.aircraft.aero.kernel_model(), c.aircraft.pitch.moment.kernel_model(),
+                        c.law.kernel_model(c.aircraft, c.ramp_rad)) for c in cases)
+        sink = group.sink_nd is not None
+        constants = np.column_stack([
+            group.tau, group.alpha_e, group.stall, group.ramp, group.eps, 2.0 * group.eps * group.r2, group.q_trim,
+            Q_END_FACTOR * group.q_trim, [c.law.alpha_exit_rad for c in cases],
+            [c.law.q_exit_rad_s for c in cases] * group.t_star, group.sink_nd if sink else np.zeros(len(cases)),
+            group.floor_nd])
+        return cls(models, constants, sink)
 
 
 class _Selected:
@@ -333,11 +361,13 @@ def _check_schedule(group, k, q_launch, q_lo_hi):
 
 
 def solve_pitch_batch(cases, *, rtol: float = 1e-10, atol: float = 1e-12, record_path: bool = False,
-                      rel_tol: float = LAUNCH_REL_TOL, max_sink_ft: float = 0.0) -> list[QSolution]:
+                      rel_tol: float = LAUNCH_REL_TOL, max_sink_ft: float = 0.0, engine=None) -> list[QSolution]:
     """Solve cases whose laws set the effector: launch Q (lowest exit Q with theta never below zero, or with
     ``max_sink_ft`` > 0 whose path loses at most that height below its highest point so far and stays above
     the surface EXIT_HEIGHT_FT below the exit), trim, and the path with distance and time, as
-    ``qdomain.solve_batch`` (which calls this)."""
+    ``qdomain.solve_batch`` (which calls this). ``engine``: what flies the launch search's flights, an object
+    with ``margins(SearchFlights, case_index, q_exit, rtol, atol, max_steps)`` (the compiled kernel,
+    ``sim.qkernel``); None: this module's numpy flights. The launch path itself is always flown here."""
     checks.number("max_sink_ft", max_sink_ft, 0.0, MAX_SINK_LIMIT_FT, unit="ft")
     cases = list(cases)
     out: list = [None] * len(cases)
@@ -353,18 +383,22 @@ def solve_pitch_batch(cases, *, rtol: float = 1e-10, atol: float = 1e-12, record
         groups.setdefault(key, []).append(i)
     for members in groups.values():
         group = _Group.of([cases[i] for i in members], [trims[i] for i in members], max_sink_ft)
-        for i, sol in zip(members, _solve_group(group, rtol, atol, record_path, rel_tol), strict=True):
+        for i, sol in zip(members, _solve_group(group, rtol, atol, record_path, rel_tol, engine), strict=True):
             out[i] = sol
     return out
 
 
-def _solve_group(group, rtol, atol, record_path, rel_tol):
+def _solve_group(group, rtol, atol, record_path, rel_tol, engine):
     n = len(group.cases)
     q_first = np.array([c.law.q_range[0] if hasattr(c.law, "q_range") else 0.0 for c in group.cases])
+    flights = None if engine is None else SearchFlights.of(group)
 
     def evaluate(k, x):
         q_exit = x * group.q_trim[k]
-        m = _fly(group, k, q_exit, max(rtol, SEARCH_RTOL), atol, False).margin
+        if engine is None:
+            m = _fly(group, k, q_exit, max(rtol, SEARCH_RTOL), atol, False).margin
+        else:
+            m = engine.margins(flights, k, q_exit, max(rtol, SEARCH_RTOL), atol, MAX_STEPS)
         return np.where(q_exit < q_first[k] * (1 - 1e-12), -np.inf, m)
 
     found = lowest_passing(evaluate, np.full(n, 0.5), Bracketing(limits=X_LIMITS), rel_tol, SPEEDS_PER_ROUND,

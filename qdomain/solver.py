@@ -95,7 +95,7 @@ class _Members:
 
 
 def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: bool = False,
-                theta_stop_rad=None, q_stop=None, max_sink_ft: float = 0.0) -> list[QSolution]:
+                theta_stop_rad=None, q_stop=None, max_sink_ft: float = 0.0, engine=None) -> list[QSolution]:
     """Solve many cases: one vectorized integration for all analytic models, one per table.
 
     Parameters
@@ -111,6 +111,10 @@ def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: b
     max_sink_ft : float
         Height loss allowed below the highest point so far, ft (0: theta never below zero). Only the laws that
         set the effector (flown forward from the exit) have a sink criterion in the Q domain.
+    engine : object, optional
+        What flies the launch search's flights of the laws that set the effector: the compiled kernel
+        (``sim.engine.pitch_engine("compiled")``), or None, the numpy flights of ``qdomain.pitch`` (the reference).
+        The results agree to the search's tolerance (tests/test_qkernel.py); the ideal laws ignore it.
 
     Returns
     -------
@@ -132,7 +136,8 @@ def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: b
         rest = [i for i in range(n) if i not in set(pitch)]
         out: list = [None] * n
         for i, sol in zip(pitch, solve_pitch_batch([cases[i] for i in pitch], rtol=rtol, atol=atol,
-                                                   record_path=record_path, max_sink_ft=max_sink_ft), strict=True):
+                                                   record_path=record_path, max_sink_ft=max_sink_ft,
+                                                   engine=engine), strict=True):
             out[i] = sol
         for i, sol in zip(rest, solve_batch([cases[i] for i in rest], rtol=rtol, atol=atol,
                                             record_path=record_path) if rest else [], strict=True):

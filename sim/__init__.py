@@ -16,7 +16,7 @@ from aircraft import InputError
 from aircraft.defaults import DT_S, ENGINE
 
 from .control import CONTROLLERS, Controller, EffectorHistory, HeldEffector, Ideal, PitchController, ReferenceFollowing
-from .engine import ENGINES, FlyoutResult, fly_batch, fly_rk4, resolve_engine
+from .engine import ENGINES, FlyoutResult, fly_batch, fly_rk4, pitch_engine, resolve_engine
 from .launch import METHODS, LaunchSpeed, launch_speed, launch_speeds
 from .monitor import Criteria, FlyoutMonitor, Sample, pass_margin
 from .reference import fly_dop853
@@ -64,4 +64,4 @@ def fly(flyout: Flyout, runs: Runs, method: str = "rk4", dt: float = DT_S, recor
 __all__ = ["CONTROLLERS", "DT_S", "ENGINES", "METHODS", "OUTCOMES", "Controller", "Criteria", "EffectorHistory",
            "Flyout", "FlyoutMonitor", "FlyoutResult", "HeldEffector", "History", "Ideal", "LaunchSpeed", "Metrics",
            "Outcome", "PitchController", "ReferenceFollowing", "Runs", "Sample", "fly", "fly_batch", "fly_dop853",
-           "fly_rk4", "launch_speed", "launch_speeds", "pass_margin", "resolve_engine"]
+           "fly_rk4", "launch_speed", "launch_speeds", "pass_margin", "pitch_engine", "resolve_engine"]

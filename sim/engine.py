@@ -70,6 +70,16 @@ def resolve_engine(engine: str) -> str:
     return engine
 
 
+def pitch_engine(engine: str = ENGINE):
+    """The engine of the Q-domain pitch solution's launch search (``qdomain.solve_batch(..., engine=)``) for an
+    engine name: the compiled kernel (``sim.qkernel``), or None, qdomain's own numpy flights (the reference;
+    also where numba cannot be imported, with ``resolve_engine``'s warning)."""
+    if resolve_engine(engine) == "numpy":
+        return None
+    from .qkernel import PitchSearchKernel  # numba: imported only when the compiled engine flies
+    return PitchSearchKernel()
+
+
 def fly_batch(flyout: Flyout, runs: Runs, dt: float = DT_S, engine: str = ENGINE, stop_when_done: bool = True,
               threads: int | None = 1) -> Metrics:
     """The metrics of every run, flown by ``engine`` ("compiled" or "numpy"; see ``resolve_engine``).

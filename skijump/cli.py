@@ -32,7 +32,7 @@ from montecarlo import ErrorModel, margin_study, nominal_study, run_study
 from montecarlo.execute import check_workers
 from qdomain import LAWS, QCase, headline_cases, make_law, solve, solve_batch, solve_family
 from qdomain.family import VARIES
-from sim import CONTROLLERS, ENGINES, METHODS, Flyout, HeldEffector, Runs, fly, launch_speed
+from sim import CONTROLLERS, ENGINES, METHODS, Flyout, HeldEffector, Runs, fly, launch_speed, pitch_engine
 
 from . import __version__, output
 
@@ -199,11 +199,17 @@ def _law(args, best_case=None):
         raise InputError("--elevator-deg best is searched for one case (qsolve, simulate, launch-speed): give a "
                          "number here")
     from qdomain.best import best_stick_fixed
-    best = best_stick_fixed(best_case(law))
+    best = best_stick_fixed(best_case(law), engine=_q_engine(args))
     if not math.isfinite(best.delta_rad):
         raise InfeasibleError(f"--elevator-deg best: no setting in the travel flies: {best.solution.reason}")
     args.best_elevator = best
     return law.with_delta(best.delta_rad)
+
+
+def _q_engine(args):
+    """The engine of the launch search of a Q-domain solution of stick-fixed or scheduled
+    (``sim.engine.pitch_engine``): the command's --engine, or the default."""
+    return pitch_engine(getattr(args, "engine", None) or D.ENGINE)
 
 
 def _best_summary(args) -> dict:
@@ -255,7 +261,7 @@ def _print_json(args, result) -> None:
 def cmd_qsolve(args, outputs: OutputSet):
     csv = outputs.reserve(args.csv, "csv") if args.csv else None
     case = _case(args, args.tw, args.ramp)
-    sol = solve(case, max_sink_ft=args.max_sink_ft)
+    sol = solve(case, max_sink_ft=args.max_sink_ft, engine=_q_engine(args))
     if not sol.feasible:
         raise InfeasibleError(sol.reason)
     if csv:
@@ -284,7 +290,7 @@ def cmd_qfamily(args, outputs: OutputSet):
     base = (_case(args, None, D.RAMP_DEG if args.ramp is None else args.ramp) if args.vary == "tw"
             else _case(args, args.tw, D.RAMP_DEG if args.ramp is None else args.ramp) if args.vary != "ramp"
             else _case(args, args.tw, D.RAMP_DEG))
-    family = solve_family(base, args.vary, values)
+    family = solve_family(base, args.vary, values, engine=_q_engine(args))
     frame = family.to_frame()
     if csv:
         _csv(frame, csv)
@@ -342,13 +348,14 @@ def cmd_simulate(args, outputs: OutputSet):
 
 def cmd_launch_speed(args, outputs: OutputSet):
     if args.method == "q":
-        law_owns = ("alpha_exit", "q_exit") if LAWS[args.law].pitch_dynamics else ()  # the law's own inputs
+        # the law's own inputs, and the engine (it flies the launch search of stick-fixed and scheduled)
+        law_owns = (("alpha_exit", "q_exit") if LAWS[args.law].pitch_dynamics else ()) + ("engine",)
         given = [name for name in TIME_DOMAIN if getattr(args, name) is not None and name not in law_owns]
         if given:
             flags = ", ".join("--" + n.replace("_", "-") for n in given)
             raise InputError(f"--method q is the law flown exactly (the ideal controller's answer): {flags} "
                              f"{'belongs' if len(given) == 1 else 'belong'} to --method time")
-        sol = solve(_case(args, args.tw, args.ramp), max_sink_ft=args.max_sink_ft)
+        sol = solve(_case(args, args.tw, args.ramp), max_sink_ft=args.max_sink_ft, engine=_q_engine(args))
         if not sol.feasible:
             raise InfeasibleError(sol.reason)
         summary = {"method": "q", **sol.summary(), "max_sink_ft": args.max_sink_ft, **_best_summary(args)}
@@ -630,7 +637,8 @@ def _add_flight(p):
     p.add_argument("--dt", type=finite, default=None, metavar="S", help=f"RK4 step, s (default {D.DT_S:g})")
     p.add_argument("--engine", choices=ENGINES, default=None,
                    help=f"the RK4 engine: compiled (the numba kernel; numpy where numba is missing, with a warning) "
-                        f"or numpy (the reference; time histories are always its) (default {D.ENGINE})")
+                        f"or numpy (the reference; time histories are always its); it also flies the Q-domain launch "
+                        f"search of stick-fixed and scheduled (--method q, --elevator-deg best) (default {D.ENGINE})")
     _add_condition(p)
 
 
@@ -655,6 +663,13 @@ def _add_errors(p, runs_default=None):
                    help="a Dask scheduler (tcp://host:8786) instead of local workers (default: local)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: a bar on a terminal, "
                    f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
+
+
+def _add_q_engine(p):
+    p.add_argument("--engine", choices=ENGINES, default=None,
+                   help="stick-fixed, scheduled: what flies the launch search's Q-domain paths, compiled (numba; numpy "
+                        "where numba is missing, with a warning) or numpy (the reference); the launch path itself is "
+                        f"numpy's, and the ideal laws have no search (default {D.ENGINE})")
 
 
 JSON_HELP = "print one JSON object (the result's keys and its inputs; see the README's vocabulary) instead of tables"
@@ -685,6 +700,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-sink-ft", type=finite, default=0.0,
                    help="stick-fixed, scheduled: allowed height loss below the highest point, ft (default 0: theta "
                         "never below zero; the ideal laws' Q-domain solution has only that criterion)")
+    _add_q_engine(p)
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the whole path to this CSV file")
     p.set_defaults(func=cmd_qsolve)
@@ -701,6 +717,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ramp", type=finite, metavar="DEG",
                    help=f"fixed ramp angle for --vary tw, deg (default {D.RAMP_DEG:g})")
     _add_condition(p)
+    _add_q_engine(p)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the family table to this CSV file")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(func=cmd_qfamily)

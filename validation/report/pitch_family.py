@@ -14,9 +14,11 @@ import numpy as np
 import pandas as pd
 
 from aircraft import DEG, load_aircraft, shipped_aircraft_names
+from aircraft.defaults import ENGINE
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve_batch
 from qdomain.best import best_stick_fixed
 from qdomain.effector import StickFixed
+from sim import pitch_engine
 
 from .. import keep
 from ..benchmarks.bench_pitch import trimmable_settings
@@ -39,10 +41,11 @@ def ideal_speeds(ac, ramp_deg: float) -> dict:
     return {"v_launch_kt_q_constant_psi": _v(cpsi), "v_launch_kt_q_optimum_alpha": _v(opt)}
 
 
-def family_frame(names=None, settings: int = SETTINGS, solutions: list | None = None) -> pd.DataFrame:
+def family_frame(names=None, settings: int = SETTINGS, solutions: list | None = None,
+                 engine: str = ENGINE) -> pd.DataFrame:
     """One row per aircraft, ramp and setting (deg, kt), with the ideal laws' launch speeds beside; ``settings``
     evenly across each aircraft's trimmable range; ``solutions``: a list that receives each row's solution, with
-    its path."""
+    its path; ``engine``: the launch search's ("compiled" or "numpy", ``sim.engine.pitch_engine``)."""
     rows = []
     for name in names or shipped_aircraft_names():
         ac = load_aircraft(name)
@@ -50,7 +53,7 @@ def family_frame(names=None, settings: int = SETTINGS, solutions: list | None = 
         for ramp in RAMPS_DEG:
             cases = [QCase(ac, ac.nominal_tw, ramp * DEG, StickFixed(float(d))) for d in deltas]
             ideal = ideal_speeds(ac, ramp)
-            sols = solve_batch(cases, record_path=solutions is not None)
+            sols = solve_batch(cases, record_path=solutions is not None, engine=pitch_engine(engine))
             if solutions is not None:
                 solutions.extend(sols)
             for d, sol in zip(deltas, sols, strict=True):
@@ -60,14 +63,14 @@ def family_frame(names=None, settings: int = SETTINGS, solutions: list | None = 
     return pd.DataFrame(rows)
 
 
-def best_frame(names=None) -> pd.DataFrame:
+def best_frame(names=None, engine: str = ENGINE) -> pd.DataFrame:
     """The best fixed setting (``qdomain.best``) per aircraft and ramp with its launch speed, its moment trim,
-    the ideal laws' launch speeds beside, and how flat the optimum is (deg, kt)."""
+    the ideal laws' launch speeds beside, and how flat the optimum is (deg, kt); ``engine`` as ``family_frame``."""
     rows = []
     for name in names or shipped_aircraft_names():
         ac = load_aircraft(name)
         for ramp in RAMPS_DEG:
-            b = best_stick_fixed(QCase(ac, ac.nominal_tw, ramp * DEG, StickFixed(0.0)))
+            b = best_stick_fixed(QCase(ac, ac.nominal_tw, ramp * DEG, StickFixed(0.0)), engine=pitch_engine(engine))
             rows.append({"aircraft": ac.name, "tw": ac.nominal_tw, "ramp_deg": ramp,
                          "best_elevator_deg": b.delta_rad / DEG,
                          "alpha_trim_deg": b.solution.case.alpha_trim_rad / DEG, "v_launch_kt_q": _v(b.solution),
@@ -91,14 +94,15 @@ def grid_best_frame(family: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def rate_frame(best: pd.DataFrame, q_exits_deg_s=Q_EXITS_DEG_S) -> pd.DataFrame:
-    """Launch speed against the exit pitch rate (deg/s) at each aircraft's best setting, per ramp (kt)."""
+def rate_frame(best: pd.DataFrame, q_exits_deg_s=Q_EXITS_DEG_S, engine: str = ENGINE) -> pd.DataFrame:
+    """Launch speed against the exit pitch rate (deg/s) at each aircraft's best setting, per ramp (kt); ``engine``
+    as ``family_frame``."""
     rows = []
     for b in best[np.isfinite(best["best_elevator_deg"])].itertuples():
         ac = load_aircraft(b.aircraft)
         law = StickFixed(b.best_elevator_deg * DEG)
         cases = [QCase(ac, ac.nominal_tw, b.ramp_deg * DEG, replace(law, q_exit_rad_s=r * DEG)) for r in q_exits_deg_s]
-        for r, sol in zip(q_exits_deg_s, solve_batch(cases), strict=True):
+        for r, sol in zip(q_exits_deg_s, solve_batch(cases, engine=pitch_engine(engine)), strict=True):
             rows.append({"aircraft": b.aircraft, "tw": ac.nominal_tw, "ramp_deg": b.ramp_deg,
                          "elevator_deg": b.best_elevator_deg, "q_exit_deg_s": r, "feasible": sol.feasible,
                          "v_launch_kt_q": _v(sol), "reason": sol.reason})
