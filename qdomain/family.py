@@ -32,10 +32,13 @@ def ramp_family(base: QCase, ramp_values_rad: Sequence[float], **solve_kwargs) -
 
 
 def family_frame(solutions: Sequence[QSolution]) -> pd.DataFrame:
-    """One row per solution, units in the column names."""
-    extra = [k for k in EFFECTOR_COLUMNS if solutions and k in solutions[0].summary()]
-    columns = extra + FAMILY_COLUMNS
-    rows = [{k: s.summary()[k] for k in columns} for s in solutions]
+    """One row per solution, units in the column names (with a sink allowed, each launch path's ``sink_ft``; None
+    for an infeasible member)."""
+    summaries = [s.summary() for s in solutions]
+    extra = [k for k in EFFECTOR_COLUMNS if summaries and k in summaries[0]]
+    sink = ["sink_ft"] if any("sink_ft" in row for row in summaries) else []
+    columns = extra + FAMILY_COLUMNS[:-1] + sink + FAMILY_COLUMNS[-1:]
+    rows = [{k: row.get(k) for k in columns} for row in summaries]
     return pd.DataFrame(rows, columns=columns)
 
 

@@ -290,11 +290,12 @@ def cmd_qfamily(args, outputs: OutputSet):
     base = (_case(args, None, D.RAMP_DEG if args.ramp is None else args.ramp) if args.vary == "tw"
             else _case(args, args.tw, D.RAMP_DEG if args.ramp is None else args.ramp) if args.vary != "ramp"
             else _case(args, args.tw, D.RAMP_DEG))
-    family = solve_family(base, args.vary, values, engine=_q_engine(args))
+    family = solve_family(base, args.vary, values, max_sink_ft=args.max_sink_ft, engine=_q_engine(args))
     frame = family.to_frame()
     if csv:
         _csv(frame, csv)
-    _print_json(args, frame.to_dict(orient="records")) if args.json else print(output.family_text(family))
+    _print_json(args, frame.to_dict(orient="records")) if args.json else print(output.family_text(family,
+                                                                                              args.max_sink_ft))
 
 
 TIME_DOMAIN = {"controller": None, "alpha_exit": 0.0, "q_exit": 0.0, "thrust_model": "constant", "t_max": D.T_MAX_S,
@@ -665,6 +666,12 @@ def _add_errors(p, runs_default=None):
                    f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
 
 
+def _add_q_sink(p):
+    p.add_argument("--max-sink-ft", type=finite, default=0.0,
+                   help="stick-fixed, scheduled: allowed height loss below the highest point, ft (default 0: theta "
+                        "never below zero; the ideal laws' Q-domain solution has only that criterion)")
+
+
 def _add_q_engine(p):
     p.add_argument("--engine", choices=ENGINES, default=None,
                    help="stick-fixed, scheduled: what flies the launch search's Q-domain paths, compiled (numba; numpy "
@@ -697,9 +704,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ramp", type=finite, required=True, metavar="DEG", help="ramp exit angle, deg")
     _add_law(p)
     _add_condition(p)
-    p.add_argument("--max-sink-ft", type=finite, default=0.0,
-                   help="stick-fixed, scheduled: allowed height loss below the highest point, ft (default 0: theta "
-                        "never below zero; the ideal laws' Q-domain solution has only that criterion)")
+    _add_q_sink(p)
     _add_q_engine(p)
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the whole path to this CSV file")
@@ -717,6 +722,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ramp", type=finite, metavar="DEG",
                    help=f"fixed ramp angle for --vary tw, deg (default {D.RAMP_DEG:g})")
     _add_condition(p)
+    _add_q_sink(p)
     _add_q_engine(p)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the family table to this CSV file")
     p.add_argument("--json", action="store_true", help=JSON_HELP)

@@ -2,6 +2,7 @@
 
 from aircraft import jsonable, write_atomic, write_csv_atomic, write_frame_csv
 from aircraft.constants import DEG, deg_out, fps_to_kt
+from aircraft.defaults import EXIT_HEIGHT_FT
 from qdomain import Family, QSolution
 
 from .tables import Column, format_table
@@ -70,19 +71,28 @@ def _rows(solutions):
     return rows
 
 
-def family_text(family: Family) -> str:
+SINK_COLUMN = Column("sink_ft", "sink (ft)", "{:.2f}")
+
+
+def family_text(family: Family, max_sink_ft: float = 0.0) -> str:
+    """The family's table; with a sink allowed (``max_sink_ft``, ft) a line saying so and each path's sink."""
     solutions = family.solutions
     first = solutions[0].case
+    sink = [SINK_COLUMN] if max_sink_ft > 0 else []
+    criterion = ([f"criterion: sink at most {max_sink_ft:g} ft below the highest point (and the surface "
+                  f"{EXIT_HEIGHT_FT:g} ft below the exit not reached)"] if max_sink_ft > 0 else [])
     if family.vary in ("elevator", "q-exit"):  # a stick-fixed family: its setting and exit rate in the table
         head = (f"{first.aircraft.name}: stick fixed, {family.vary} varied; T/W {first.tw:g}, "
                 f"ramp {first.ramp_rad / DEG:g} deg")
         columns = [Column("elevator_deg", "elevator (deg)", "{:g}"), Column("q_exit_deg_s", "q exit (deg/s)", "{:g}"),
-                   *FAMILY_COLUMNS[2:]]
-        return "\n".join([head, _condition_line(solutions[0]), "", format_table(_rows(solutions), columns)])
+                   *FAMILY_COLUMNS[2:-1], *sink, FAMILY_COLUMNS[-1]]
+        return "\n".join([head, _condition_line(solutions[0]), *criterion, "",
+                          format_table(_rows(solutions), columns)])
     fixed = (f"ramp {first.ramp_rad / DEG:g} deg" if family.vary == "tw" else f"T/W {first.tw:g}")
     law = first.law.describe(first.ramp_rad if family.vary == "tw" else None)
     head = f"{first.aircraft.name}: {law}; {fixed}"
-    return "\n".join([head, _condition_line(solutions[0]), "", format_table(_rows(solutions), FAMILY_COLUMNS)])
+    columns = [*FAMILY_COLUMNS[:-1], *sink, FAMILY_COLUMNS[-1]]
+    return "\n".join([head, _condition_line(solutions[0]), *criterion, "", format_table(_rows(solutions), columns)])
 
 
 HEADLINE_COLUMNS = [

@@ -136,3 +136,30 @@ def test_bad_schedule_is_refused(capsys, tmp_path, text):
 def test_bad_effector_input_is_refused(capsys, args, says):
     code, err = _main(capsys, ["qsolve", *BASE, *args])
     assert code == 2 and says in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_qfamily_with_a_sink_allowed_matches_rk4():
+    """qfamily --max-sink-ft: each member's launch speed is bracketed to 1e-6 by the RK4 fly-out with the same
+    allowance (the held effector, dt 0.004 s: 1e-6 below fails, 1e-6 above passes), its path sinks the allowed
+    5 ft, and it is below the no-sink family's; the table says the criterion and shows each sink."""
+    from aircraft import DEG, load_aircraft
+    from qdomain.effector import StickFixed
+    from sim import Flyout, HeldEffector, Runs, fly
+    from sim.monitor import pass_margin
+
+    family = ("qfamily", "--aircraft", "F-4", "--tw", "0.52", "--ramp", "15", "--law", "stick-fixed", "--q-exit", "3",
+              "--vary", "elevator", "--values", "-9", "-7")
+    sink, plain = (run(*family, *extra, "--json") for extra in (("--max-sink-ft", "5"), ()))
+    assert sink.returncode == 0 and plain.returncode == 0, sink.stderr + plain.stderr
+    rows, no_sink = json.loads(sink.stdout)["rows"], json.loads(plain.stdout)["rows"]
+    assert [r["elevator_deg"] for r in rows] == [-9.0, -7.0] and all(r["feasible"] for r in rows)
+    ac = load_aircraft("F-4")
+    for row, base in zip(rows, no_sink, strict=True):
+        assert row["sink_ft"] == pytest.approx(5.0, abs=1e-6) and row["v_launch_kt_q"] < base["v_launch_kt_q"]
+        law = StickFixed(row["elevator_deg"] * DEG, 0.0, 3 * DEG)
+        flyout = Flyout(ac, 15 * DEG, law, HeldEffector(), 0.0, 3 * DEG, t_max_s=40.0, max_sink_ft=5.0)
+        v = row["v_launch_kt_q"]
+        m = fly(flyout, Runs.nominal(flyout, [v * (1 - 1e-6), v * (1 + 1e-6)], 0.52), dt=0.004).metrics
+        assert list(pass_margin(m, 5.0) >= 0) == [False, True], (m.outcome, m.max_sink_ft)
+    text = run(*family, "--max-sink-ft", "5")
+    assert text.returncode == 0 and "sink at most 5 ft" in text.stdout and "sink (ft)" in text.stdout
