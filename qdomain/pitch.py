@@ -120,6 +120,12 @@ class SearchFlights:
     constants: np.ndarray
     sink: bool
 
+    @staticmethod
+    def describable(group: _Group) -> bool:
+        """Whether every case's models and law describe themselves to the compiled kernel (``kernel_model``)."""
+        return all(callable(getattr(part, "kernel_model", None)) for c in group.cases
+                   for part in (c.aircraft.aero, c.aircraft.pitch.moment, c.law))
+
     @classmethod
     def of(cls, group: _Group) -> "SearchFlights":
         cases = group.cases
@@ -391,6 +397,8 @@ def solve_pitch_batch(cases, *, rtol: float = 1e-10, atol: float = 1e-12, record
 def _solve_group(group, rtol, atol, record_path, rel_tol, engine):
     n = len(group.cases)
     q_first = np.array([c.law.q_range[0] if hasattr(c.law, "q_range") else 0.0 for c in group.cases])
+    if engine is not None and not SearchFlights.describable(group):
+        engine = None  # a model the compiled kernel has no counterpart of: the numpy flights
     flights = None if engine is None else SearchFlights.of(group)
 
     def evaluate(k, x):

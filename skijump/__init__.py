@@ -117,8 +117,8 @@ __all__ = [
     "MarginResult", "Metrics", "OptimumAlpha", "Outcome", "PitchController", "QCase", "QSolution", "Runs",
     "RuntimeFailure", "SkijumpError", "Study", "StudyResult", "TabulatedThrust", "crosscheck_jsbsim",
     "failure_curve", "fly", "launch_speed", "launch_speeds", "load_aircraft", "load_aircraft_file", "make_law",
-    "make_propulsion", "margin_study", "nominal_study", "pitch_engine", "run_study", "shipped_aircraft_files", "shipped_aircraft_names",
-    "solve",
+    "make_propulsion", "margin_study", "nominal_study", "pitch_engine", "run_study", "shipped_aircraft_files",
+    "shipped_aircraft_names", "solve",
     "solve_batch", "solve_family",
     "GroundRun", "Rollup", "RollupResult", "arc", "fly_rollup", "read_table", "shortest_deck_run",
     # optimal control (optimal/): the lowest exit speed over effector histories, and its controllers

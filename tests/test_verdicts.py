@@ -9,7 +9,7 @@ import pytest
 from aircraft import DEG
 from aircraft.defaults import COMPLETION_HOLD_S, EXIT_HEIGHT_FT
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve, solve_batch
-from sim import OUTCOMES, Flyout, Ideal, PitchController, Runs, fly_rk4, launch_speeds
+from sim import OUTCOMES, Flyout, Ideal, PitchController, Runs, fly_batch, fly_rk4, launch_speeds
 from tests.cli import run_in_process
 from tests.reference_q import REPORT_AERO, solve_reference
 
@@ -92,15 +92,18 @@ def test_steep_ramp_low_thrust_grid_agrees_with_the_time_domain(fleet, name):
 def test_optimum_alpha_through_the_turning_point_converges_to_the_q_domain(fleet):
     """Optimum alpha through a turning point: its alpha jumps where F first turns positive for some alpha, so
     RK4 converges to first order there. Flown at the Q-domain launch speed, the smallest theta goes to zero as
-    dt halves (about halving), and the independent reference gives the same launch Q to 5e-6."""
+    dt halves (about halving), and the independent reference gives the same launch Q to 5e-6. The fly-outs are
+    the compiled kernel's (held to the numpy engine by tests/test_kernel.py; numpy takes ~2 min for these three)."""
     ac = fleet["A-10"]
     sol = solve(QCase(ac, 0.34, 18 * DEG, OptimumAlpha()))
     assert sol.feasible and sol.path.turning
-    ref = solve_reference(REPORT_AERO["A-10"], 0.34, 18, "optimum-alpha")
+    # rtol 1e-10: the reference's launch Q moves 7e-9 (relative) from rtol 1e-9 to 1e-10, far inside 5e-6 (its
+    # default 1e-12 takes ~2 min through the optimum law's alpha jump)
+    ref = solve_reference(REPORT_AERO["A-10"], 0.34, 18, "optimum-alpha", rtol=1e-10)
     assert sol.q_launch == pytest.approx(ref["q_launch"], rel=5e-6)
     fo = Flyout(ac, 18 * DEG, OptimumAlpha(), Ideal(), t_max_s=14.0)
     runs = Runs.nominal(fo, [sol.v_launch_kt], 0.34)
-    err = [abs(fly_rk4(fo, runs, dt=dt).metrics.min_theta_rad[0]) for dt in (0.01, 0.005, 0.0025)]
+    err = [abs(fly_batch(fo, runs, dt=dt, engine="compiled").min_theta_rad[0]) for dt in (0.01, 0.005, 0.0025)]
     assert err[2] < err[1] < err[0] and err[2] < 1e-4, err
 
 

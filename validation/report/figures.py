@@ -38,7 +38,6 @@ from qdomain import (
     dtheta_dq,
     optimum_alpha,
     path_accels_g,
-    solve,
     solve_batch,
 )
 
@@ -678,10 +677,14 @@ def draw_failure_curve(ax, curve, color=None, label="p_fail"):
 
 # ---- what a figure plots, against the solver -------------------------------------------------------
 
-def _fresh(run: Run) -> QSolution:
-    """The run solved on its own (not in the figure's batch)."""
-    ac = load_aircraft(run.aircraft)
-    return solve(QCase(ac, run.tw, run.ramp_rad, run.law), theta_stop_rad=run.theta_stop_rad, q_stop=run.q_stop)
+def _solved_again(spec: FigureSpec) -> dict[Run, QSolution]:
+    """The figure's runs solved again, in a batch of their own in the reverse order (not the figure's batch, which
+    the report shares among figures): a figure that plots the wrong run, or a batch that mixes its members up,
+    shows as a difference. One batch, as the solver is used everywhere (solved one at a time, the quick report's
+    129 runs took 19 s of its 25 s of figures)."""
+    kw = getattr(spec.draw, "keywords", {})
+    runs = [*spec.runs, *(c.run for c in kw.get("curves", ())), *(r for ser in kw.get("series", ()) for r in ser.runs)]
+    return solve_runs(reversed(list(dict.fromkeys(runs))))
 
 
 def _relative(got, want) -> float:
@@ -701,10 +704,11 @@ def plotted_against_solver(n: int, fig: Figure | None = None) -> float:
     fig = fig if fig is not None else render(spec, solve_runs(spec.runs))
     lines = {ln.get_label(): ln for ax in fig.axes for ln in ax.get_lines()}
     kw = getattr(spec.draw, "keywords", {})
+    fresh = _solved_again(spec)
     worst = 0.0
     if "curves" in kw:
         qty = QUANTITIES[kw["quantity"]]
-        drawn = [(c, _fresh(c.run)) for c in kw["curves"]]
+        drawn = [(c, fresh[c.run]) for c in kw["curves"]]
         drawn = [(c, s) for c, s in drawn if s.feasible]
         mq, my = (np.asarray(a, float) for a in lines[kw["launch_label"]].get_data())
         worst = max(worst, _relative(mq, [s.q_launch for _, s in drawn]),
@@ -716,7 +720,7 @@ def plotted_against_solver(n: int, fig: Figure | None = None) -> float:
                         max(1.0, abs(qty.on_path(s.path)[-1])))
     elif "series" in kw:
         for series in kw["series"]:
-            sols = [_fresh(r) for r in series.runs]
+            sols = [fresh[r] for r in series.runs]
             trim = series.end == "trim"
             sols = [s for s in sols if (s.q_trim > 0 if trim else s.feasible)]
             want_kt = [s.v_trim_kt if trim else s.v_launch_kt for s in sols]
@@ -728,12 +732,12 @@ def plotted_against_solver(n: int, fig: Figure | None = None) -> float:
                 y = np.asarray(ln.get_ydata(), float)
                 worst = max(worst, min(_relative(y, want_kt), _relative(y, want_q)))
     elif n == 17:
-        s = _fresh(spec.runs[0])
+        s = fresh[spec.runs[0]]
         q, th = (np.asarray(a, float) for a in lines["solver: points A-D and trim"].get_data())
         want = np.append(s.path.theta_at(np.array([q for _, q in POINT_Q])) / DEG, 0.0)
         worst = max(worst, _relative(q, [*(q for _, q in POINT_Q), s.q_trim]), float(np.max(np.abs(th - want))))
     elif n == 18:
-        s = _fresh(spec.runs[0])
+        s = fresh[spec.runs[0]]
         ac, case = s.case.aircraft, s.case
         for name, q in POINT_Q:
             theta = float(s.path.theta_at(q))

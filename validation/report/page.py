@@ -702,8 +702,10 @@ SECTIONS = {
 }
 """The sections after the headline, in page order: key -> build(quick, workers, with_jsbsim) -> (Section, checks,
 ranges)."""
-LONGEST_FIRST = ("jsbsim", "optimal", "montecarlo", "time", "stick", "ground", "figures", "report")
-"""The order sections start in when they run side by side (the longest first keeps both cores busy)."""
+LONGEST_FIRST = ("jsbsim", "optimal", "report", "ground", "figures", "time", "stick", "montecarlo")
+"""The order sections start in when they run side by side: the longest first keeps both cores busy to the end
+(measured on the quick report, 2 cores: jsbsim 30 s, optimal 18, report 13, ground 11, figures 7.5, time 6,
+stick 5.4, montecarlo 2.2 CPU-s; the full report's order is close to it)."""
 
 
 class _BuildSection:

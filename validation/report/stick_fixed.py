@@ -25,7 +25,7 @@ from aircraft.model import PitchData
 from qdomain import ConstantPitch, QCase, solve, solve_batch
 from qdomain.effector import StickFixed, moment_trim_alpha
 from qdomain.equations import trim_q
-from sim import Flyout, HeldEffector, Runs, fly
+from sim import Flyout, HeldEffector, Runs, fly, pitch_engine
 
 DT_S = 0.004  # RK4 step: its error in theta is ~1e-9 rad on these fly-outs (tests/test_pitch_qdomain.py)
 BRACKET_REL = 1e-5  # the RK4 fly-outs either side of the Q-domain launch speed (relative)
@@ -68,7 +68,7 @@ def time_domain_rows(names) -> pd.DataFrame:
         tw, ramp, elevator, q_exit = TIME_CASES[name]
         ac = load_aircraft(name)
         law = StickFixed(elevator * DEG, 0.0, q_exit * DEG)
-        sol = solve(QCase(ac, tw, ramp * DEG, law), record_path=False)
+        sol = solve(QCase(ac, tw, ramp * DEG, law), record_path=False, engine=pitch_engine())
         row = {"aircraft": name, "tw": tw, "ramp_deg": ramp, "elevator_deg": elevator, "q_exit_deg_s": q_exit,
                "v_launch_kt_q": sol.v_launch_kt if sol.feasible else math.nan}
         if sol.feasible:
@@ -185,9 +185,10 @@ def short_period(sol) -> ShortPeriod:
 
 def pitch_model_checks(factors=STIFF_FACTORS) -> tuple[pd.DataFrame, ShortPeriod]:
     """The stiff-pitch limit's rows and the short period, their cases solved in one batch (they share the F-4's
-    aerodynamics: the batch integrates them side by side, in about the time of the slowest)."""
+    aerodynamics: the batch integrates them side by side, in about the time of the slowest), the launch search
+    on the default engine."""
     stiff = stiff_cases(factors)
-    sols = solve_batch([*stiff, short_period_case()], record_path=True)
+    sols = solve_batch([*stiff, short_period_case()], record_path=True, engine=pitch_engine())
     return stiff_limit_rows(factors, sols[:-1]), short_period(sols[-1])
 
 
