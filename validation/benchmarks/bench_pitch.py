@@ -6,7 +6,8 @@ launch-speed searches, each solving eq 2.28 with 2.21 many times, in one ``solve
 default engine (the launch search's flights compiled, ``sim.qkernel``). The numpy engine (the reference) is timed
 beside it, each engine in its own fresh process, alternating round after round, with the largest relative
 difference of the two engines' launch speeds. Prints the wall and CPU times (best of 3 in each process) with
-the load average and keeps them in validation/benchmarks/results/bench_pitch.json.
+the load average and keeps them in validation/results/bench_pitch.json (where issue 14 asked for them, beside the
+family's own results).
 
 ``--base REV``: the same family on an earlier commit too, on its own default (a temporary git worktree, in its
 own fresh process, in the same rounds, as ``validation.benchmarks.ab``), and the largest relative difference of
@@ -25,8 +26,8 @@ from qdomain import QCase
 from qdomain.best import TRIM_SCAN
 from qdomain.effector import StickFixed, moment_trim_alpha
 
+from .. import keep
 from .ab import ROOT, base_tree, run_in
-from .common import save
 
 SETTINGS = 9
 RAMPS_DEG = (12.0, 15.0)
@@ -135,7 +136,7 @@ def main():
               f"compiled / base {wall / b['wall_s']:.3f} wall, {this['cpu_s'] / b['cpu_s']:.3f} CPU; this tree's numpy "
               f"launch speeds differ from the base's by at most {rel:.3g} relative ({changed} by more than "
               f"{SAME_REL:g}), {verdicts} verdicts differ")
-    print(f"kept in {save('bench_pitch', results)}")
+    print(f"kept in {keep('bench_pitch', results)}")
 
 
 if __name__ == "__main__":
