@@ -38,11 +38,12 @@ SCHEDULE_MAX_ROWS = 10_000
 
 def check_pitch_data(aircraft: Aircraft, law_name: str) -> None:
     """InputError naming what is missing when the aircraft has no pitch model or no pitch inertia."""
-    missing = [what for what, absent in (("a [pitch] section", aircraft.pitch is None),
+    missing = [what for what, absent in (("[pitch] section", aircraft.pitch is None),
                                          ("mass.iyy_slug_ft2", aircraft.iyy_slug_ft2 is None)) if absent]
     if missing:
         raise InputError(f"law {law_name} needs the aircraft's pitching moment: {aircraft.name} has no "
-                         f"{' and no '.join(missing)} (add them to its aircraft file)")
+                         f"{' and no '.join(missing)} (add {'them' if len(missing) > 1 else 'it'} to its aircraft "
+                         "file)")
 
 
 def moment_trim_alpha(aircraft: Aircraft, delta_rad: float) -> float:

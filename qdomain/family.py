@@ -13,7 +13,8 @@ from aircraft import InputError, load_aircraft, shipped_aircraft_names
 from aircraft.constants import DEG
 
 from .laws import ConstantPitch, OptimumAlpha
-from .solver import QCase, QSolution, solve_batch
+from .pitch import check_max_sink
+from .solver import QCase, QSolution, check_sink_allowed, solve_batch
 
 FAMILY_COLUMNS = ["tw", "ramp_deg", "law", "feasible", "q_launch", "q_trim", "v_launch_kt_q", "v_trim_kt",
                   "alpha_launch_deg", "accel_along_g", "accel_normal_g", "dtheta_dq", "distance_to_trim_ft",
@@ -93,6 +94,9 @@ def solve_family(base: QCase, vary: str, values: Sequence[float], **solve_kwargs
     if vary not in VARIES:
         raise InputError(f"`vary` {vary!r} is not allowed: one of {', '.join(VARIES)}")
     values = tuple(float(v) for v in values)
+    # the sink allowance's errors are its own, not those of a member of `values`
+    check_max_sink(solve_kwargs.get("max_sink_ft", 0.0))
+    check_sink_allowed([base.law], solve_kwargs.get("max_sink_ft", 0.0))
     try:
         sols = (tw_family(base, values, **solve_kwargs) if vary == "tw"
                 else effector_family(base, vary, values, **solve_kwargs) if vary in EFFECTOR_VARIES

@@ -366,6 +366,11 @@ def _check_schedule(group, k, q_launch, q_lo_hi):
                          "the launch Q and ends at or above the trim Q")
 
 
+def check_max_sink(max_sink_ft: float) -> None:
+    """InputError unless the sink allowance is a number of ft in [0, MAX_SINK_LIMIT_FT]."""
+    checks.number("max_sink_ft", max_sink_ft, 0.0, MAX_SINK_LIMIT_FT, unit="ft")
+
+
 def solve_pitch_batch(cases, *, rtol: float = 1e-10, atol: float = 1e-12, record_path: bool = False,
                       rel_tol: float = LAUNCH_REL_TOL, max_sink_ft: float = 0.0, engine=None) -> list[QSolution]:
     """Solve cases whose laws set the effector: launch Q (lowest exit Q with theta never below zero, or with
@@ -374,7 +379,7 @@ def solve_pitch_batch(cases, *, rtol: float = 1e-10, atol: float = 1e-12, record
     ``qdomain.solve_batch`` (which calls this). ``engine``: what flies the launch search's flights, an object
     with ``margins(SearchFlights, case_index, q_exit, rtol, atol, max_steps)`` (the compiled kernel,
     ``sim.qkernel``); None: this module's numpy flights. The launch path itself is always flown here."""
-    checks.number("max_sink_ft", max_sink_ft, 0.0, MAX_SINK_LIMIT_FT, unit="ft")
+    check_max_sink(max_sink_ft)
     cases = list(cases)
     out: list = [None] * len(cases)
     groups: dict = {}

@@ -94,6 +94,17 @@ class _Members:
         return out
 
 
+def check_sink_allowed(laws, max_sink_ft: float) -> None:
+    """InputError if a sink is allowed (``max_sink_ft`` != 0) for a law whose Q-domain solution has no sink
+    criterion (the ideal laws: solved back from the trim point)."""
+    ideal = [law.name for law in laws if not type(law).pitch_dynamics]
+    if max_sink_ft != 0 and ideal:
+        raise InputError(f"`max_sink_ft` {max_sink_ft:g} ft: law {ideal[0]}'s Q-domain solution runs back from its "
+                         "trim point and gives the no-sink launch speed only; a sink is allowed in the Q domain for "
+                         "the laws that set the effector (stick-fixed, scheduled), or in the time domain "
+                         "(launch-speed --method time)")
+
+
 def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: bool = False,
                 theta_stop_rad=None, q_stop=None, max_sink_ft: float = 0.0, engine=None) -> list[QSolution]:
     """Solve many cases: one vectorized integration for all analytic models, one per table.
@@ -123,12 +134,7 @@ def solve_batch(cases, *, rtol: float = RTOL, atol: float = ATOL, record_path: b
     """
     cases = list(cases)
     n = len(cases)
-    ideal = [c.law.name for c in cases if not type(c.law).pitch_dynamics]
-    if max_sink_ft != 0 and ideal:
-        raise InputError(f"`max_sink_ft` {max_sink_ft:g} ft: law {ideal[0]}'s Q-domain solution runs back from its "
-                         "trim point and gives the no-sink launch speed only; a sink is allowed in the Q domain for "
-                         "the laws that set the effector (stick-fixed, scheduled), or in the time domain "
-                         "(launch-speed --method time)")
+    check_sink_allowed([c.law for c in cases], max_sink_ft)
     if any(type(c.law).pitch_dynamics for c in cases):  # the laws set by the effector: eq 2.28 with 2.21
         pitch = [i for i, c in enumerate(cases) if type(c.law).pitch_dynamics]
         if theta_stop_rad is not None or q_stop is not None:

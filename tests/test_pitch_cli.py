@@ -45,6 +45,13 @@ def test_qsolve_and_launch_speed_time_agree():
     (("launch-speed", *BASE, "--law", "constant-psi", "--method", "q", "--max-sink-ft", "5"), 2,
      "a sink is allowed in the Q domain for the laws that set the effector (stick-fixed, scheduled)"),
     (("qsolve", *BASE, *LAW, "--max-sink-ft", "-1"), 2, "--max-sink-ft"),
+    # qfamily's sink allowance: its own error (not one of a member of --values), before any member is solved
+    (("qfamily", "--aircraft", "F-15", "--law", "stick-fixed", "--vary", "elevator", "--values", "-10",
+      "--max-sink-ft", "-1"), 2, "error: --max-sink-ft -1 ft is not allowed: it must be in [0, 10000] ft"),
+    (("qfamily", "--aircraft", "F-15", "--law", "constant-psi", "--vary", "tw", "--values", "0.7",
+      "--max-sink-ft", "5"), 2, "error: --max-sink-ft 5 ft: law constant-psi's Q-domain solution runs back"),
+    (("qfamily", "--aircraft", "F-15", "--law", "stick-fixed", "--vary", "elevator", "--values", "-10",
+      "--max-sink-ft", "inf"), 2, "not a finite number"),
     (("qsolve", "--aircraft", "F-4", "--tw", "0.52", "--ramp", "15", "--law", "stick-fixed", "--elevator-deg", "-11",
       "--q-exit", "40"), 3, "pitches past F-4's stall limit 25 deg at Q = "),
 ])
