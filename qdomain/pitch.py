@@ -23,6 +23,7 @@ is the quadrature h~; its peaks and troughs are where theta crosses zero (events
 past trim with theta >= 0 and not falling, so that the whole loss is on it.
 """
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -225,7 +226,10 @@ class _Flight:
     y0: np.ndarray  # the state at the exit
 
 
-def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
+def _fly(group: _Group, mem, q_exit, rtol, atol, dense, recorded=None) -> _Flight:
+    """Forward flights of members ``mem`` from ``q_exit``; ``dense``: recorded (dense output, the trim point).
+    ``recorded(mem, q_exit, rtol, atol)``: an engine's integration of recorded flights (the BatchSolution of the
+    events below), instead of ``solve_batch_ivp``."""
     mem = np.asarray(mem, dtype=int)
     q_exit = np.asarray(q_exit, dtype=float)
     n = mem.size
@@ -277,8 +281,11 @@ def _fly(group: _Group, mem, q_exit, rtol, atol, dense) -> _Flight:
     along_exit = group.accels(mem, q_exit, theta0, alpha_exit)[1]
     slowing = ~(along_exit > 0.0)  # F <= 0 at the exit: Q does not rise from it
     q_end = np.where(started_done | slowing, q_exit, Q_END_FACTOR * group.q_trim[mem])
-    sol = solve_batch_ivp(lambda q, y, k: at(k).rhs(q, y), q_exit, y0, q_end, events, rtol=rtol, atol=atol,
-                          dense_output=dense)
+    if dense and recorded is not None:
+        sol = recorded(mem, q_exit, rtol, atol)
+    else:
+        sol = solve_batch_ivp(lambda q, y, k: at(k).rhs(q, y), q_exit, y0, q_end, events, rtol=rtol, atol=atol,
+                              dense_output=dense)
     peak_stall = np.array([bool(np.any(p[:, 1] - p[:, 0] > stall[j])) for j, p in enumerate(sol.y_events[ALPHA_PEAK])])
     peak_stall |= alpha_exit > stall  # it leaves the ramp stalled (the stall event sees no crossing either)
     done = ~slowing & ~peak_stall & (started_done | ((sol.status == TERMINAL_EVENT) & (sol.event == end_event)))
@@ -376,9 +383,11 @@ def solve_pitch_batch(cases, *, rtol: float = 1e-10, atol: float = 1e-12, record
     """Solve cases whose laws set the effector: launch Q (lowest exit Q with theta never below zero, or with
     ``max_sink_ft`` > 0 whose path loses at most that height below its highest point so far and stays above
     the surface EXIT_HEIGHT_FT below the exit), trim, and the path with distance and time, as
-    ``qdomain.solve_batch`` (which calls this). ``engine``: what flies the launch search's flights, an object
-    with ``margins(SearchFlights, case_index, q_exit, rtol, atol, max_steps)`` (the compiled kernel,
-    ``sim.qkernel``); None: this module's numpy flights. The launch path itself is always flown here."""
+    ``qdomain.solve_batch`` (which calls this). ``engine``: what integrates the flights, an object with
+    ``margins(SearchFlights, case_index, q_exit, rtol, atol, max_steps)`` (the launch search's flights: their
+    margins) and ``recorded(...)`` with the same arguments (the launch paths: a ``BatchSolution`` of ``_fly``'s
+    events with dense output), as the compiled kernel ``sim.qkernel`` has; None: this module's numpy flights.
+    What a flight's events and end mean (margins, reasons, paths, quadratures) is decided here either way."""
     check_max_sink(max_sink_ft)
     cases = list(cases)
     out: list = [None] * len(cases)
@@ -417,14 +426,16 @@ def _solve_group(group, rtol, atol, record_path, rel_tol, engine):
     found = lowest_passing(evaluate, np.full(n, 0.5), Bracketing(limits=X_LIMITS), rel_tol, SPEEDS_PER_ROUND,
                            quantity="exit Q / trim Q", unit="")
     x = np.where(found.found, found.value, X_LIMITS[1])
-    flight = _fly(group, np.arange(n), x * group.q_trim, rtol, atol, True)
+    recorded = None if engine is None else functools.partial(engine.recorded, flights, max_steps=MAX_STEPS)
+    flight = _fly(group, np.arange(n), x * group.q_trim, rtol, atol, True, recorded)
     rows = {k: (flight, k) for k in range(n)}  # each member's launch flight and its row there
     # Where the margin jumps at the root (a stall limits the launch: the flights below it stall, -inf, and those
     # above fly with theta > 0) the launch is the bracket's passing end, and the path there touches the stall
     # alpha to within the integration error: fly it as the search passed it (its tolerance), not tighter.
     edge = np.nonzero(found.found & ~(flight.margin >= -MARGIN_SLACK) & (x >= found.high * (1 - 1e-12)))[0]
     if edge.size:
-        again = _fly(group, edge, found.high[edge] * group.q_trim[edge], max(rtol, SEARCH_RTOL), atol, True)
+        again = _fly(group, edge, found.high[edge] * group.q_trim[edge], max(rtol, SEARCH_RTOL), atol, True,
+                     recorded)
         rows.update({int(k): (again, j) for j, k in enumerate(edge)})
     sols = []
     for k, case in enumerate(group.cases):

@@ -674,9 +674,9 @@ def _add_q_sink(p):
 
 def _add_q_engine(p):
     p.add_argument("--engine", choices=ENGINES, default=None,
-                   help="stick-fixed, scheduled: what flies the launch search's Q-domain paths, compiled (numba; numpy "
-                        "where numba is missing, with a warning) or numpy (the reference); the launch path itself is "
-                        f"numpy's, and the ideal laws have no search (default {D.ENGINE})")
+                   help="stick-fixed, scheduled: what flies the Q-domain paths (the launch search's and the launch "
+                        "path), compiled (numba; numpy where numba is missing, with a warning) or numpy (the "
+                        f"reference); the ideal laws are solved by numpy either way (default {D.ENGINE})")
 
 
 JSON_HELP = "print one JSON object (the result's keys and its inputs; see the README's vocabulary) instead of tables"

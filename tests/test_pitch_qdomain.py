@@ -188,7 +188,7 @@ def test_scheduled_flies_the_same_in_time(tmp_path):
 
 def test_bad_inputs_and_infeasible(tmp_path):
     f4 = load_aircraft("F-4")
-    with pytest.raises(InputError, match="no a \\[pitch\\] section"):
+    with pytest.raises(InputError, match="has no \\[pitch\\] section"):
         QCase(replace(f4, pitch=None), 0.52, 15 * DEG, StickFixed(-5 * DEG))
     with pytest.raises(InputError, match="mass.iyy_slug_ft2"):
         QCase(replace(f4, iyy_slug_ft2=None), 0.52, 15 * DEG, StickFixed(-5 * DEG))

@@ -91,20 +91,31 @@ def test_compiled_search_flights_give_numpy_sink_margins(name):
 
 
 @pytest.mark.parametrize("max_sink_ft", [0.0, 5.0])
-def test_launch_speeds_and_verdicts_are_the_numpy_engines(max_sink_ft):
+def test_solutions_and_verdicts_are_the_numpy_engines(max_sink_ft):
+    """Whole solutions, the launch paths flown by the kernel too (dense output and events): launch speed, time
+    and distance to trim, sink, theta along the path, and the reasons of the infeasible members."""
     cases = [c for name in shipped_aircraft_names() for c in _cases(name, "stick-fixed", settings=3)]
-    ref = solve_batch(cases, max_sink_ft=max_sink_ft)
-    compiled = solve_batch(cases, max_sink_ft=max_sink_ft, engine=pitch_engine("compiled"))
+    ref = solve_batch(cases, max_sink_ft=max_sink_ft, record_path=True)
+    compiled = solve_batch(cases, max_sink_ft=max_sink_ft, record_path=True, engine=pitch_engine("compiled"))
     assert [s.feasible for s in ref] == [s.feasible for s in compiled]
     assert 0 < sum(s.feasible for s in ref) < len(ref)
     for a, b in zip(ref, compiled, strict=True):
-        if not a.feasible:
-            assert a.reason.split(" at ")[0] == b.reason.split(" at ")[0]  # the same kind of failure
-            continue
         analytic = type(a.case.aircraft.pitch.moment).__name__ == "LinearPitch"
-        # the search ends on a 1e-6 bracket; the margins' difference (above) moves the interpolated root by
-        # that difference over the margin's slope
-        assert b.v_launch_kt == pytest.approx(a.v_launch_kt, rel=1e-12 if analytic else 1e-7)
+        if not a.feasible:
+            assert b.reason == a.reason if analytic else b.reason.split(" at ")[0] == a.reason.split(" at ")[0]
+            continue
+        # analytic pitch models: the same numbers (seen: identical). The F-15: the search ends on a 1e-6 bracket,
+        # the margins differ by the integration error at the search's tolerance (above), which moves the
+        # interpolated root by that over the margin's slope (seen 4e-9 relative, 5e-8 rad along the path)
+        rel = 1e-12 if analytic else 1e-7
+        assert b.v_launch_kt == pytest.approx(a.v_launch_kt, rel=rel)
+        assert (b.time_to_trim_s, b.distance_to_trim_ft) == pytest.approx((a.time_to_trim_s, a.distance_to_trim_ft),
+                                                                          rel=rel)
+        assert (b.sink_ft is None) == (max_sink_ft == 0) and (a.sink_ft is None) == (max_sink_ft == 0)
+        if max_sink_ft:
+            assert b.sink_ft == pytest.approx(a.sink_ft, abs=1e-6)
+        q = np.linspace(max(a.q_launch, b.q_launch), min(a.q_trim, b.q_trim), 50)
+        assert np.max(np.abs(b.path.dense(q)[:, :3] - a.path.dense(q)[:, :3])) <= (1e-12 if analytic else 5e-7)
 
 
 def test_qsolve_engines_agree_from_the_command_line():
