@@ -21,6 +21,10 @@ sink allowed (``max_sink_ft``) the criterion is the time domain's (``sim.monitor
 highest point so far at most the allowance, and the surface (EXIT_HEIGHT_FT below the exit) not reached. Height
 is the quadrature h~; its peaks and troughs are where theta crosses zero (events), and the path then ends only
 past trim with theta >= 0 and not falling, so that the whole loss is on it.
+
+The flights are integrated here (numpy, the reference) or by an engine handed down by the caller
+(``solve_batch(..., engine=sim.pitch_engine())``: the compiled kernel of ``sim.qkernel``, the same steps and
+events); what their events and ends mean is decided here either way.
 """
 
 import functools
@@ -112,10 +116,10 @@ class _Group:
 
 @dataclass(frozen=True, eq=False)
 class SearchFlights:
-    """What an engine needs to fly the launch search's flights of a group (``engine.margins``): per case its
-    aerodynamic model, pitch model and law as the compiled kernel takes them (their ``kernel_model``), and a
-    row of constants (columns ``TAU`` ... ``FLOOR_ND``); ``sink``: the criterion is the sink allowance (else
-    theta >= 0)."""
+    """What an engine needs to fly the flights of a group, the launch search's (``engine.margins``) and the launch
+    paths (``engine.recorded``): per case its aerodynamic model, pitch model and law as the compiled kernel takes
+    them (their ``kernel_model``), and a row of constants (columns ``TAU`` ... ``FLOOR_ND``); ``sink``: the
+    criterion is the sink allowance (else theta >= 0)."""
 
     models: tuple
     constants: np.ndarray
