@@ -137,7 +137,7 @@ def test_scheduled_effector_follows_q_in_the_model(tmp_path):
 def test_rows_reject_bad_input():
     """No pitch data, a setting outside the travel: InputError naming what is wrong, before JSBSim starts."""
     f4 = load_aircraft("F-4")
-    with pytest.raises(InputError, match=r"no a \[pitch\] section"):
+    with pytest.raises(InputError, match=r"has no \[pitch\] section"):
         stick_fixed_rows([(replace(f4, pitch=None), -5.0, 0.0)])
     with pytest.raises(InputError, match=r"outside F-4's effector travel: allowed \[-20.05, 17.19\] deg"):
         stick_fixed_rows([("F-4", -40.0, 0.0)])
