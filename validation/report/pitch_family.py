@@ -45,7 +45,7 @@ def family_frame(names=None, settings: int = SETTINGS, solutions: list | None = 
                  engine: str = ENGINE) -> pd.DataFrame:
     """One row per aircraft, ramp and setting (deg, kt), with the ideal laws' launch speeds beside; ``settings``
     evenly across each aircraft's trimmable range; ``solutions``: a list that receives each row's solution, with
-    its path; ``engine``: the launch search's ("compiled" or "numpy", ``sim.engine.pitch_engine``)."""
+    its path; ``engine``: what flies the Q-domain paths ("compiled" or "numpy", ``sim.engine.pitch_engine``)."""
     rows = []
     for name in names or shipped_aircraft_names():
         ac = load_aircraft(name)
