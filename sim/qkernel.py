@@ -25,12 +25,10 @@ sources (``sim.kernel._STAMP``), and a change to either recompiles it.
 
 import hashlib
 import math
-import os
 from pathlib import Path
 
 import numpy as np
-from numba import config, njit
-from numba.core import caching
+from numba import njit
 
 from qdomain.batch_ivp import (
     _A,
@@ -70,22 +68,17 @@ from qdomain.pitch import (
 )
 
 from .kernel import _STAMP as _KERNEL_STAMP
+from .kernel import _Impl
+from .kernel import _Locator as _KernelLocator
 from .kernel.models import JIT, aero_coefficients, effector_rad, pitch_cm
 
 _THIS = Path(__file__).resolve()
 _STAMP_Q = hashlib.sha256(_KERNEL_STAMP.encode() + _THIS.read_bytes()).hexdigest()
-_InTree = getattr(caching, "InTreeCacheLocator", None) or caching._InTreeCacheLocator
-_Impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl
 
 
-class _Locator(_InTree):
-    """numba's in-tree cache locator for this file, stamped with the hash of it and of the kernel's sources (in
-    NUMBA_CACHE_DIR/skijump_qkernel instead when that is set)."""
-
-    def __init__(self, py_func, py_file):
-        super().__init__(py_func, py_file)
-        if config.CACHE_DIR:
-            self._cache_path = os.path.join(config.CACHE_DIR, "skijump_qkernel")
+class _Locator(_KernelLocator):
+    """The kernel's cache locator (``sim.kernel._Locator``, its folder too) for this file, stamped with the hash
+    of it and of the kernel's sources."""
 
     def get_source_stamp(self):
         return _STAMP_Q
@@ -94,7 +87,7 @@ class _Locator(_InTree):
     def from_function(cls, py_func, py_file):
         if Path(py_file).resolve() != _THIS:
             return None
-        return super().from_function(py_func, py_file)
+        return super(_KernelLocator, cls).from_function(py_func, py_file)  # numba's own, past the kernel's file test
 
 
 if _Locator not in _Impl._locator_classes:
