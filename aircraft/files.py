@@ -12,6 +12,7 @@ import math
 import os
 import shutil
 import signal
+import stat
 import tempfile
 from pathlib import Path
 
@@ -91,9 +92,14 @@ class AtomicFolder:
         given = Path(path)
         target = given.resolve() if given.is_symlink() else given
         self.path, self.parameter = target, parameter
-        if target.exists() and not target.is_dir():
+        # one stat, not exists() then is_dir(): another writer may move the folder away between the two
+        try:
+            is_folder = stat.S_ISDIR(os.stat(target).st_mode)
+        except FileNotFoundError:
+            is_folder = None
+        if is_folder is False:
             raise InputError(f"`{parameter}` '{given}' is a file: give the path of a folder")
-        if target.is_dir():
+        if is_folder:
             self._check_replaceable(given)
         _checked_parent(given, target, parameter)
         try:
@@ -102,6 +108,7 @@ class AtomicFolder:
             raise InputError(f"`{parameter}` '{given}' cannot be written ({exc.strerror})") from None
 
     def _check_replaceable(self, given: Path) -> None:
+        names, listed = set(), None
         for _ in range(20):  # another writer may swap the folder while it is read: read it again
             try:
                 before = os.stat(self.path).st_ino
