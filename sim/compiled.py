@@ -19,6 +19,7 @@ import numpy as np
 from aircraft import InputError
 from aircraft.defaults import DT_S, ENGINE_CHUNK_RUNS, KERNEL_GROUP_RUNS
 
+from .control import UnreadLawModel
 from .dynamics import Plant, initial_state
 from .monitor import Criteria
 from .results import Metrics
@@ -40,9 +41,7 @@ def kernel_inputs(flyout: Flyout, runs: Runs, chunk: int = ENGINE_CHUNK_RUNS):
 
 def kernel_supports(flyout: Flyout) -> bool:
     """Whether the kernel has compiled counterparts of this fly-out's law, controller and models: each describes
-    itself with ``kernel_model`` (sim.kernel.models). Those that do not (the open-loop effector histories and
-    the reference-following controller of sim.control, which schedule against distance) are flown by the numpy
-    engine."""
+    itself with ``kernel_model`` (sim.kernel.models); one that does not is flown by the numpy engine."""
     parts = (flyout.law, flyout.controller, flyout.aircraft.aero, flyout.propulsion)
     return all(callable(getattr(part, "kernel_model", None)) for part in parts)
 
@@ -78,7 +77,8 @@ def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: b
     if not group >= 1:
         raise InputError("kernel group must be >= 1")
     ac = flyout.aircraft
-    law = flyout.law.kernel_model(ac, flyout.ramp_rad)
+    # a controller flying a schedule of its own reads no law: the kernel is not given one (nor compiled for each)
+    law = flyout.law.kernel_model(ac, flyout.ramp_rad) if flyout.controller.reads_law else UnreadLawModel()
     ctl = flyout.controller.kernel_model(ac)
     aero = ac.aero.kernel_model()
     prop = flyout.propulsion.kernel_model()

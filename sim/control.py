@@ -25,12 +25,21 @@ IdealModel = namedtuple("IdealModel", "")
 PitchControllerModel = namedtuple("PitchControllerModel", (
     "omega_sq damping inv_tau iyy inv_iyy chord half_chord delta_min delta_max rate_max moment"))
 HeldEffectorModel = namedtuple("HeldEffectorModel", "inv_iyy chord half_chord moment")
+EffectorHistoryModel = namedtuple("EffectorHistoryModel", (
+    "x_points delta_points delta_slopes inv_tau rate_max inv_iyy chord half_chord moment"))
+ReferenceFollowingModel = namedtuple("ReferenceFollowingModel", (
+    "x_points psi_points psi_slopes q_points q_slopes delta_points delta_slopes omega_sq damping inv_tau iyy inv_iyy "
+    "chord half_chord delta_min delta_max rate_max moment"))
+UnreadLawModel = namedtuple("UnreadLawModel", "")
+"""What the kernel is given for the law of a controller that does not read it (``reads_law`` False): the law's
+only part in such a flight is its trim point, which the plant carries."""
 
 
 class Controller(Protocol):
     name: ClassVar[str]
     exact: ClassVar[bool]
     open_loop: ClassVar[bool]  # True: no pitch controller, the law sets the effector (flies the effector laws)
+    reads_law: ClassVar[bool]  # False: flies a schedule of its own; the law only sets the trim point
 
     def alpha(self, flyout, plant, s, tau, q_nd, theta) -> tuple[np.ndarray, np.ndarray]:
         """(alpha, alpha + alpha_e + theta): the angle of attack and the thrust line's angle to the horizon."""
@@ -52,6 +61,7 @@ class Ideal:
     name: ClassVar[str] = "ideal"
     exact: ClassVar[bool] = True
     open_loop: ClassVar[bool] = False
+    reads_law: ClassVar[bool] = True
 
     def check(self, aircraft) -> None:
         pass
@@ -89,6 +99,7 @@ class PitchController:
     name: ClassVar[str] = "default"
     exact: ClassVar[bool] = False
     open_loop: ClassVar[bool] = False
+    reads_law: ClassVar[bool] = True
 
     def __post_init__(self):
         checks.number("omega_rad_s", self.omega_rad_s, 0.0, 100.0, low_open=True, unit="rad/s")
@@ -148,6 +159,7 @@ class HeldEffector:
     name: ClassVar[str] = "held-effector"
     exact: ClassVar[bool] = False
     open_loop: ClassVar[bool] = True
+    reads_law: ClassVar[bool] = True
 
     def check(self, aircraft) -> None:
         if aircraft.pitch is None or aircraft.iyy_slug_ft2 is None:
@@ -202,6 +214,8 @@ class EffectorHistory:
     actuator_tau_s: float = 0.02
     name: ClassVar[str] = "effector-history"
     exact: ClassVar[bool] = False
+    open_loop: ClassVar[bool] = False  # not an effector law's: the schedule is the controller's own
+    reads_law: ClassVar[bool] = False
 
     def __post_init__(self):
         x = np.asarray(self.x_ft, dtype=float)
@@ -221,6 +235,14 @@ class EffectorHistory:
         if self.delta_rad.min() < eff.delta_min_rad - tol or self.delta_rad.max() > eff.delta_max_rad + tol:
             raise InputError(f"an effector history goes outside {aircraft.name}'s effector travel "
                              f"[{eff.delta_min_rad:.6g}, {eff.delta_max_rad:.6g}] rad")
+
+    def kernel_model(self, aircraft) -> EffectorHistoryModel:
+        """The schedule with its segment slopes (as ``_schedule`` forms them), the servo's and the aircraft's
+        constants as ``pitch_rates`` forms them, and the pitch model's own description."""
+        return EffectorHistoryModel(*_schedule_model(self.x_ft, self.delta_rad), 1.0 / self.actuator_tau_s,
+                                    aircraft.pitch.effector.rate_max_rad_s, 1.0 / aircraft.iyy_slug_ft2,
+                                    aircraft.mean_chord_ft, 0.5 * aircraft.mean_chord_ft,
+                                    aircraft.pitch.moment.kernel_model())
 
     def alpha(self, flyout, plant, s, tau, q_nd, theta):
         return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad  # alpha + alpha_e + theta
@@ -242,6 +264,13 @@ class EffectorHistory:
         d[DELTA] = delta_rate
         saturated = (delta_rate != wanted_rate) if with_point else None
         return delta_cmd, saturated
+
+
+def _schedule_model(x_ft: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(x_ft, values, segment slopes) for the kernel, contiguous float arrays: the slopes as ``_schedule`` (and
+    np.interp) form them."""
+    x, v = np.ascontiguousarray(x_ft, dtype=float), np.ascontiguousarray(values, dtype=float)
+    return x, v, np.ascontiguousarray(np.diff(v) / np.diff(x))
 
 
 def _schedule(x_ft: np.ndarray, values: np.ndarray, x: np.ndarray):
@@ -275,6 +304,8 @@ class ReferenceFollowing:
     actuator_tau_s: float = 0.05
     name: ClassVar[str] = "reference-following"
     exact: ClassVar[bool] = False
+    open_loop: ClassVar[bool] = False
+    reads_law: ClassVar[bool] = False
 
     def __post_init__(self):
         EffectorHistory(self.x_ft, self.delta_rad)  # the same checks of the schedule
@@ -287,6 +318,18 @@ class ReferenceFollowing:
 
     def check(self, aircraft) -> None:
         EffectorHistory(self.x_ft, self.delta_rad).check(aircraft)
+
+    def kernel_model(self, aircraft) -> ReferenceFollowingModel:
+        """The reference's three schedules with their segment slopes, the gains as ``pitch_rates`` forms them,
+        the aircraft's inertia, chord and effector limits, and its pitch model's own description."""
+        w, eff = self.omega_rad_s, aircraft.pitch.effector
+        return ReferenceFollowingModel(*_schedule_model(self.x_ft, self.psi_rad),
+                                       *_schedule_model(self.x_ft, self.q_rad_s)[1:],
+                                       *_schedule_model(self.x_ft, self.delta_rad)[1:],
+                                       w * w, 2.0 * self.zeta * w, 1.0 / self.actuator_tau_s, aircraft.iyy_slug_ft2,
+                                       1.0 / aircraft.iyy_slug_ft2, aircraft.mean_chord_ft,
+                                       0.5 * aircraft.mean_chord_ft, eff.delta_min_rad, eff.delta_max_rad,
+                                       eff.rate_max_rad_s, aircraft.pitch.moment.kernel_model())
 
     def alpha(self, flyout, plant, s, tau, q_nd, theta):
         return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad

@@ -68,12 +68,16 @@ from qdomain.pitch import (
 )
 
 from .kernel import _STAMP as _KERNEL_STAMP
-from .kernel import _Impl
+from .kernel import _Impl, values_digest
 from .kernel import _Locator as _KernelLocator
 from .kernel.models import JIT, aero_coefficients, effector_rad, pitch_cm
 
+# the integrator's tableau and controls and the case columns, compiled in as constants from qdomain's files
+_OUTSIDE = (_A, _B, _C, _E, _ERR_EXP, _P, _STAGES, LOCATE_ITERATIONS, LOCATE_TOL, MAX_FACTOR, MIN_FACTOR,
+            REACHED_END, SAFETY, SINGULAR, TERMINAL_EVENT, TINY_STEP, TOO_MANY_STEPS, ALPHA_E, ALPHA_EXIT,
+            ALPHA_STALL, EPS, FLOOR_ND, N_STATE, Q_END, Q_TRIM, RAMP, SINK_ND, TAU, TWO_EPS_R2, U_EXIT)
 _THIS = Path(__file__).resolve()
-_STAMP_Q = hashlib.sha256(_KERNEL_STAMP.encode() + _THIS.read_bytes()).hexdigest()
+_STAMP_Q = hashlib.sha256(_KERNEL_STAMP.encode() + _THIS.read_bytes() + values_digest(_OUTSIDE)).hexdigest()
 
 
 class _Locator(_KernelLocator):

@@ -10,6 +10,8 @@ outcome must be the same (10,000 runs drawn around the launch speed, about half 
 and law; fewer for the other models, the controllers and the study).
 """
 
+import subprocess
+import sys
 import warnings
 from dataclasses import replace
 
@@ -33,7 +35,7 @@ from qdomain.optimum import optimum_alpha
 from sim import Flyout, Ideal, PitchController, Runs, fly, fly_batch, fly_rk4, launch_speed, resolve_engine
 from sim import engine as engine_module
 from sim.compiled import kernel_supports
-from sim.control import HeldEffector
+from sim.control import EffectorHistory, HeldEffector, ReferenceFollowing
 from sim.kernel.fastmath import MAX_ULP, atan2, sincos
 from tests.conftest import NAMES
 
@@ -161,6 +163,42 @@ def test_kernel_agrees_with_the_effector_laws_quick(fleet, kind):
     check_around_launch(*effector_flyout(f15, kind), 500, **EFFECTOR_SEARCH)
     check_around_launch(*effector_flyout(f16, kind, propulsion=make_propulsion("table", f16)), 500,
                         **EFFECTOR_SEARCH)
+
+
+# The replay controllers (sim.control.EffectorHistory, ReferenceFollowing), which fly an optimal control's
+# histories scheduled against distance. Their schedules here are the recorded history of the default controller's
+# constant-psi fly-out 10 % above its launch speed: a physically consistent flight, as an optimum is, without
+# solving one. The law is optimum alpha's (its only part is the trim point: the kernel is given no law).
+REPLAY_RUNS = 2_000
+"""Runs per aircraft and replay controller: fewer than the laws' 10,000 (these controllers fly one optimum at a
+time, not studies); the numpy engine flies them at about 600 a second, no alpha solve."""
+
+
+def replay_flyout(ac, kind):
+    base = Flyout(ac, 15 * DEG, ConstantPitch(), PitchController())
+    v_kt = 1.1 * launch_speed(base, ac.nominal_tw, rel_tol=1e-4).v_launch_kt
+    frame = fly_rk4(base, Runs.nominal(base, [v_kt], ac.nominal_tw), record=[0]).histories[0].frame
+    x_ft = frame["x_ft"].to_numpy()
+    keep = np.append(True, np.diff(x_ft) > 0)
+    x_ft = x_ft[keep] - x_ft[0]
+    eff = ac.pitch.effector
+    delta = np.clip(frame["delta_deg"].to_numpy()[keep] * DEG, eff.delta_min_rad, eff.delta_max_rad)
+    if kind == "effector-history":
+        controller = EffectorHistory(x_ft, delta)
+    else:
+        controller = ReferenceFollowing(x_ft, frame["psi_deg"].to_numpy()[keep] * DEG,
+                                        frame["q_deg_s"].to_numpy()[keep] * DEG, delta)
+    return Flyout(ac, 15 * DEG, OptimumAlpha(), controller)
+
+
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("kind", ["effector-history", "reference-following"])
+def test_kernel_agrees_with_the_replay_controllers(fleet, name, kind):
+    """Every shipped aircraft, each replay controller: the schedule's interpolation, its rate fed forward and
+    the servo's saturation as the numpy engine's."""
+    ac = fleet[name]
+    flyout = replay_flyout(ac, kind)
+    check_around_launch(flyout, ac.nominal_tw, REPLAY_RUNS, guess_kt=120.0)
 
 
 def tabulated_variants(ac):
@@ -299,3 +337,18 @@ def test_engine_falls_back_to_numpy_with_one_warning(monkeypatch):
         assert resolve_engine("numpy") == "numpy"
     with pytest.raises(InputError, match="engine"):
         resolve_engine("fortran")
+
+
+@pytest.mark.parametrize("module, constant, stamp", [
+    ("aircraft.defaults", "KERNEL_LANES", "sim.kernel._STAMP"), ("aircraft.constants", "G0_FT_S2", "sim.kernel._STAMP"),
+    ("aircraft.defaults", "STEADY_G", "sim.kernel._STAMP"), ("qdomain.batch_ivp", "SAFETY", "sim.qkernel._STAMP_Q")])
+def test_the_compile_cache_is_stamped_with_the_constants_compiled_in(module, constant, stamp):
+    """numba's cache sees a change of the kernel's own files only; a value the kernel takes in as a constant from
+    another file changed (here by 1 %, before the kernel is imported) must change the stamp, or a stale kernel would
+    be read back."""
+    def stamp_with(factor):
+        where, name = stamp.rsplit(".", 1)
+        code = (f"import importlib, {module} as m; m.{constant} = type(m.{constant})(m.{constant} * {factor}); "
+                f"print(getattr(importlib.import_module('{where}'), '{name}'))")
+        return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert stamp_with(1) != stamp_with(1.01 if constant != "KERNEL_LANES" else 2)

@@ -9,8 +9,9 @@ engine where numba cannot be imported.
 
 Compiled code is cached on disk (numba's ``cache=True``, in ``__pycache__`` beside these files). numba keys
 a cached function on its own source file only; the kernel inlines code from several files, so a cache
-locator (``_Locator``) stamps every function of these files with a hash of all of them and of sim/monitor.py
-(whose formulas the kernel compiles), and a change to any of them recompiles the kernel.
+locator (``_Locator``) stamps every function of these files with a hash of all of them, of sim/monitor.py
+(whose formulas the kernel compiles) and of the values it compiles in from other files (``_OUTSIDE``: unit
+constants, the block width, the outcome codes), and a change to any of them recompiles the kernel.
 """
 
 import hashlib
@@ -19,18 +20,41 @@ import warnings
 from pathlib import Path
 
 import llvmlite.binding as llvm
+import numpy as np
 from numba import config
 from numba.core import caching
 from numba.core.errors import NumbaIRAssumptionWarning
+
+from aircraft.constants import DEG, FT_S_PER_KT, G0_FT_S2
+from aircraft.defaults import KERNEL_LANES, STEADY_G
+
+from ..results import Outcome
 
 # numba's own inlining of the kernel's nested inline functions trips one of its internal checks ("variable ...
 # is not in scope"), a warning about its bookkeeping, printed at the first compile; the compiled results are
 # what tests/test_kernel.py holds to the numpy engine.
 warnings.filterwarnings("ignore", message=r"variable .* is not in scope", category=NumbaIRAssumptionWarning)
 
+
+def values_digest(values) -> bytes:
+    """Bytes that change when any of ``values`` does (numbers, tuples, enums: their repr; arrays: their bytes,
+    shape and type), for a cache stamp of what compiled code takes in as constants."""
+    parts = []
+    for value in values:
+        if isinstance(value, np.ndarray):
+            parts.append(value.tobytes() + repr((value.shape, value.dtype.str)).encode())
+        else:
+            parts.append(repr(value).encode())
+    return b"\0".join(parts)
+
+
+_OUTSIDE = (DEG, FT_S_PER_KT, G0_FT_S2, KERNEL_LANES, STEADY_G, tuple((o.name, int(o)) for o in Outcome))
+"""What the kernel's files (and sim/monitor.py's functions it inlines) import from elsewhere and compile in as
+constants: numba's cache does not see a change of them, so the stamp does."""
+
 _HERE = Path(__file__).resolve().parent
 _SOURCES = sorted(_HERE.glob("*.py")) + [_HERE.parent / "monitor.py"]
-_STAMP = hashlib.sha256(b"".join(p.read_bytes() for p in _SOURCES)).hexdigest()
+_STAMP = hashlib.sha256(b"".join(p.read_bytes() for p in _SOURCES) + values_digest(_OUTSIDE)).hexdigest()
 
 
 

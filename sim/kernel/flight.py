@@ -93,7 +93,7 @@ def kinematics(prop, vx, vy, rho_s, weight, thrust_nom):
 
 
 @njit(**INLINE)
-def dynamics(ctl, law, aero, alpha_e, law_alpha, vx, vy, psi, q, delta, rho_s, weight, mass, v2, inv_v, theta,
+def dynamics(ctl, law, aero, alpha_e, law_alpha, x, vx, vy, psi, q, delta, rho_s, weight, mass, v2, inv_v, theta,
              cos_t, sin_t, qbar_s, q_nd, thrust):
     """sim.dynamics.rates from the law's alpha on: (x', h', vx', vy', psi', q', delta') and the sample."""
     alpha, thrust_dir = alpha_of(ctl, law_alpha, psi, theta, alpha_e)
@@ -106,7 +106,7 @@ def dynamics(ctl, law, aero, alpha_e, law_alpha, vx, vy, psi, q, delta, rho_s, w
     ay = (ty + lift * cos_t - drag * sin_t - weight) * inv_m
     theta_dot = (vx * ay - vy * ax) / v2
     q_dot = 2.0 * rho_s * (vx * ax + vy * ay) / weight  # dQ/dt from V dV/dt (sim.control.HeldEffector's)
-    d_psi, d_q, d_delta, delta_cmd, saturated = pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta,
+    d_psi, d_q, d_delta, delta_cmd, saturated = pitch_rates(ctl, law, law_alpha, x, vx, psi, q, delta, alpha, theta,
                                                             theta_dot, qbar_s, inv_v, q_nd, q_dot)
     s_load = s_td * cos_t - c_td * sin_t  # sin(alpha + alpha_e): thrust_dir - theta is alpha + alpha_e
     load_factor = (lift + thrust * s_load) / weight
@@ -129,7 +129,7 @@ def fused_step(ctl, law, aero, prop, settings, w, n):
         v2, v, inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust, tau = kinematics(prop, s0[2], s0[3], rho_s, weight,
                                                                                  thrust_nom)
         la = flown_alpha(law, aero, tau, alpha_e, q_nd, theta, q_trim)
-        r1 = dynamics(ctl, law, aero, alpha_e, la, s0[2], s0[3], s0[4], s0[5], s0[6], rho_s, weight, mass, v2,
+        r1 = dynamics(ctl, law, aero, alpha_e, la, s0[0], s0[2], s0[3], s0[4], s0[5], s0[6], rho_s, weight, mass, v2,
                       inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust)
         w[P_THETA * lanes + i], w[P_THETA_DOT * lanes + i], w[P_ALPHA * lanes + i] = theta, r1[7], r1[8]
         w[P_Q * lanes + i], w[P_NZ * lanes + i] = q_nd, r1[9]
@@ -146,21 +146,21 @@ def fused_step(ctl, law, aero, prop, settings, w, n):
         v2, v, inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust, tau = kinematics(prop, a[2], a[3], rho_s, weight,
                                                                                  thrust_nom)
         la = flown_alpha(law, aero, tau, alpha_e, q_nd, theta, q_trim)
-        r2 = dynamics(ctl, law, aero, alpha_e, la, a[2], a[3], a[4], a[5], a[6], rho_s, weight, mass, v2,
+        r2 = dynamics(ctl, law, aero, alpha_e, la, a[0], a[2], a[3], a[4], a[5], a[6], rho_s, weight, mass, v2,
                       inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust)
         b = (s0[0] + half * r2[0], s0[1] + half * r2[1], s0[2] + half * r2[2], s0[3] + half * r2[3],
              s0[4] + half * r2[4], s0[5] + half * r2[5], s0[6] + half * r2[6])
         v2, v, inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust, tau = kinematics(prop, b[2], b[3], rho_s, weight,
                                                                                  thrust_nom)
         la = flown_alpha(law, aero, tau, alpha_e, q_nd, theta, q_trim)
-        r3 = dynamics(ctl, law, aero, alpha_e, la, b[2], b[3], b[4], b[5], b[6], rho_s, weight, mass, v2,
+        r3 = dynamics(ctl, law, aero, alpha_e, la, b[0], b[2], b[3], b[4], b[5], b[6], rho_s, weight, mass, v2,
                       inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust)
         c = (s0[0] + dt * r3[0], s0[1] + dt * r3[1], s0[2] + dt * r3[2], s0[3] + dt * r3[3],
              s0[4] + dt * r3[4], s0[5] + dt * r3[5], s0[6] + dt * r3[6])
         v2, v, inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust, tau = kinematics(prop, c[2], c[3], rho_s, weight,
                                                                                  thrust_nom)
         la = flown_alpha(law, aero, tau, alpha_e, q_nd, theta, q_trim)
-        r4 = dynamics(ctl, law, aero, alpha_e, la, c[2], c[3], c[4], c[5], c[6], rho_s, weight, mass, v2,
+        r4 = dynamics(ctl, law, aero, alpha_e, la, c[0], c[2], c[3], c[4], c[5], c[6], rho_s, weight, mass, v2,
                       inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust)
         w[X * lanes + i] = s0[0] + sixth * (r1[0] + 2.0 * (r2[0] + r3[0]) + r4[0])
         w[H * lanes + i] = s0[1] + sixth * (r1[1] + 2.0 * (r2[1] + r3[1]) + r4[1])
@@ -214,7 +214,7 @@ def _split_stage(ctl, law, aero, prop, settings, w, n, stage, src):
         w[K_Q * lanes + i], w[K_THRUST * lanes + i], w[K_TAU * lanes + i] = k[7], k[8], k[9]
     flown_alpha_rows(law, aero, alpha_e, w, n, lanes, K_TAU, K_Q, K_THETA, Q_TRIM, K_LAW, LAW_SCRATCH)
     for i in range(n):
-        r = dynamics(ctl, law, aero, alpha_e, w[K_LAW * lanes + i], w[(src + 2) * lanes + i],
+        r = dynamics(ctl, law, aero, alpha_e, w[K_LAW * lanes + i], w[src * lanes + i], w[(src + 2) * lanes + i],
                      w[(src + 3) * lanes + i], w[(src + 4) * lanes + i], w[(src + 5) * lanes + i],
                      w[(src + 6) * lanes + i], w[RHO_S * lanes + i], w[WEIGHT * lanes + i], w[MASS * lanes + i],
                      w[K_V2 * lanes + i], w[K_INV_V * lanes + i], w[K_THETA * lanes + i], w[K_COS * lanes + i],

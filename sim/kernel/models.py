@@ -32,7 +32,14 @@ from aircraft.propulsion import ConstantThrustModel, ThrustTableModel
 from qdomain.effector import ScheduledModel, StickFixedModel
 from qdomain.laws import ConstantPitchModel, OptimumAlphaModel
 
-from ..control import HeldEffectorModel, IdealModel, PitchControllerModel
+from ..control import (
+    EffectorHistoryModel,
+    HeldEffectorModel,
+    IdealModel,
+    PitchControllerModel,
+    ReferenceFollowingModel,
+    UnreadLawModel,
+)
 from .fastmath import sincos
 
 JIT = {"cache": True, "error_model": "numpy", "nogil": True}
@@ -97,6 +104,21 @@ def _interp(x, xp, fp, slopes):
     if xp[j] == x:
         return fp[j]
     return slopes[j] * (x - xp[j]) + fp[j]
+
+
+@njit(**JIT)
+def _slope_at(x, xp, slopes):
+    """The slope of the segment x is in: 0 before the first point, from the last on, and for NaN (the derivative of
+    np.interp's held ends)."""
+    if not (x >= xp[0]) or x >= xp[-1]:
+        return 0.0
+    return slopes[_segment(xp, x)]
+
+
+@njit(**JIT)
+def _schedule_at(x, xp, fp, slopes):
+    """sim.control._schedule at x: (np.interp(x, xp, fp), the slope of x's segment)."""
+    return _interp(x, xp, fp, slopes), _slope_at(x, xp, slopes)
 
 
 @njit(**JIT)
@@ -339,16 +361,18 @@ class _Scheduled(_EffectorLaw):
     def effector_slope(law, q):
         """The slope of the segment Q is in (Scheduled.effector_slope: 0 outside the table and from its last
         point on, and for NaN)."""
-        xp = law.q_points
-        if not (q >= xp[0]) or q >= xp[-1]:
-            return 0.0
-        return law.slopes[_segment(xp, q)]
+        return _slope_at(q, law.q_points, law.slopes)
+
+
+class _UnreadLaw(_EffectorLaw):
+    """sim.control.UnreadLawModel: the law of a controller that flies a schedule of its own (no alpha command,
+    no effector setting read)."""
 
 
 _ConstantPitch.flown_alpha_rows = _flown_alpha_each  # _OptimumAlpha's: optimum_alpha_rows, below
 
 LAWS = {ConstantPitchModel: _ConstantPitch, OptimumAlphaModel: _OptimumAlpha, StickFixedModel: _StickFixed,
-        ScheduledModel: _Scheduled}
+        ScheduledModel: _Scheduled, UnreadLawModel: _UnreadLaw}
 for _op in (flown_alpha, attitude_command, flown_alpha_rows, effector_rad, effector_slope):
     _dispatch(_op, LAWS)
 
@@ -363,9 +387,10 @@ def attitude(ctl, alpha, theta, psi):
     """The pitch attitude of the state (``Controller.attitude``)."""
 
 
-def pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
+def pitch_rates(ctl, law, law_alpha, x, vx, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
     """(psi', q', delta', delta_cmd, saturated) (``Controller.pitch_rates``; delta_cmd NaN when exact), given
-    also Q and dQ/dt (the held effector's; LLVM drops them where a controller does not read them)."""
+    also x and dx/dt = vx (the replay controllers' clock) and Q and dQ/dt (the held effector's); LLVM drops what a
+    controller does not read."""
 
 
 class _Ideal:
@@ -375,7 +400,7 @@ class _Ideal:
     def attitude(ctl, alpha, theta, psi):
         return alpha + theta
 
-    def pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
+    def pitch_rates(ctl, law, law_alpha, x, vx, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
         return 0.0, 0.0, 0.0, np.nan, False
 
 
@@ -386,7 +411,7 @@ class _PitchController:
     def attitude(ctl, alpha, theta, psi):
         return psi
 
-    def pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
+    def pitch_rates(ctl, law, law_alpha, x, vx, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
         psi_cmd, psi_dot_cmd = attitude_command(law, law_alpha, theta, theta_dot)
         psi_err = psi_cmd - psi
         moment_scale = qbar_s * ctl.chord
@@ -404,13 +429,48 @@ class _HeldEffector(_PitchController):
     """sim.control.HeldEffector: the effector where the law puts it at Q, the aircraft's own moment (eq 2.4).
     Its alpha and attitude are the pitch controller's (alpha = psi - theta)."""
 
-    def pitch_rates(ctl, law, law_alpha, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
+    def pitch_rates(ctl, law, law_alpha, x, vx, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
         held = effector_rad(law, q_nd)
         cm = pitch_cm(ctl.moment, alpha, held, q * ctl.half_chord * inv_v)
         return q, cm * (qbar_s * ctl.chord) * ctl.inv_iyy, effector_slope(law, q_nd) * q_dot, held, False
 
 
-CONTROLLERS = {IdealModel: _Ideal, PitchControllerModel: _PitchController, HeldEffectorModel: _HeldEffector}
+class _EffectorHistory(_PitchController):
+    """sim.control.EffectorHistory: the effector a servo on a schedule against x, the schedule's rate fed forward;
+    no feedback of the flight."""
+
+    def pitch_rates(ctl, law, law_alpha, x, vx, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
+        delta_cmd, slope = _schedule_at(x, ctl.x_points, ctl.delta_points, ctl.delta_slopes)
+        wanted_rate = slope * vx + (delta_cmd - delta) * ctl.inv_tau
+        delta_rate = _clip(wanted_rate, -ctl.rate_max, ctl.rate_max)
+        moment_scale = qbar_s * ctl.chord
+        cm_now = pitch_cm(ctl.moment, alpha, delta, q * ctl.half_chord * inv_v)
+        return q, cm_now * moment_scale * ctl.inv_iyy, delta_rate, delta_cmd, delta_rate != wanted_rate
+
+
+class _ReferenceFollowing(_PitchController):
+    """sim.control.ReferenceFollowing: the reference's effector fed forward, the dynamic inversion closed on its
+    attitude and rate, all scheduled against x."""
+
+    def pitch_rates(ctl, law, law_alpha, x, vx, psi, q, delta, alpha, theta, theta_dot, qbar_s, inv_v, q_nd, q_dot):
+        psi_ref, _ = _schedule_at(x, ctl.x_points, ctl.psi_points, ctl.psi_slopes)
+        q_ref, dq_dx = _schedule_at(x, ctl.x_points, ctl.q_points, ctl.q_slopes)
+        delta_ref, ddelta_dx = _schedule_at(x, ctl.x_points, ctl.delta_points, ctl.delta_slopes)
+        moment_scale = qbar_s * ctl.chord
+        qhat = q * ctl.half_chord * inv_v
+        psi_ddot_wanted = dq_dx * vx + ctl.omega_sq * (psi_ref - psi) + ctl.damping * (q_ref - q)
+        raw = delta_ref + ((ctl.iyy * psi_ddot_wanted / moment_scale - pitch_cm(ctl.moment, alpha, delta_ref, qhat))
+                           / pitch_cm_delta(ctl.moment, alpha, delta_ref))
+        delta_cmd = _clip(raw, ctl.delta_min, ctl.delta_max)
+        wanted_rate = ddelta_dx * vx + (delta_cmd - delta) * ctl.inv_tau
+        delta_rate = _clip(wanted_rate, -ctl.rate_max, ctl.rate_max)
+        saturated = (raw != delta_cmd) | (delta_rate != wanted_rate)
+        q_dot_pitch = pitch_cm(ctl.moment, alpha, delta, qhat) * moment_scale * ctl.inv_iyy
+        return q, q_dot_pitch, delta_rate, delta_cmd, saturated
+
+
+CONTROLLERS = {IdealModel: _Ideal, PitchControllerModel: _PitchController, HeldEffectorModel: _HeldEffector,
+               EffectorHistoryModel: _EffectorHistory, ReferenceFollowingModel: _ReferenceFollowing}
 for _op in (alpha_of, attitude, pitch_rates):
     _dispatch(_op, CONTROLLERS)
 

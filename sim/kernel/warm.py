@@ -3,9 +3,9 @@
 numba compiles one kernel per combination of the classes of the law, controller, aerodynamic and pitch models
 and thrust model, and keeps it on disk (``cache=True``); a cold compile takes tens of seconds each. This flies
 one short run of every combination the shipped aircraft use (the ideal laws with both controllers, the
-effector laws with the held effector, constant and tabulated thrust where the aircraft has a table), so that
-the first `skijump demo`, `report` or test run of an installed checkout starts at once. Already-compiled
-combinations are read from the cache in milliseconds.
+effector laws with the held effector, the replay controllers of an optimal control's histories; constant and
+tabulated thrust where the aircraft has a table), so that the first `skijump demo`, `report` or test run of an
+installed checkout starts at once. Already-compiled combinations are read from the cache in milliseconds.
 """
 
 import sys
@@ -16,7 +16,7 @@ import numpy as np
 from aircraft import load_aircraft, make_propulsion, shipped_aircraft_names
 from aircraft.constants import DEG
 
-from ..control import CONTROLLERS
+from ..control import CONTROLLERS, EffectorHistory, ReferenceFollowing
 from ..setup import Flyout, Runs
 
 
@@ -37,6 +37,14 @@ def _controllers_for(law):
             if (getattr(controller, "open_loop", False) if type(law).pitch_dynamics else name in ("default", "ideal"))}
 
 
+def _replay_controllers():
+    """The controllers that fly a schedule of their own against distance (an optimal control's), by name: the
+    kernel is compiled for each without a law (the law only sets the trim point)."""
+    x, zero = np.array([0.0, 100.0]), np.zeros(2)
+    return {EffectorHistory.name: EffectorHistory(x, zero), ReferenceFollowing.name: ReferenceFollowing(x, zero, zero,
+                                                                                                           zero)}
+
+
 def combinations():
     """(label, Flyout) for every kernel the shipped aircraft use."""
     seen = set()
@@ -44,16 +52,18 @@ def combinations():
     for name in shipped_aircraft_names():
         ac = load_aircraft(name)
         thrust_models = ["constant"] + (["table"] if ac.thrust_table is not None else [])
-        for law_name, law in laws.items():
-            for controller_name, controller in _controllers_for(law).items():
-                for thrust in thrust_models:
-                    flyout = Flyout(ac, 15 * DEG, law, controller(), propulsion=make_propulsion(thrust, ac),
-                                    t_max_s=0.5)
-                    # the classes numba specialises on (the pitch model enters through the controller)
-                    key = (law_name, controller_name, type(ac.aero).__name__, type(ac.pitch.moment).__name__, thrust)
-                    if key not in seen:
-                        seen.add(key)
-                        yield f"{name} {law_name} {controller_name} {thrust}", flyout
+        flights = [(law_name, law, controller_name, controller())
+                   for law_name, law in laws.items() for controller_name, controller in _controllers_for(law).items()]
+        flights += [("any law", laws["optimum-alpha"], controller_name, controller)
+                    for controller_name, controller in _replay_controllers().items()]
+        for law_name, law, controller_name, controller in flights:
+            for thrust in thrust_models:
+                flyout = Flyout(ac, 15 * DEG, law, controller, propulsion=make_propulsion(thrust, ac), t_max_s=0.5)
+                # the classes numba specialises on (the pitch model enters through the controller)
+                key = (law_name, controller_name, type(ac.aero).__name__, type(ac.pitch.moment).__name__, thrust)
+                if key not in seen:
+                    seen.add(key)
+                    yield f"{name} {law_name} {controller_name} {thrust}", flyout
 
 
 def main() -> int:
