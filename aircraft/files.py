@@ -95,7 +95,7 @@ class AtomicFolder:
         # one stat, not exists() then is_dir(): another writer may move the folder away between the two
         try:
             is_folder = stat.S_ISDIR(os.stat(target).st_mode)
-        except FileNotFoundError:
+        except (FileNotFoundError, NotADirectoryError):  # nothing there, or a path under a file (said below)
             is_folder = None
         if is_folder is False:
             raise InputError(f"`{parameter}` '{given}' is a file: give the path of a folder")
