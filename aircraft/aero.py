@@ -25,6 +25,13 @@ from .errors import InputError
 
 INTERPOLATIONS = ("linear", "cubic")
 
+
+def describe_themselves(parts) -> bool:
+    """Whether every one of ``parts`` (models, laws, controllers) describes itself to the compiled kernels
+    (sim.kernel, sim.qkernel) with a ``kernel_model`` method: where one does not, the numpy code flies it."""
+    return all(callable(getattr(part, "kernel_model", None)) for part in parts)
+
+
 # How each model describes itself to the compiled fly-out kernel (sim.kernel): a named tuple of its
 # parameters, one tuple class per model; the kernel's dispatch on the tuple's class is the compiled
 # counterpart of calling the model's methods. Angles in radians, slopes per radian.

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aircraft import InputError, checks
+from aircraft.aero import describe_themselves
 from aircraft.constants import DEG, G0_FT_S2
 from aircraft.defaults import EXIT_HEIGHT_FT, MAX_SINK_LIMIT_FT, SPEEDS_PER_ROUND
 
@@ -128,8 +129,8 @@ class SearchFlights:
     @staticmethod
     def describable(group: _Group) -> bool:
         """Whether every case's models and law describe themselves to the compiled kernel (``kernel_model``)."""
-        return all(callable(getattr(part, "kernel_model", None)) for c in group.cases
-                   for part in (c.aircraft.aero, c.aircraft.pitch.moment, c.law))
+        return describe_themselves(part for c in group.cases for part in (c.aircraft.aero, c.aircraft.pitch.moment,
+                                                                           c.law))
 
     @classmethod
     def of(cls, group: _Group) -> "SearchFlights":

@@ -17,6 +17,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from aircraft import InputError
+from aircraft.aero import describe_themselves
 from aircraft.defaults import DT_S, ENGINE_CHUNK_RUNS, KERNEL_GROUP_RUNS
 
 from .control import UnreadLawModel
@@ -43,7 +44,7 @@ def kernel_supports(flyout: Flyout) -> bool:
     """Whether the kernel has compiled counterparts of this fly-out's law, controller and models: each describes
     itself with ``kernel_model`` (sim.kernel.models); one that does not is flown by the numpy engine."""
     parts = (flyout.law, flyout.controller, flyout.aircraft.aero, flyout.propulsion)
-    return all(callable(getattr(part, "kernel_model", None)) for part in parts)
+    return describe_themselves(parts)
 
 
 def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: bool = True,
