@@ -12,10 +12,7 @@ validation/benchmarks/results/bench_kernel.json:
    one process, in the same run, and the kernel's ratio to it per core;
 4. the first-ever start: the same small fly-out with an empty compile cache (NUMBA_CACHE_DIR a new folder);
 5. the fraction of the exact-IEEE divider/square-root bound (about 50,000 fly-outs/s per core, from the
-   performance study) reached per core;
-6. where the kernel is compiled with a forced vector width (``sim.kernel.FLYOUT_VECTOR_WIDTH``, CPUs without
-   AVX-512), the same 1-thread fly-outs with LLVM's own width beside it (compiled into a cache of its own), in
-   the same rounds, and the ratio.
+   performance study) reached per core.
 """
 
 import argparse
@@ -41,9 +38,6 @@ from aircraft import DEG, load_aircraft
 from qdomain import ConstantPitch, OptimumAlpha
 from sim import Flyout, PitchController, Runs, fly_batch
 law, engine, n, threads = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
-if len(sys.argv) > 5:  # the kernel compiled with this vector width (0: LLVM's own; in a cache of its own)
-    import sim.kernel
-    sim.kernel.FLYOUT_VECTOR_WIDTH = int(sys.argv[5])
 fo = Flyout(load_aircraft("F-16"), 15 * DEG, ConstantPitch() if law == "constant-psi" else OptimumAlpha(15 * DEG),
             PitchController(), t_max_s=15.0)
 runs = Runs.nominal(fo, np.linspace(100.0, 130.0, n) if law == "constant-psi" else np.linspace(90.0, 130.0, n))
@@ -102,27 +96,6 @@ def monte_carlo_1e6(folder: Path) -> dict:
     return r
 
 
-def vector_widths(rounds: int, folder: Path) -> dict:
-    """Fly-outs/s on one thread, both laws, the kernel compiled with its forced vector width and with LLVM's own
-    (``folder``: the latter's compile cache), each in its own process, interleaved, the best of ``rounds``."""
-    from sim.kernel import FLYOUT_VECTOR_WIDTH
-    if not FLYOUT_VECTOR_WIDTH:
-        return {"forced_width": 0, "note": "AVX-512: LLVM's own 8-lane vectors, nothing forced"}
-    own = {**os.environ, "NUMBA_CACHE_DIR": str(folder)}
-    runs = {"constant-psi": 20_000, "optimum-alpha": 4_000}
-    for law in runs:  # compiled before the clock
-        _json_run([sys.executable, "-c", _FLY, law, "compiled", "10", "1", "0"], env=own)
-    best = {}
-    for _ in range(rounds):
-        for law, n in runs.items():
-            for width, env in ((0, own), (FLYOUT_VECTOR_WIDTH, None)):
-                r = _json_run([sys.executable, "-c", _FLY, law, "compiled", str(n), "1", str(width)], env=env)
-                key = f"{law}/width {width}"
-                best[key] = max(best.get(key, 0.0), r["flyouts_per_s"])
-    ratios = {law: best[f"{law}/width {FLYOUT_VECTOR_WIDTH}"] / best[f"{law}/width 0"] for law in runs}
-    return {"forced_width": FLYOUT_VECTOR_WIDTH, "flyouts_per_s": best, "forced_over_own": ratios}
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=3)
@@ -141,7 +114,6 @@ def main():
         if "jsbsim" not in best or js["flyouts_per_s"] > best["jsbsim"]["flyouts_per_s"]:
             best["jsbsim"] = js
     with tempfile.TemporaryDirectory() as tmp:
-        widths = vector_widths(args.rounds, Path(tmp) / "own_width")
         mc = monte_carlo_1e6(Path(tmp))
         cold = float(subprocess.run([sys.executable, "-c", _COLD], capture_output=True, text=True, check=True,
                                     env={**os.environ, "NUMBA_CACHE_DIR": str(Path(tmp) / "cold")}
@@ -168,13 +140,7 @@ def main():
     print(f"montecarlo 10^6 runs from the command line: {mc['wall_s']:.1f} s, peak RSS {mc['peak_rss_mb']:.0f} MB "
           f"(largest process)")
     print(f"first-ever start (empty compile cache): {cold:.1f} s")
-    if widths["forced_width"]:
-        for key, value in widths["flyouts_per_s"].items():
-            print(f"vector width, 1 thread, {key}: {value:.0f} fly-outs/s")
-        print("forced width over LLVM's own: " + ", ".join(f"{law} {r:.3f}" for law, r in
-                                                        widths["forced_over_own"].items()))
     path = save("bench_kernel", {"flyouts": best, "ratios": ratios, "montecarlo_1e6": mc, "cold_start_s": cold,
-                                 "vector_widths": widths,
                                  "targets": targets, "bound_per_core": BOUND_PER_CORE, "rounds": args.rounds,
                                  "load_before": load_before, "load_after": load(),
                                  "elapsed_s": time.perf_counter() - t_start})
