@@ -70,8 +70,7 @@ def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: b
     Metrics
         Per run, as ``sim.engine.fly_rk4`` gives them (angles in rad, heights in ft, times in s).
     """
-    from .kernel import ready  # numba: imported only when the compiled engine flies
-    from .kernel import threads as kernel_threads
+    from .kernel import threads as kernel_threads  # numba: imported only when the compiled engine flies
     from .kernel.flight import N_METRICS, N_SETTINGS, fly_groups
 
     if not (dt > 0 and math.isfinite(dt)):
@@ -95,7 +94,6 @@ def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: b
     outcomes = np.empty(n, dtype=np.int8)
     args = (ctl, law, aero, prop, settings, init, plant_rows, metrics, outcomes)
     threads = min(kernel_threads(threads), -(-n // group))
-    ready(fly_groups, (*args, 0, n, group))  # compiled here (once a process) with the kernel's vector width
     if threads <= 1:
         fly_groups(*args, 0, n, group)
     else:  # threads take groups as they come free (the kernel releases the interpreter lock)

@@ -352,33 +352,3 @@ def test_the_compile_cache_is_stamped_with_the_constants_compiled_in(module, con
                 f"print(getattr(importlib.import_module('{where}'), '{name}'))")
         return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert stamp_with(1) != stamp_with(1.01 if constant != "KERNEL_LANES" else 2)
-
-
-def _packed_divides_of_a_new_loop():
-    """Packed divides LLVM emits for a loop compiled now (one per vector of the width it chose)."""
-    import re
-
-    from numba import njit
-
-    def reciprocals(out, x, n):
-        for i in range(n):
-            out[i] = 1.0 / x[i]
-    compiled = njit(error_model="numpy")(reciprocals)
-    compiled(np.empty(64), np.ones(64), 64)
-    return len(re.findall(r"vdivpd", compiled.inspect_asm(compiled.signatures[0])))
-
-
-def test_the_forced_vector_width_is_the_fly_out_kernels_only(f16):
-    """sim.kernel.flyout_vectors forces LLVM's vector width while the fly-out kernel runs (and compiles), and gives
-    LLVM its own choice back after, even after an error: the Q-domain kernel and other numba code are not forced."""
-    from sim.kernel import FLYOUT_VECTOR_WIDTH, flyout_vectors
-    own = _packed_divides_of_a_new_loop()
-    with flyout_vectors():
-        forced = _packed_divides_of_a_new_loop()
-    flyout = Flyout(f16, 15 * DEG, ConstantPitch(), PitchController(), t_max_s=0.5)
-    fly_batch(flyout, Runs.nominal(flyout, [150.0], f16.nominal_tw), engine="compiled")
-    with pytest.raises(RuntimeError), flyout_vectors():
-        raise RuntimeError
-    assert _packed_divides_of_a_new_loop() == own
-    if FLYOUT_VECTOR_WIDTH:
-        assert forced > own

@@ -14,17 +14,14 @@ locator (``_Locator``) stamps every function of these files with a hash of all o
 constants, the block width, the outcome codes), and a change to any of them recompiles the kernel.
 """
 
-import contextlib
 import hashlib
 import os
-import sys
-import tempfile
 import warnings
 from pathlib import Path
 
 import llvmlite.binding as llvm
 import numpy as np
-from numba import config, typeof
+from numba import config
 from numba.core import caching
 from numba.core.errors import NumbaIRAssumptionWarning
 
@@ -51,26 +48,15 @@ def values_digest(values) -> bytes:
     return b"\0".join(parts)
 
 
-_AVX512 = bool(llvm.get_host_cpu_features().get("avx512f", False))
-
-FLYOUT_VECTOR_WIDTH = 0 if _AVX512 else 16
-"""Lanes LLVM's loop vectorizer is made to fly side by side in the fly-out kernel's loops (0: its own choice).
-The loops are bound by the latency of long chains of dependent operations (each RK4 stage is one), not by
-throughput: more independent lanes an iteration hide it. On this project's 2-core AVX2 machine 16 lanes (four
-256-bit registers an operation) fly 15 % (constant psi) to 27 % (optimum alpha) more fly-outs a second than
-LLVM's 4, with bit-identical results (the same IEEE operations lane by lane); with AVX-512 the kernel flies
-8 lanes natively (``_wide_vectors``) and nothing is forced. The Q-domain kernel (sim.qkernel) is slower so
-forced, so the width is set only while the fly-out kernel is compiled (``ready``)."""
-
-_OUTSIDE = (DEG, FT_S_PER_KT, G0_FT_S2, KERNEL_LANES, STEADY_G, tuple((o.name, int(o)) for o in Outcome),
-            FLYOUT_VECTOR_WIDTH)
+_OUTSIDE = (DEG, FT_S_PER_KT, G0_FT_S2, KERNEL_LANES, STEADY_G, tuple((o.name, int(o)) for o in Outcome))
 """What the kernel's files (and sim/monitor.py's functions it inlines) import from elsewhere and compile in as
-constants, and the vector width it is compiled with: numba's cache does not see a change of them, so the stamp
-does."""
+constants: numba's cache does not see a change of them, so the stamp does."""
 
 _HERE = Path(__file__).resolve().parent
 _SOURCES = sorted(_HERE.glob("*.py")) + [_HERE.parent / "monitor.py"]
 _STAMP = hashlib.sha256(b"".join(p.read_bytes() for p in _SOURCES) + values_digest(_OUTSIDE)).hexdigest()
+
+
 
 
 def _wide_vectors():
@@ -80,63 +66,13 @@ def _wide_vectors():
     ``config.CPU_FEATURES`` when it first builds its code generator, so this acts only if the kernel is the
     process's first numba code (the case in this project) and only where nobody has set NUMBA_CPU_FEATURES;
     the cache keys compiled code by the features."""
-    if config.CPU_FEATURES is None and _AVX512:
-        config.CPU_FEATURES = llvm.get_host_cpu_features().flatten() + ",-prefer-256-bit"
+    if config.CPU_FEATURES is None:
+        features = llvm.get_host_cpu_features()
+        if features.get("avx512f", False):
+            config.CPU_FEATURES = features.flatten() + ",-prefer-256-bit"
 
 
 _wide_vectors()
-
-
-@contextlib.contextmanager
-def flyout_vectors():
-    """LLVM's vector width forced to FLYOUT_VECTOR_WIDTH while the block runs (numba code compiled inside it is
-    compiled so), LLVM's own choice again after it. The setting is the process's: numba code compiled by another
-    thread meanwhile is compiled so too (its results do not change, only its speed)."""
-    if not FLYOUT_VECTOR_WIDTH:
-        yield
-        return
-    llvm.set_option("", f"-force-vector-width={FLYOUT_VECTOR_WIDTH}")
-    try:
-        yield
-    finally:
-        llvm.set_option("", "-force-vector-width=0")
-
-
-_REMARK = "loop not vectorized"
-
-
-@contextlib.contextmanager
-def _without_llvm_remarks():
-    """LLVM's "remark: ... loop not vectorized" lines kept off stderr while the block runs: with a forced width
-    LLVM reports every loop it could not vectorize (hundreds in the kernel: its scalar event loops), straight to
-    the process's stderr, file descriptor 2. Whatever else is written there meanwhile is written after."""
-    sys.stderr.flush()
-    saved = os.dup(2)
-    with tempfile.TemporaryFile() as caught:
-        os.dup2(caught.fileno(), 2)
-        try:
-            yield
-        finally:
-            sys.stderr.flush()
-            os.dup2(saved, 2)
-            os.close(saved)
-            caught.seek(0)
-            lines = caught.read().decode(errors="replace").splitlines(keepends=True)
-            kept = "".join(line for line in lines if _REMARK not in line)
-            if kept:
-                sys.stderr.write(kept)
-                sys.stderr.flush()
-
-
-def ready(dispatcher, args) -> None:
-    """Compile the fly-out kernel ``dispatcher`` for the types of ``args`` (or read it from the cache) with the
-    fly-out vector width, unless this process already has it; the call with ``args`` that follows then runs it."""
-    signature = tuple(typeof(a) for a in args)
-    if signature in dispatcher.overloads:
-        return
-    with flyout_vectors(), _without_llvm_remarks():
-        dispatcher.compile(signature)
-
 
 _InTree = getattr(caching, "InTreeCacheLocator", None) or caching._InTreeCacheLocator
 _Impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl
