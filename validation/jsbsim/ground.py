@@ -20,9 +20,7 @@ against the closed forms of tests/test_ground.py.
 
 import math
 import re
-import shutil
 from dataclasses import dataclass, replace
-from pathlib import Path
 
 import numpy as np
 
@@ -37,12 +35,9 @@ from .session import (
     JsbsimError,
     ModelFiles,
     Session,
-    cache_root,
     constant_atmosphere,
-    content_digest,
-    import_jsbsim,
     shipped_model,
-    write_once,
+    variant_of_shipped_model,
 )
 
 SETTLE_S = 20.0
@@ -115,20 +110,9 @@ ROLL_SPEEDS_KT = (40.0, 60.0, 80.0, 100.0, 120.0)
 
 def thrust_at_cg_model(planet: Planet, cg_in: tuple[float, float]) -> ModelFiles:
     """A copy of the shipped f16 whose thruster sits at ``cg_in`` (x, z, in): the one change."""
-    src = Path(import_jsbsim().get_default_root_dir()) / "aircraft" / "f16"
-    text = (src / "f16.xml").read_text(encoding="utf-8")
-    new, count = THRUSTER.subn(rf"\g<1><x> {cg_in[0]:.9f} </x>\g<2><z> {cg_in[1]:.9f} </z>", text)
-    if count != 1:
-        raise JsbsimError(f"JSBSim model 'f16': expected one thruster at the origin, found {count}")
-    name = "f16_thrust_at_cg"
-    base = cache_root() / f"{name}-{content_digest(new)}" / "aircraft"
-    write_once(base / name / f"{name}.xml", new)
-    for sys_file in (src / "Systems").glob("*.xml"):
-        target = base / name / "Systems" / sys_file.name
-        if not target.is_file():
-            target.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(sys_file, target)
-    return ModelFiles(name, base, shipped_model("f16", planet).planet_path)
+    return variant_of_shipped_model("f16", "f16_thrust_at_cg", THRUSTER,
+                                    rf"\g<1><x> {cg_in[0]:.9f} </x>\g<2><z> {cg_in[1]:.9f} </z>",
+                                    "thruster at the origin", planet)
 
 
 def _jsbsim_roll(verbose: bool, v_end_kt: float):

@@ -13,6 +13,8 @@ import contextlib
 import hashlib
 import math
 import os
+import re
+import shutil
 import tempfile
 import threading
 from dataclasses import dataclass
@@ -103,6 +105,26 @@ def write_aircraft(aircraft: Aircraft, planet: Planet, pitch: str = "model", roo
 def shipped_model(name: str, planet: Planet, root: Path | None = None) -> ModelFiles:
     """A model shipped with JSBSim (e.g. 'f16'), flown over ``planet``."""
     return ModelFiles(name, None, write_planet(planet, root))
+
+
+def variant_of_shipped_model(stock: str, name: str, change: re.Pattern, replacement: str, what: str,
+                             planet: Planet) -> ModelFiles:
+    """A copy of the model ``stock`` shipped with JSBSim (e.g. 'f16') named ``name``, its main file changed in
+    one place: the one match of ``change`` replaced by ``replacement`` (``what`` names the part, for the error
+    when the stock file has none or several). Flown over ``planet``; written to the cache in a folder named by
+    its content, the stock systems copied beside it (JSBSim looks for them in the model's own folder)."""
+    src = Path(import_jsbsim().get_default_root_dir()) / "aircraft" / stock
+    text, count = change.subn(replacement, (src / f"{stock}.xml").read_text(encoding="utf-8"))
+    if count != 1:
+        raise JsbsimError(f"JSBSim model '{stock}': expected one {what}, found {count}")
+    base = cache_root() / f"{name}-{content_digest(text)}" / "aircraft"
+    write_once(base / name / f"{name}.xml", text)
+    for sys_file in (src / "Systems").glob("*.xml"):
+        target = base / name / "Systems" / sys_file.name
+        if not target.is_file():
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(sys_file, target)
+    return ModelFiles(name, base, write_planet(planet))
 
 
 _LOG_LEVELS = ("BULK", "DEBUG", "INFO", "WARN", "ERROR", "FATAL", "STDOUT")

@@ -28,9 +28,7 @@ sea-level density (``constant_atmosphere``), so that the Q-domain comparison see
 
 import math
 import re
-import shutil
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -57,12 +55,9 @@ from .session import (
     JsbsimError,
     ModelFiles,
     Session,
-    cache_root,
     constant_atmosphere,
-    content_digest,
-    import_jsbsim,
     shipped_model,
-    write_once,
+    variant_of_shipped_model,
 )
 
 STOCK_MODEL = "f16"
@@ -122,23 +117,10 @@ class StockSetup:
 def lef_locked_model(planet: Planet) -> ModelFiles:
     """A copy of the shipped f16 (with its Systems folder) whose leading-edge flap switch is a constant
     0.262 rad, written to the cache: the one change is that switch."""
-    src = Path(import_jsbsim().get_default_root_dir()) / "aircraft" / STOCK_MODEL
-    text = (src / f"{STOCK_MODEL}.xml").read_text(encoding="utf-8")
-    pattern = re.compile(r'<switch name="fcs/lef-pos-rad">.*?</switch>', re.S)
-    new, count = pattern.subn(f'<switch name="fcs/lef-pos-rad">\n    <default value="{LEF_DEPLOYED_RAD}"/>\n'
-                              '   </switch>', text)
-    if count != 1:
-        raise JsbsimError(f"JSBSim model '{STOCK_MODEL}': expected one leading-edge flap switch, found {count}")
-    name = "f16_lef_locked"
-    base = cache_root() / f"{name}-{content_digest(new)}" / "aircraft"
-    write_once(base / name / f"{name}.xml", new)
-    for sys_file in (src / "Systems").glob("*.xml"):
-        target = base / name / "Systems" / sys_file.name
-        if not target.is_file():
-            target.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(sys_file, target)
-    files = shipped_model(STOCK_MODEL, planet)
-    return ModelFiles(name, base, files.planet_path)
+    return variant_of_shipped_model(STOCK_MODEL, "f16_lef_locked",
+                                    re.compile(r'<switch name="fcs/lef-pos-rad">.*?</switch>', re.S),
+                                    f'<switch name="fcs/lef-pos-rad">\n    <default value="{LEF_DEPLOYED_RAD}"/>\n'
+                                    '   </switch>', "leading-edge flap switch", planet)
 
 
 class StockRig:
