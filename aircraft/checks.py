@@ -10,6 +10,7 @@ import math
 import numpy as np
 
 from .constants import DEG
+from .defaults import DT_MAX_S, DT_MIN_S, MAX_STEPS
 from .errors import InputError
 
 
@@ -96,3 +97,13 @@ def numbers(name: str, values, low=None, high=None, *, low_open=False, high_open
     if bad.any():
         number(name, arr.ravel()[np.argmax(bad.ravel())], low, high, low_open=low_open, high_open=high_open,
                unit=unit)
+
+
+def time_step(dt: float, t_max_s: float) -> float:
+    """An integration step ``dt`` (s) in its range (aircraft.defaults) with a bounded number of steps to the end
+    of time ``t_max_s`` (s): every fixed-step integrator's (the fly-out's, the deck run's) rule."""
+    number("dt_s", dt, DT_MIN_S, DT_MAX_S, unit="s")
+    if t_max_s / dt > MAX_STEPS:
+        raise InputError(f"`dt_s` {dt:g} s over `t_max_s` {t_max_s:g} s is {t_max_s / dt:.3g} steps: at most "
+                         f"{MAX_STEPS:,} are allowed; take a larger step or an earlier end of time")
+    return dt

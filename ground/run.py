@@ -32,12 +32,9 @@ from scipy.integrate import solve_ivp
 from aircraft import Aircraft, ConstantThrust, InputError, Propulsion, checks
 from aircraft.constants import DEG, G0_FT_S2, kt_to_fps
 from aircraft.defaults import (
-    DT_MAX_S,
-    DT_MIN_S,
     GROUND_DECK_DT_S,
     GROUND_DT_S,
     GROUND_T_MAX_S,
-    MAX_STEPS,
     RHO_RANGE_SLUG_FT3,
     ROLL_SPEED_FPS,
     TW_MAX,
@@ -403,23 +400,15 @@ def _edge_time(run, surface, s, d1, on):
     return np.where(on & (gap >= 0.0) & (vel > 0.0) & np.isfinite(t) & (t >= 0.0), t, np.inf)
 
 
-def check_step(dt: float, t_max_s: float) -> float:
-    checks.number("dt_s", dt, DT_MIN_S, DT_MAX_S, unit="s")
-    if t_max_s / dt > MAX_STEPS:
-        raise InputError(f"`dt_s` {dt:g} s over `t_max_s` {t_max_s:g} s is {t_max_s / dt:.3g} steps: at most "
-                         f"{MAX_STEPS:,} are allowed; take a larger step or an earlier end of time")
-    return dt
-
-
 def run_rk4(run: GroundRun, cases: GroundCases, dt: float = GROUND_DT_S, record=(),
             deck_dt: float | None = None) -> GroundResult:
     """Every run from brake release (or its start speed) to its end, classical RK4 at step ``dt`` (s), each
     run's step shortened to land on its wheels' crossings of the ramp's edge. On the flat deck, until the
     leading wheel comes within DECK_REACH steps of the ramp, the step is ``deck_dt`` (default GROUND_DECK_DT_S,
     never below ``dt``): the struts there only settle after brake release."""
-    check_step(dt, run.t_max_s)
+    checks.time_step(dt, run.t_max_s)
     deck_dt = max(dt, GROUND_DECK_DT_S if deck_dt is None else deck_dt)
-    check_step(deck_dt, run.t_max_s)
+    checks.time_step(deck_dt, run.t_max_s)
     n = len(cases)
     surface = Surface(run.profile, cases.deck_run_ft)
     s = initial_state(run, cases)

@@ -18,7 +18,6 @@ from aircraft.constants import kt_to_fps
 from aircraft.defaults import DT_S, RUNS_MAX, TW_MAX, V_EXIT_MAX_KT, WEIGHT_MAX_LB
 from qdomain import QCase, solve
 from sim import Flyout, Runs
-from sim.engine import check_step
 
 SEED_BLOCK = 4096
 SPEED_SIGMAS_TO_ZERO = 8.0  # the nominal exit speed must be this many speed sigmas above zero
@@ -70,7 +69,7 @@ class Study:
         checks.number("v_exit_kt", self.v_exit_kt, 0.0, V_EXIT_MAX_KT, low_open=True, unit="kt")
         checks.number("tw", self.tw, 0.0, TW_MAX, low_open=True)
         checks.number("weight_lb", self.weight_lb, 0.0, WEIGHT_MAX_LB, low_open=True, unit="lb")
-        check_step(self.dt_s, self.flyout.t_max_s)
+        checks.time_step(self.dt_s, self.flyout.t_max_s)
         if self.errors.speed_sigma_kt > self.v_exit_kt / SPEED_SIGMAS_TO_ZERO:
             raise InputError(f"`speed_sigma_kt` {self.errors.speed_sigma_kt:g} kt is not allowed with a nominal exit "
                              f"speed of {self.v_exit_kt:g} kt: it must be at most 1/{SPEED_SIGMAS_TO_ZERO:g} of it, so "

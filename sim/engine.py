@@ -17,7 +17,7 @@ import pandas as pd
 
 from aircraft import InputError, checks
 from aircraft.constants import fps_to_kt
-from aircraft.defaults import DT_MAX_S, DT_MIN_S, DT_S, ENGINE, ENGINE_CHUNK_RUNS, MAX_STEPS
+from aircraft.defaults import DT_S, ENGINE, ENGINE_CHUNK_RUNS
 
 from .dynamics import DELTA, VY, H, Plant, X, history_rows, initial_state, rates
 from .monitor import Criteria, FlyoutMonitor, Sample
@@ -116,15 +116,6 @@ def sample_of(state: np.ndarray, point) -> Sample:
                   finite, point.theta_dot, state[VY], point.along_g)
 
 
-def check_step(dt: float, t_max_s: float) -> float:
-    """The RK4 step, in its range and with a bounded number of steps to the end of time."""
-    checks.number("dt_s", dt, DT_MIN_S, DT_MAX_S, unit="s")
-    if t_max_s / dt > MAX_STEPS:
-        raise InputError(f"`dt_s` {dt:g} s over `t_max_s` {t_max_s:g} s is {t_max_s / dt:.3g} steps: at most "
-                         f"{MAX_STEPS:,} are allowed; take a larger step or an earlier end of time")
-    return dt
-
-
 def fly_rk4(flyout: Flyout, runs: Runs, dt: float = DT_S, record=(), stop_when_done: bool = True,
             chunk: int = ENGINE_CHUNK_RUNS) -> FlyoutResult:
     """Fly every run from the ramp exit to its outcome (or to t_max) with classical RK4 at step dt.
@@ -132,7 +123,7 @@ def fly_rk4(flyout: Flyout, runs: Runs, dt: float = DT_S, record=(), stop_when_d
     ``record``: run indices whose time histories to keep. ``stop_when_done=False`` integrates
     every run to t_max (the benchmark's fixed workload); outcomes are still those of the first end.
     """
-    check_step(dt, flyout.t_max_s)
+    checks.time_step(dt, flyout.t_max_s)
     n = len(runs)
     met = Metrics.empty(n)
     histories = {}

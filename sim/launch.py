@@ -18,7 +18,7 @@ from aircraft.constants import kt_to_fps
 from aircraft.defaults import DT_S, ENGINE, MAX_SINK_LIMIT_FT, SEARCH_REL_TOL, SPEEDS_PER_ROUND, V_SEARCH_KT
 from qdomain import Bracketing, QCase, lowest_passing, q_from_airspeed, solve_batch
 
-from .engine import check_step, fly_batch, resolve_engine
+from .engine import fly_batch, resolve_engine
 from .monitor import pass_margin
 from .reference import fly_dop853
 from .setup import Flyout, Runs
@@ -80,7 +80,7 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
     checks.number("max_sink_ft", max_sink_ft, 0.0, MAX_SINK_LIMIT_FT, unit="ft")
     checks.number("rel_tol", rel_tol, 1e-14, 0.1)
     if method == "rk4":
-        check_step(dt, flyout.t_max_s)
+        checks.time_step(dt, flyout.t_max_s)
     if method not in METHODS:
         raise InputError(f"method {method!r}: allowed {', '.join(METHODS)}")
     ac = flyout.aircraft
