@@ -144,8 +144,26 @@ class AnalyticAero:
 _ANALYTIC_FIELDS = ("cl_alpha_per_deg", "alpha_zero_lift_deg", "cd0", "k_induced", "alpha_min_rad", "alpha_max_rad")
 
 
+class _StacksWithItself:
+    """For a table: a batch stacks it only with itself (its arrays are not stacked member by member)."""
+
+    @property
+    def stack_key(self) -> int:
+        return id(self)
+
+    @classmethod
+    def stack(cls, models):
+        first = models[0]
+        if any(m is not first for m in models):
+            raise ValueError("tables stack only with themselves: group members by stack_key")
+        return first
+
+    def take(self, indices):
+        return self
+
+
 @dataclass(frozen=True, eq=False)
-class TabulatedAero:
+class TabulatedAero(_StacksWithItself):
     """C_L(alpha), C_D(alpha) from a table (alpha strictly increasing, radians)."""
 
     alpha_rad: np.ndarray
@@ -217,8 +235,6 @@ class TabulatedAero:
         seg = np.clip(np.searchsorted(self.alpha_rad, a, side="right") - 1, 0, slopes.size - 1)
         return slopes[seg]
 
-    def take(self, indices) -> "TabulatedAero":
-        return self
 
     def kernel_model(self) -> LinearTableAeroModel | CubicTableAeroModel:
         """This table for the compiled kernel (sim.kernel): the rows and their segment slopes (linear), or
@@ -228,18 +244,6 @@ class TabulatedAero:
             return CubicTableAeroModel(alpha, *(np.ascontiguousarray(s.c, dtype=float) for s in self._splines))
         cl, cd = (np.ascontiguousarray(t, dtype=float) for t in (self.cl_table, self.cd_table))
         return LinearTableAeroModel(alpha, cl, cd, np.diff(cl) / np.diff(alpha), np.diff(cd) / np.diff(alpha))
-
-    @property
-    def stack_key(self) -> int:
-        """A table stacks only with itself."""
-        return id(self)
-
-    @classmethod
-    def stack(cls, models) -> "TabulatedAero":
-        first = models[0]
-        if any(m is not first for m in models):
-            raise ValueError("tables stack only with themselves: group members by stack_key")
-        return first
 
 
 class PitchMomentModel(Protocol):
@@ -291,7 +295,7 @@ _LINEAR_PITCH_FIELDS = ("cm0", "cm_alpha_per_rad", "cm_q_per_rad", "cm_delta_per
 
 
 @dataclass(frozen=True, eq=False)
-class TabulatedPitch:
+class TabulatedPitch(_StacksWithItself):
     """C_m(alpha, delta) on a full grid (radians, bilinear, held at the edges) + C_mq qhat."""
 
     alpha_rad: np.ndarray
@@ -354,17 +358,4 @@ class TabulatedPitch:
         d = np.clip(delta_rad, self.delta_rad[0] + step, self.delta_rad[-1] - step)
         return (self.cm(alpha_rad, d + step, 0.0) - self.cm(alpha_rad, d - step, 0.0)) / (2 * step)
 
-    @property
-    def stack_key(self) -> int:
-        """A table stacks only with itself."""
-        return id(self)
 
-    @classmethod
-    def stack(cls, models) -> "TabulatedPitch":
-        first = models[0]
-        if any(m is not first for m in models):
-            raise ValueError("tables stack only with themselves: group members by stack_key")
-        return first
-
-    def take(self, indices) -> "TabulatedPitch":
-        return self
