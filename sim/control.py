@@ -82,8 +82,19 @@ class Ideal:
         return IdealModel()
 
 
+class _PitchDynamics:
+    """For the controllers that fly the pitch equation (eq 2.4): the pitch attitude psi is a state, and alpha is
+    psi less the climb angle."""
+
+    def alpha(self, flyout, plant, s, tau, q_nd, theta):
+        return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad  # alpha + alpha_e + theta
+
+    def attitude(self, s, alpha, theta):
+        return s[PSI]
+
+
 @dataclass(frozen=True)
-class PitchController:
+class PitchController(_PitchDynamics):
     """Nonlinear dynamic inversion of the pitch axis, tracking the law's pitch attitude.
 
     Desired pitch acceleration omega^2 (psi_cmd - psi) + 2 zeta omega (psi_cmd' - q); the
@@ -120,12 +131,6 @@ class PitchController:
                                     eff.delta_min_rad, eff.delta_max_rad, eff.rate_max_rad_s,
                                     aircraft.pitch.moment.kernel_model())
 
-    def alpha(self, flyout, plant, s, tau, q_nd, theta):
-        return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad  # alpha + alpha_e + theta
-
-    def attitude(self, s, alpha, theta):
-        return s[PSI]
-
     def pitch_rates(self, flyout, plant, s, d, alpha, theta, theta_dot, q_nd, qbar_s, inv_v, tau, with_point):
         ac = flyout.aircraft
         pitch = ac.pitch
@@ -150,7 +155,7 @@ class PitchController:
 
 
 @dataclass(frozen=True)
-class HeldEffector:
+class HeldEffector(_PitchDynamics):
     """No controller: the effector is where the law puts it, ``law.effector_rad(Q)`` (held at one setting
     for stick fixed, moved with Q for a schedule), and the aircraft's own pitching moment flies it (eq 2.4).
     The same effector function as the Q-domain solution of eq 2.28 (qdomain.pitch). The state's delta row
@@ -172,12 +177,6 @@ class HeldEffector:
         return HeldEffectorModel(1.0 / aircraft.iyy_slug_ft2, aircraft.mean_chord_ft, 0.5 * aircraft.mean_chord_ft,
                                  aircraft.pitch.moment.kernel_model())
 
-    def alpha(self, flyout, plant, s, tau, q_nd, theta):
-        return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad
-
-    def attitude(self, s, alpha, theta):
-        return s[PSI]
-
     def pitch_rates(self, flyout, plant, s, d, alpha, theta, theta_dot, q_nd, qbar_s, inv_v, tau, with_point):
         ac = flyout.aircraft
         law = flyout.law
@@ -196,7 +195,7 @@ CONTROLLERS: dict[str, type[Controller]] = {Ideal.name: Ideal, PitchController.n
 
 
 @dataclass(frozen=True, eq=False)
-class EffectorHistory:
+class EffectorHistory(_PitchDynamics):
     """Open loop: the effector follows a given schedule, no feedback at all (an optimal control's delta(t)).
 
     The schedule is delta against the horizontal distance from the ramp exit, ``x_ft`` (increasing) and
@@ -244,12 +243,6 @@ class EffectorHistory:
                                     aircraft.mean_chord_ft, 0.5 * aircraft.mean_chord_ft,
                                     aircraft.pitch.moment.kernel_model())
 
-    def alpha(self, flyout, plant, s, tau, q_nd, theta):
-        return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad  # alpha + alpha_e + theta
-
-    def attitude(self, s, alpha, theta):
-        return s[PSI]
-
     def pitch_rates(self, flyout, plant, s, d, alpha, theta, theta_dot, q_nd, qbar_s, inv_v, tau, with_point):
         ac = flyout.aircraft
         eff = ac.pitch.effector
@@ -282,7 +275,7 @@ def _schedule(x_ft: np.ndarray, values: np.ndarray, x: np.ndarray):
 
 
 @dataclass(frozen=True, eq=False)
-class ReferenceFollowing:
+class ReferenceFollowing(_PitchDynamics):
     """Follows a reference trajectory (an optimal control's): its effector history fed forward, and the
     dynamic inversion of ``PitchController`` closed on the reference's attitude.
 
@@ -330,12 +323,6 @@ class ReferenceFollowing:
                                        1.0 / aircraft.iyy_slug_ft2, aircraft.mean_chord_ft,
                                        0.5 * aircraft.mean_chord_ft, eff.delta_min_rad, eff.delta_max_rad,
                                        eff.rate_max_rad_s, aircraft.pitch.moment.kernel_model())
-
-    def alpha(self, flyout, plant, s, tau, q_nd, theta):
-        return s[PSI] - theta, s[PSI] + flyout.aircraft.thrust_angle_rad
-
-    def attitude(self, s, alpha, theta):
-        return s[PSI]
 
     def pitch_rates(self, flyout, plant, s, d, alpha, theta, theta_dot, q_nd, qbar_s, inv_v, tau, with_point):
         ac = flyout.aircraft
