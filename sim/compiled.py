@@ -28,15 +28,17 @@ from .setup import Flyout, Runs
 
 
 def kernel_inputs(flyout: Flyout, runs: Runs, chunk: int = ENGINE_CHUNK_RUNS):
-    """(exit states (7, n), per-run constants (5, n): rho S / 2, weight, mass, thrust, trim Q), by the numpy
-    engine's own code, chunk by chunk (the optimum-alpha law's first command is a batch solve)."""
+    """(exit states (7, n), per-run constants (6, n): rho S / 2, weight, mass, thrust, trim Q, F at trim (the
+    kernel's rows RHO_S to TRIM_ALONG)), by the numpy engine's own code, chunk by chunk (the optimum-alpha law's
+    first command is a batch solve)."""
     n = len(runs)
-    init, plant_rows = np.empty((7, n)), np.empty((5, n))
+    init, plant_rows = np.empty((7, n)), np.empty((6, n))
     for start in range(0, n, chunk):
         idx = np.arange(start, min(n, start + chunk))
         plant = Plant.of(flyout, runs.take(idx))
         init[:, idx] = initial_state(flyout, plant)
-        plant_rows[:, idx] = np.vstack([plant.rho_s, plant.weight, plant.mass, plant.thrust, plant.q_trim])
+        plant_rows[:, idx] = np.vstack([plant.rho_s, plant.weight, plant.mass, plant.thrust, plant.q_trim,
+                                        plant.trim_along_g])
     return init, plant_rows
 
 

@@ -52,7 +52,8 @@ TRIM_ITERATIONS = 50
 @dataclass(frozen=True, eq=False)
 class Plant:
     """Per-run constants of a batch, computed once: the trim Q (at the thrust of the trim speed), mass,
-    weight, thrust, and rho S / 2."""
+    weight, thrust, rho S / 2, and the acceleration along the path at the law's trim point (level flight at
+    the trim alpha and Q: (T - D) / W there, g)."""
 
     runs: Runs
     q_trim: np.ndarray
@@ -60,6 +61,7 @@ class Plant:
     weight: np.ndarray
     thrust: np.ndarray
     rho_s: np.ndarray  # rho S / 2: qbar S = rho_s V^2
+    trim_along_g: np.ndarray  # < 0: thrust below drag at trim, the trimmed condition cannot be held
 
     @staticmethod
     def of(flyout: Flyout, runs: Runs) -> "Plant":
@@ -76,12 +78,16 @@ class Plant:
             q_trim = new
             if converged:
                 break
+        tau = runs.tw * flyout.propulsion.ratio(fps_to_kt(airspeed_from_q(q_trim, runs.rho, w_s)))
+        _, cd_trim = ac.aero.coefficients(alpha_trim)
+        trim_along = along_path_accel_g(tau, q_trim, alpha_trim, 0.0, ac.thrust_angle_rad, cd_trim)
         return Plant(runs, q_trim, runs.mass_slug, runs.weight_lb, runs.thrust_lb,
-                     0.5 * runs.rho * ac.wing_area_ft2)
+                     0.5 * runs.rho * ac.wing_area_ft2, np.broadcast_to(np.asarray(trim_along, dtype=float),
+                                                                         q_trim.shape).copy())
 
     def take(self, idx) -> "Plant":
         return Plant(self.runs.take(idx), self.q_trim[idx], self.mass[idx], self.weight[idx], self.thrust[idx],
-                     self.rho_s[idx])
+                     self.rho_s[idx], self.trim_along_g[idx])
 
 
 def initial_state(flyout: Flyout, plant: Plant) -> np.ndarray:

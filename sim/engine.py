@@ -144,7 +144,7 @@ def _fly_chunk(flyout, runs, dt, record, stop_when_done):
     act = np.arange(n)
     plant = Plant.of(flyout, runs)
     state = initial_state(flyout, plant)
-    monitor = FlyoutMonitor(plant.q_trim, Criteria.of(flyout), stop_when_done)
+    monitor = FlyoutMonitor(plant.q_trim, plant.trim_along_g, Criteria.of(flyout), stop_when_done)
     steps = int(math.ceil(flyout.t_max_s / dt - 1e-9))
     for k in range(steps + 1):
         t = k * dt

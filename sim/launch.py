@@ -18,6 +18,7 @@ from aircraft.constants import kt_to_fps
 from aircraft.defaults import DT_S, ENGINE, MAX_SINK_LIMIT_FT, SEARCH_REL_TOL, SPEEDS_PER_ROUND, V_SEARCH_KT
 from qdomain import Bracketing, QCase, lowest_passing, q_from_airspeed, solve_batch
 
+from .dynamics import Plant
 from .engine import fly_batch, resolve_engine
 from .monitor import pass_margin
 from .reference import fly_dop853
@@ -104,11 +105,15 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
     else:
         guess = np.broadcast_to(np.asarray(guess_kt, dtype=float), (n,)).copy()
     found = lowest_passing(evaluate, guess, Bracketing(), rel_tol, speeds_per_round)
+    # F at the law's trim point (the exit speed does not enter it): below zero no fly-out can complete
+    trim_along_g = Plant.of(search, Runs(np.full(n, kt_to_fps(V_SEARCH_KT[0])), tw, weight, rho)).trim_along_g
     out = []
     for k in range(n):
         reason = found.reason[k]
         if not found.found[k]:
-            reason += " (it stalls or sinks)"
+            reason += (f" (thrust below drag at the trim point: {trim_along_g[k]:.4g} g along the path in level "
+                       "flight at the trim speed, so the trimmed condition cannot be held)" if trim_along_g[k] < 0
+                       else " (it stalls or sinks)")
         v = float(found.value[k])
         q = float(q_from_airspeed(kt_to_fps(v), rho[k], weight[k] / ac.wing_area_ft2)) if found.found[k] else math.nan
         out.append(LaunchSpeed(flyout, float(tw[k]), float(weight[k]), atmosphere, max_sink_ft, bool(found.found[k]),

@@ -8,12 +8,16 @@ Rules (``Criteria``; outcome names say which criterion decided):
 * complete: past the trim speed with theta >= 0, and either climbing and accelerating along the path
   (theta' >= 0 and F >= 0) or settling into a steady climb (|F| and |N| below STEADY_G, thrust at least
   the drag so that its energy does not fall), all held for ``hold_s``
-  (``completion_margin`` >= 0 throughout). Accelerating matters: above the trim speed, an aircraft that
-  climbs while it slows down (a zoom, or thrust below drag) is not flying away, it is on its way back
-  down. The run ends: flyaway, or sink if it lost more height than allowed on the way.
+  (``completion_margin`` >= 0 throughout); and never where the law's trimmed condition cannot be held
+  (thrust below drag in level flight at the trim point, F_trim < 0: the Q domain's "infeasible"), however
+  the flight looks for a while: an aircraft whose trim point decelerates ends up descending. Accelerating
+  matters: above the trim speed, an aircraft that climbs while it slows down (a zoom, or thrust below drag)
+  is not flying away, it is on its way back down. The run ends: flyaway, or sink if it lost more height
+  than allowed on the way.
 * sink: the height lost below the highest point so far exceeded ``max_sink_ft`` (0: theta went below
-  zero, the report's criterion). It does not end the run: the run goes on to impact, stall or completion,
-  so that an aircraft that hits the sea is reported as an impact, not as a sink.
+  zero, the report's criterion, read from theta itself: a dip too brief to lose a measurable height is one).
+  It does not end the run: the run goes on to impact, stall or completion, so that an aircraft that hits
+  the sea is reported as an impact, not as a sink.
 * timeout: not complete by the end of time (sink if it sank); diverged: the state stopped being finite.
 
 Extremes between samples: with rates (theta', vy) the minimum of theta and the troughs and peaks of
@@ -84,19 +88,22 @@ def stall_margin(alpha, stall_rad):
     return alpha - stall_rad
 
 
-def completion_margin(theta, theta_dot, q_nd, q_trim, along_g, nz_g):
+def completion_margin(theta, theta_dot, q_nd, q_trim, along_g, nz_g, trim_along_g):
     """>= 0 where the conditions of completion hold (see the module docstring; 1 s scales theta', and the
-    normal acceleration is N = nz - cos theta); completion needs them held for ``hold_s``."""
-    return completion_margin_of(theta, np.sin(theta), np.cos(theta), theta_dot, q_nd, q_trim, along_g, nz_g)
+    normal acceleration is N = nz - cos theta); completion needs them held for ``hold_s``. ``trim_along_g``:
+    F at the law's trim point (sim.dynamics.Plant)."""
+    return completion_margin_of(theta, np.sin(theta), np.cos(theta), theta_dot, q_nd, q_trim, along_g, nz_g,
+                                trim_along_g)
 
 
-def completion_margin_of(theta, sin_theta, cos_theta, theta_dot, q_nd, q_trim, along_g, nz_g):
+def completion_margin_of(theta, sin_theta, cos_theta, theta_dot, q_nd, q_trim, along_g, nz_g, trim_along_g):
     """``completion_margin`` given sin and cos of theta: the one formula, which the compiled kernel compiles
     too (it has them from the velocity, vy / V and vx / V)."""
     climbing_out = np.minimum(theta_dot, along_g)
     not_losing_energy = along_g + sin_theta  # (T - D) / W
     steady = np.minimum(STEADY_G - np.maximum(np.abs(along_g), np.abs(nz_g - cos_theta)), not_losing_energy)
-    return np.minimum(np.minimum(theta, (q_nd - q_trim) / q_trim), np.maximum(climbing_out, steady))
+    past_trim = np.minimum(np.minimum(theta, (q_nd - q_trim) / q_trim), trim_along_g)
+    return np.minimum(past_trim, np.maximum(climbing_out, steady))
 
 
 def pass_margin(metrics: Metrics, max_sink_ft: float) -> np.ndarray:
@@ -140,9 +147,10 @@ class FlyoutMonitor:
     their outcome is still that of their first end.
     """
 
-    def __init__(self, q_trim, criteria: Criteria, stop_when_done: bool = True):
+    def __init__(self, q_trim, trim_along_g, criteria: Criteria, stop_when_done: bool = True):
         n = np.size(q_trim)
         self.q_trim = np.asarray(q_trim, dtype=float)
+        self.trim_along_g = np.broadcast_to(np.asarray(trim_along_g, dtype=float), self.q_trim.shape).copy()
         self.criteria, self.stop_when_done = criteria, stop_when_done
         self.met = Metrics.empty(n)
         self.h_max = np.zeros(n)
@@ -200,11 +208,13 @@ class FlyoutMonitor:
         finite = s.finite
         impact = finite & (h_low <= -c.exit_height_ft)
         stalled = finite & ~impact & (s.alpha > c.stall_rad)
-        self.sank |= finite & (met.max_sink_ft > c.max_sink_ft)
+        self.sank |= finite & ((met.max_sink_ft > c.max_sink_ft) | ((c.max_sink_ft == 0) & (met.min_theta_rad < 0)))
         if s.theta_dot is not None:
-            holding = finite & (completion_margin(s.theta, s.theta_dot, s.q_nd, qt, s.along_g, s.nz) >= 0)
+            holding = finite & (completion_margin(s.theta, s.theta_dot, s.q_nd, qt, s.along_g, s.nz,
+                                                  self.trim_along_g) >= 0)
         elif p is not None:  # no rates: climbing and accelerating between the last two samples
-            holding = finite & (s.q_nd >= qt) & (s.theta >= 0) & (s.theta >= p.theta) & (s.q_nd >= p.q_nd)
+            holding = finite & (s.q_nd >= qt) & (s.theta >= 0) & (s.theta >= p.theta) & (s.q_nd >= p.q_nd) & (
+                self.trim_along_g >= 0)
         else:
             holding = np.zeros(finite.shape, dtype=bool)
         self.ok_since = np.where(holding, np.where(np.isnan(self.ok_since), t, self.ok_since), np.nan)
@@ -236,6 +246,7 @@ class FlyoutMonitor:
         self.met, self.h_max, self.ended = self.met.take(stay), self.h_max[stay], self.ended[stay]
         self.sank, self.ok_since = self.sank[stay], self.ok_since[stay]
         self.q_trim, self.keep, self.prev_theta2 = self.q_trim[stay], self.keep[stay], self.prev_theta2[stay]
+        self.trim_along_g = self.trim_along_g[stay]
         if self.prev is not None:
             self.prev = self.prev.take(stay)
         return out

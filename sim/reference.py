@@ -52,7 +52,7 @@ class PiecewiseSolution:
 
 def _solve(flyout: Flyout, plant: Plant, rtol, atol) -> PiecewiseSolution:
     crit = Criteria.of(flyout)
-    q_trim = float(plant.q_trim[0])
+    q_trim, trim_along_g = float(plant.q_trim[0]), float(plant.trim_along_g[0])
 
     def point(t, y):
         return rates(flyout, plant, np.asarray(y, dtype=float).reshape(-1, 1), with_point=True)[1]
@@ -63,7 +63,7 @@ def _solve(flyout: Flyout, plant: Plant, rtol, atol) -> PiecewiseSolution:
     def completion(t, y):
         p = point(t, y)
         return float(completion_margin(p.theta[0], p.theta_dot[0], p.q_nd[0], q_trim, p.along_g[0],
-                                       p.load_factor_g[0]))
+                                       p.load_factor_g[0], trim_along_g))
 
     def ev_stall(t, y):
         return float(stall_margin(point(t, y).alpha[0], crit.stall_rad))
@@ -135,7 +135,7 @@ def _one(flyout: Flyout, run: Runs, rtol, atol, history_dt):
     ts = np.unique(np.concatenate([np.arange(0.0, t_end, SAMPLE_S), events[events < t_end], [t_end]]))
     ys = sol.sol(ts)
     _, pts = rates(flyout, plant.take(np.zeros(ts.size, dtype=int)), ys, with_point=True)
-    monitor = FlyoutMonitor(plant.q_trim, Criteria.of(flyout))
+    monitor = FlyoutMonitor(plant.q_trim, plant.trim_along_g, Criteria.of(flyout))
     samples = sample_of(ys, pts)
     for k in range(ts.size):
         last = k == ts.size - 1

@@ -170,3 +170,52 @@ def test_families_no_longer_drop_decelerating_cases(fleet):
     assert not opt[-1].feasible and "at most theta = 18.55" in opt[-1].reason and "under this law" in opt[-1].reason
     found = launch_speeds(Flyout(ac, 20 * DEG, OptimumAlpha(), Ideal()), [0.34], dt=0.01, rel_tol=1e-6)[0]
     assert not found.found
+
+
+def _trim_along_g_closed_form(ac, tw, psi_rad):
+    """F at the constant-psi trim point from the report's analytic polar, written out: level flight (theta 0,
+    alpha = psi), Q_trim = (1 - tau sin(psi + alpha_e)) / C_L(psi), F = tau cos(psi + alpha_e) - C_D(psi) Q_trim."""
+    a = ac.aero
+    cl = a.cl_alpha_per_deg * (psi_rad / DEG - a.alpha_zero_lift_deg)
+    cd = a.cd0 + a.k_induced * cl * cl
+    ae = ac.thrust_angle_rad
+    q_trim = (1.0 - tw * np.sin(psi_rad + ae)) / cl
+    return tw * np.cos(psi_rad + ae) - cd * q_trim
+
+
+@pytest.mark.parametrize("engine", ["numpy", "compiled"])
+def test_no_flyaway_where_the_trim_point_cannot_be_held(fleet, engine):
+    """The F-16 at T/W 0.238 on a 15 deg ramp, constant psi: thrust is just below drag at the trim point
+    (F_trim = -0.00063 g, written out from the report's polar; the Q domain calls it infeasible). Launched above
+    the trim speed it looks for seconds like a steady climb (|F|, |N| small, T > D at its momentary alpha),
+    which used to complete as a flyaway; flown on, it settles into a shallow descent. No exit speed flies it away,
+    and the launch-speed search says why."""
+    ac, tw = fleet["F-16"], 0.238
+    f_trim = _trim_along_g_closed_form(ac, tw, 15 * DEG)
+    assert -1e-3 < f_trim < 0
+    sol = solve(QCase(ac, tw, 15 * DEG, ConstantPitch()))
+    assert not sol.feasible and "thrust below drag" in sol.reason
+    fo = Flyout(ac, 15 * DEG, ConstantPitch(), Ideal(), t_max_s=120.0)
+    met = fly_batch(fo, Runs.nominal(fo, [146.1, 160.0, 200.0], tw), engine=engine)
+    outcomes = [OUTCOMES[o] for o in met.outcome]
+    assert "flyaway" not in outcomes, outcomes
+    # near the trim speed it does come down within the 2 minutes: the verdict is the physics, not the rule
+    assert outcomes[:2] == ["sink", "sink"] and np.all(met.min_theta_rad[:2] < 0)
+    found = launch_speeds(Flyout(ac, 15 * DEG, ConstantPitch(), Ideal()), [tw, 0.57], engine=engine)
+    assert not found[0].found and "thrust below drag at the trim point" in found[0].reason
+    assert found[1].found  # the rule does not touch a case that trims
+
+
+@pytest.mark.parametrize("engine", ["numpy", "compiled"])
+def test_with_no_sink_allowed_flyaway_means_theta_never_below_zero(fleet, engine):
+    """With no sink allowed (the report's criterion: theta never below zero) the outcome and the pass mark are one
+    rule: a fly-out whose theta dips below zero for too short a time to lose a measurable height (the F-16 at
+    106.26039 kt, theta down to -1.2e-6 deg) is a sink, not a flyaway. Runs straddling the launch speed."""
+    ac = fleet["F-16"]
+    fo = Flyout(ac, 15 * DEG, ConstantPitch(), PitchController())
+    v = np.concatenate([[106.26039], np.linspace(106.0, 106.6, 61)])
+    met = fly_batch(fo, Runs.nominal(fo, v, 0.57), engine=engine)
+    flyaway = np.array([OUTCOMES[o] == "flyaway" for o in met.outcome])
+    assert 0 < flyaway.sum() < v.size
+    assert met.min_theta_rad[0] < 0 and not flyaway[0]
+    np.testing.assert_array_equal(flyaway, met.min_theta_rad >= 0)

@@ -57,18 +57,19 @@ _FLYAWAY, _SINK, _STALL, _TIMEOUT, _DIVERGED, _IMPACT = (int(o) for o in (
 # Rows of the work array. State (sim.dynamics order), per-run constants, the sample of stage 1 (what the
 # monitor reads), and for the split stages the kinematics, the law's alpha and the RK4 partial sums.
 X, H, VX, VY, PSI, QR, DELTA = range(7)
-RHO_S, WEIGHT, MASS, THRUST, Q_TRIM = range(7, 12)
-P_THETA, P_THETA_DOT, P_ALPHA, P_Q, P_NZ, P_MARGIN, P_SAT, P_H, P_X, P_VY, P_DELTA = range(12, 23)
-K_V2, K_V, K_INV_V, K_THETA, K_COS, K_SIN, K_QBAR_S, K_Q, K_THRUST, K_TAU, K_LAW = range(23, 34)
-S0 = 34  # 7 rows: the stage's state
-D1 = 41  # 7 rows: stage 1 rates
-D23 = 48  # 7 rows: stage 2 rates, then stages 2 + 3
+RHO_S, WEIGHT, MASS, THRUST, Q_TRIM, TRIM_ALONG = range(7, 13)
+N_PLANT = 6  # the per-run constants' rows (sim.compiled.kernel_inputs, in this order)
+P_THETA, P_THETA_DOT, P_ALPHA, P_Q, P_NZ, P_MARGIN, P_SAT, P_H, P_X, P_VY, P_DELTA = range(13, 24)
+K_V2, K_V, K_INV_V, K_THETA, K_COS, K_SIN, K_QBAR_S, K_Q, K_THRUST, K_TAU, K_LAW = range(24, 35)
+S0 = 35  # 7 rows: the stage's state
+D1 = 42  # 7 rows: stage 1 rates
+D23 = 49  # 7 rows: stage 2 rates, then stages 2 + 3
 # Per-run monitor and metrics, the lane's step count and whether its sample needs the full rules (an event).
-M_H_MAX, M_SANK, M_OK_SINCE, M_ENDED = range(55, 59)
-M_PREV_THETA, M_PREV_THETA_DOT, M_PREV_H, M_PREV_VY, M_PREV_Q, M_PREV_X = range(59, 65)
-M_MIN_THETA, M_MAX_SINK, M_DROP, M_MAX_ALPHA, M_MAX_NZ, M_T_TRIM, M_X_TRIM, M_T_END, M_SATURATION = range(65, 74)
-STEP, EVENT = 74, 75
-LAW_SCRATCH = 76  # OA_SCRATCH_ROWS rows: the law's block solve (models.optimum_alpha_rows)
+M_H_MAX, M_SANK, M_OK_SINCE, M_ENDED = range(56, 60)
+M_PREV_THETA, M_PREV_THETA_DOT, M_PREV_H, M_PREV_VY, M_PREV_Q, M_PREV_X = range(60, 66)
+M_MIN_THETA, M_MAX_SINK, M_DROP, M_MAX_ALPHA, M_MAX_NZ, M_T_TRIM, M_X_TRIM, M_T_END, M_SATURATION = range(66, 75)
+STEP, EVENT = 75, 76
+LAW_SCRATCH = 77  # OA_SCRATCH_ROWS rows: the law's block solve (models.optimum_alpha_rows)
 N_ROWS = LAW_SCRATCH + OA_SCRATCH_ROWS
 M_FIRST, N_MON = M_H_MAX, 19
 METRICS = M_MIN_THETA  # the metric rows, in sim.results.Metrics field order after the outcome
@@ -133,7 +134,7 @@ def fused_step(ctl, law, aero, prop, settings, w, n):
                       inv_v, theta, cos_t, sin_t, qbar_s, q_nd, thrust)
         w[P_THETA * lanes + i], w[P_THETA_DOT * lanes + i], w[P_ALPHA * lanes + i] = theta, r1[7], r1[8]
         w[P_Q * lanes + i], w[P_NZ * lanes + i] = q_nd, r1[9]
-        margin = _completion_margin(theta, sin_t, cos_t, r1[7], q_nd, q_trim, r1[10], r1[9])
+        margin = _completion_margin(theta, sin_t, cos_t, r1[7], q_nd, q_trim, r1[10], r1[9], w[TRIM_ALONG * lanes + i])
         w[P_MARGIN * lanes + i] = margin
         w[P_SAT * lanes + i], w[P_H * lanes + i], w[P_X * lanes + i] = 1.0 if r1[11] else 0.0, s0[1], s0[0]
         w[P_VY * lanes + i], w[P_DELTA * lanes + i] = s0[3], s0[6]
@@ -225,7 +226,7 @@ def _split_stage(ctl, law, aero, prop, settings, w, n, stage, src):
             w[P_NZ * lanes + i] = r[9]
             theta, q_nd, h = w[K_THETA * lanes + i], w[K_Q * lanes + i], w[H * lanes + i]
             margin = _completion_margin(theta, w[K_SIN * lanes + i], w[K_COS * lanes + i], r[7], q_nd,
-                                        w[Q_TRIM * lanes + i], r[10], r[9])
+                                        w[Q_TRIM * lanes + i], r[10], r[9], w[TRIM_ALONG * lanes + i])
             w[P_MARGIN * lanes + i] = margin
             w[P_SAT * lanes + i] = 1.0 if r[11] else 0.0
             w[P_H * lanes + i], w[P_X * lanes + i] = h, w[X * lanes + i]
@@ -326,7 +327,8 @@ def observe(w, i, k, settings, outcome):
 
     impact = finite and h_low <= -settings[C_EXIT_HEIGHT]
     stalled = finite and not impact and alpha > settings[C_STALL]
-    if finite and w[M_MAX_SINK * lanes + i] > settings[C_MAX_SINK]:
+    if finite and (w[M_MAX_SINK * lanes + i] > settings[C_MAX_SINK]
+                   or (settings[C_MAX_SINK] == 0.0 and w[M_MIN_THETA * lanes + i] < 0.0)):
         w[M_SANK * lanes + i] = 1.0
     holding = finite and w[P_MARGIN * lanes + i] >= 0
     if holding:
@@ -389,10 +391,12 @@ def watch(w, i, k, theta, theta_dot, alpha, q_nd, nz, margin, saturated, h, vy, 
     w[M_MAX_SINK * lanes + i] = w[M_MAX_SINK * lanes + i] if event else sink
     w[M_MAX_ALPHA * lanes + i] = w[M_MAX_ALPHA * lanes + i] if event else _fmax(w[M_MAX_ALPHA * lanes + i], alpha)
     w[M_MAX_NZ * lanes + i] = w[M_MAX_NZ * lanes + i] if event else _fmax(w[M_MAX_NZ * lanes + i], nz)
-    w[M_MIN_THETA * lanes + i] = w[M_MIN_THETA * lanes + i] if event else _fmin(w[M_MIN_THETA * lanes + i], theta)
+    min_theta = _fmin(w[M_MIN_THETA * lanes + i], theta)
+    w[M_MIN_THETA * lanes + i] = w[M_MIN_THETA * lanes + i] if event else min_theta
     w[M_DROP * lanes + i] = w[M_DROP * lanes + i] if event else _fmax(w[M_DROP * lanes + i], -h)
     w[M_SATURATION * lanes + i] += dt * go if saturated else 0.0
-    w[M_SANK * lanes + i] = 1.0 if (not event) & (sink > settings[C_MAX_SINK]) else w[M_SANK * lanes + i]
+    sank = (sink > settings[C_MAX_SINK]) | ((settings[C_MAX_SINK] == 0.0) & (min_theta < 0.0))
+    w[M_SANK * lanes + i] = 1.0 if (not event) & sank else w[M_SANK * lanes + i]
     w[M_OK_SINCE * lanes + i] = ok if event else ok_new
     w[M_PREV_THETA * lanes + i] = w[M_PREV_THETA * lanes + i] if event else theta
     w[M_PREV_THETA_DOT * lanes + i] = p_theta_dot if event else theta_dot
@@ -408,7 +412,7 @@ def _load(w, i, run, init, plant):
     lanes = LANES
     for r in range(7):
         w[(X + r) * lanes + i] = init[r, run]
-    for r in range(5):
+    for r in range(N_PLANT):
         w[(RHO_S + r) * lanes + i] = plant[r, run]
     for r in range(M_FIRST, M_FIRST + N_MON):
         w[r * lanes + i] = 0.0

@@ -250,7 +250,7 @@ def _advance(flyout, runs, setup, sessions, h0_ft, record):
     delta = np.array([s.get(DELTA_PROPERTY) for s in sessions])
     lat0 = np.array([s.get("position/lat-gc-rad") for s in sessions])
     steps = int(math.ceil(flyout.t_max_s / dt - 1e-9))
-    monitor = FlyoutMonitor(plant.q_trim, Criteria.of(flyout))
+    monitor = FlyoutMonitor(plant.q_trim, plant.trim_along_g, Criteria.of(flyout))
     met, flown = Metrics.empty(n), np.zeros(n, dtype=int)
     act, sub = np.arange(n), plant  # the runs still flying and their per-run constants
     rows = [[] for _ in range(n)] if record else None

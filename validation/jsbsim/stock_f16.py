@@ -36,7 +36,7 @@ import pandas as pd
 from aircraft import SEA_LEVEL, Aircraft, InfeasibleError, InputError, TabulatedAero, TabulatedThrust, ThrustTable
 from aircraft.constants import DEG, fps_to_kt, kt_to_fps
 from aircraft.defaults import RAMP_MAX_DEG, T_MAX_S
-from qdomain import ConstantPitch, QCase, solve, trim_q
+from qdomain import ConstantPitch, QCase, along_path_accel_g, solve, trim_q
 from sim import Criteria, Flyout, FlyoutMonitor, Ideal, Sample, launch_speeds
 
 from .fly import (
@@ -339,6 +339,7 @@ def fly_stock(rig: StockRig, polar: StockPolar, v_exit_kt: float, record: bool =
     psi_cmd, dt = s.ramp_rad, s.dt_s
     q_s_c = rig.area_ft2 * rig.chord_ft
     q_trim = float(trim_q(polar.aero("trim"), s.tw, 0.0, psi_cmd))
+    trim_along = along_path_accel_g(s.tw, q_trim, psi_cmd, 0.0, 0.0, polar.aero("trim").coefficients(psi_cmd)[1])
     w, z, ki = s.hold.omega_rad_s, s.hold.zeta, s.hold.ki_per_s3
     tab = (polar.alpha_rad, polar.cm, polar.cm_de, polar.cm_q)
 
@@ -358,7 +359,7 @@ def fly_stock(rig: StockRig, polar: StockPolar, v_exit_kt: float, record: bool =
     radius = s.planet.radius_ft
     steps = int(math.ceil(T_MAX_S / dt))
     rows = []
-    monitor = FlyoutMonitor(np.array([q_trim]), Criteria(STALL_RAD))
+    monitor = FlyoutMonitor(np.array([q_trim]), trim_along, Criteria(STALL_RAD))
     last = first
     one = np.ones(1, dtype=bool)
     for k in range(steps + 1):
