@@ -37,10 +37,27 @@ def _in_shown_unit(x, scale):
     60 * DEG is 60 deg again at an open bound of 60 (its round trip through radians is 59.99999999999999)."""
     if scale == 1.0:
         return x
-    y = np.asarray(x * scale, dtype=float)
+    return _rounded(np.asarray(x * scale, dtype=float))
+
+
+def _rounded(y):
     mantissa, exponent = np.frexp(y)  # rounded in binary, 40 bits (1e-12): no overflow at any magnitude
     rounded = np.ldexp(np.round(mantissa * 2.0**40) / 2.0**40, exponent)
     return np.where(np.isfinite(y), rounded, y)
+
+
+def at_bound(value, bound) -> bool:
+    """Whether ``value`` and ``bound`` (both in the unit shown, each perhaps from a conversion) are one number
+    once rounded as the checks round."""
+    return float(_rounded(np.float64(value))) == float(_rounded(np.float64(bound)))
+
+
+def _bounds_in_shown_unit(low, high, scale):
+    """Bounds given in the unit shown may come from a conversion too (an aircraft's alpha range held in radians,
+    30 deg as 29.999999999999996): rounded as the value is, so that a value at its bound is allowed."""
+    if scale == 1.0:
+        return low, high
+    return tuple(None if b is None else float(_rounded(np.float64(b))) for b in (low, high))
 
 
 def _inside(x, low, high, low_open, high_open) -> bool:
@@ -60,6 +77,7 @@ def number(name: str, value, low=None, high=None, *, low_open=False, high_open=F
     except (TypeError, ValueError):
         raise InputError(f"`{name}` {value!r} is not allowed: it must be a number") from None
     shown = float(_in_shown_unit(np.float64(x), scale))
+    low, high = _bounds_in_shown_unit(low, high, scale)
     u = f" {unit}" if unit else ""
     if not math.isfinite(x):
         raise InputError(f"`{name}` {shown:g} is not allowed: {rule_text(unit=unit)}")
@@ -89,6 +107,7 @@ def integer(name: str, value, low=None, high=None, how_to_ask: str = "") -> int:
 def numbers(name: str, values, low=None, high=None, *, low_open=False, high_open=False, unit="", scale=1.0) -> None:
     """``number`` for every element of an array: the message shows the first one that is not allowed."""
     arr = _in_shown_unit(np.asarray(values, dtype=float), scale)
+    low, high = _bounds_in_shown_unit(low, high, scale)
     bad = ~np.isfinite(arr)
     if low is not None:
         bad |= ~(arr > low) if low_open else ~(arr >= low)

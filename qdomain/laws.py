@@ -113,6 +113,11 @@ class ConstantPitch:
         unset = " (psi unset flies psi = `ramp_rad`)" if self.psi_rad is None else ""
         checks.angle("psi_rad", self.psi(ramp_rad), aero.alpha_min_rad / DEG, aero.alpha_max_rad / DEG,
                      how_to_ask=f"the pitch attitude must lie inside {aircraft.name}'s aerodynamic data{unset}")
+        exit_alpha = self.psi(ramp_rad) - ramp_rad  # at the exit theta is the ramp angle; alpha rises to psi
+        if exit_alpha < aero.alpha_min_rad and not checks.at_bound(exit_alpha / DEG, aero.alpha_min_rad / DEG):
+            raise InputError(f"`psi_rad` {self.psi(ramp_rad) / DEG:g} deg on a `ramp_rad` {ramp_rad / DEG:g} deg ramp "
+                             f"is not allowed: alpha at the exit, psi - ramp = {exit_alpha / DEG:g} deg, must be >= "
+                             f"{aero.alpha_min_rad / DEG:g} deg, the lowest of {aircraft.name}'s aerodynamic data")
 
     def bind(self, aircraft: Aircraft) -> "ConstantPitch":
         return self
