@@ -167,6 +167,8 @@ class _Reader:
                 rows = [r for r in csv.reader(line for line in fh if not line.lstrip().startswith("#")) if r]
         except OSError as exc:
             self.fail(field, f"cannot read '{path}': {exc.strerror}")
+        except (UnicodeDecodeError, csv.Error):
+            self.fail(field, f"'{path.name}' is not a CSV text file (UTF-8)")
         if not rows or [c.strip() for c in rows[0]] != columns:
             self.fail(field, f"'{path.name}' must start with the header {','.join(columns)}")
         try:

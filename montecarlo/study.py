@@ -127,7 +127,7 @@ def draw(study: Study, start: int, stop: int) -> pd.DataFrame:
         blocks = [np.random.default_rng(np.random.SeedSequence([study.seed, b])).standard_normal((4, SEED_BLOCK))
                   for b in range(first, last + 1)]
         z = np.concatenate(blocks, axis=1)[:, start - first * SEED_BLOCK: stop - first * SEED_BLOCK]
-    e = z * study.errors.sigma_array[:, None]
+    e = z * study.errors.sigma_array[:, None] + 0.0  # + 0.0: a zero sigma gives 0, never -0 (a negative draw)
     thrust_error, weight_error, speed_error, temp_error = e
     weight = study.weight_lb * (1.0 + weight_error)
     tw = study.tw * (1.0 + thrust_error) / (1.0 + weight_error)

@@ -198,6 +198,8 @@ def read_schedule(path) -> tuple[np.ndarray, np.ndarray]:
             rows = [r for r in csv.reader(line for line in fh if line.strip() and not line.startswith("#"))]
     except OSError as exc:
         raise InputError(f"`elevator_schedule` '{p}' cannot be read: {exc.strerror}") from None
+    except (UnicodeDecodeError, csv.Error):
+        raise InputError(f"`elevator_schedule` '{p}' is not a CSV text file (UTF-8)") from None
     if not rows or [c.strip() for c in rows[0]] != ["q", "delta_deg"]:
         raise InputError(f"`elevator_schedule` '{p}': the first line must be the header q,delta_deg")
     body = rows[1:]

@@ -141,6 +141,14 @@ def path(text: str) -> Path:
     return Path(text)
 
 
+def png_path(text: str) -> Path:
+    """argparse type: a path for a figure, which is written as PNG: its name must end in .png."""
+    out = path(text)
+    if out.suffix.lower() != ".png":
+        raise argparse.ArgumentTypeError(f"'{text}': figures are written as PNG, so the name must end in .png")
+    return out
+
+
 def _add_condition(p):
     p.add_argument("--weight-lb", type=finite, help="aircraft weight, lb (default: the aircraft file's)")
     p.add_argument("--altitude-ft", type=finite, default=0.0, help="pressure altitude, ft (default 0)")
@@ -552,7 +560,7 @@ def _add_rollup(sub):
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.add_argument("--csv", type=path, metavar="PATH",
                    help="write the history (ground run with gear loads and strokes, then the fly-out)")
-    p.add_argument("--plot", type=path, metavar="PATH.png", help="draw the history")
+    p.add_argument("--plot", type=png_path, metavar="PATH.png", help="draw the history")
     p.set_defaults(func=cmd_rollup)
 
 
@@ -565,7 +573,8 @@ def cmd_optimal(args, outputs: OutputSet):
     law = make_law("optimum-alpha", alpha_max_deg=args.alpha_max)
     flyout = Flyout(aircraft, args.ramp * DEG, law, alpha_exit_rad=args.alpha_exit * DEG,
                     q_exit_rad_s=args.q_exit * DEG, max_sink_ft=args.max_sink_ft)
-    case = OptimalCase(flyout, aircraft.nominal_tw if args.tw is None else args.tw, Mesh(args.nodes))
+    case = OptimalCase(flyout, aircraft.nominal_tw if args.tw is None else args.tw, Mesh(args.nodes),
+                       alpha_max_rad=None if args.alpha_max is None else args.alpha_max * DEG)
     speeds = four_speeds(case)
     sol = speeds.optimal
     if not sol.found:
@@ -607,7 +616,7 @@ def _add_optimal(sub):
                         f"{D.OPTIMAL_INTERVALS_MAX})")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the optimal trajectory (every collocation point)")
-    p.add_argument("--plot", type=path, metavar="PATH.png",
+    p.add_argument("--plot", type=png_path, metavar="PATH.png",
                    help="alpha, effector, theta and airspeed: optimal control against the default controller")
     p.set_defaults(func=cmd_optimal)
 
@@ -736,7 +745,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "the report's criterion)")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the time history to this CSV file")
-    p.add_argument("--plot", type=path, metavar="PATH.png", help="write the time history as a figure")
+    p.add_argument("--plot", type=png_path, metavar="PATH.png", help="write the time history as a figure")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("launch-speed", help="the smallest exit speed that flies away (Q domain or time domain)")
@@ -759,7 +768,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--chunk-runs", type=whole, default=D.STUDY_CHUNK_RUNS,
                    help=f"runs per chunk (does not change the results; default {D.STUDY_CHUNK_RUNS})")
     p.add_argument("--out", type=path, metavar="runs.parquet|runs.csv", help="write every run to this file")
-    p.add_argument("--plot", type=path, metavar="PATH.png", help="write the runs and their outcomes as a figure")
+    p.add_argument("--plot", type=png_path, metavar="PATH.png", help="write the runs and their outcomes as a figure")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(func=cmd_montecarlo)
 
@@ -769,7 +778,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="allowed failure probability, in (0, 1), met by the 95 %% upper bound")
     _add_errors(p, runs_default=D.MARGIN_RUNS)
     p.add_argument("--csv", type=path, metavar="PATH", help="write the curve p_fail(margin) to this CSV")
-    p.add_argument("--plot", type=path, metavar="PATH.png", help="write the curve as a figure")
+    p.add_argument("--plot", type=png_path, metavar="PATH.png", help="write the curve as a figure")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.set_defaults(func=cmd_margin)
 
@@ -799,7 +808,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help=JSON_HELP)
     p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: a bar on a terminal, "
                    f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
-    p.add_argument("--plot", type=path, metavar="PATH.png", help="the two fly-outs against time")
+    p.add_argument("--plot", type=png_path, metavar="PATH.png", help="the two fly-outs against time")
     p.set_defaults(func=cmd_crosscheck, psi=None, alpha_trim=None, weight_lb=None, altitude_ft=0.0,
                    temp_offset_c=0.0)
 

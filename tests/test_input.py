@@ -242,6 +242,16 @@ def test_unwritable_outputs_fail_before_computing(tmp_path, bad):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
 
 
+def test_a_figure_path_must_say_png(tmp_path):
+    """Figures are written as PNG: a --plot name with another ending (which would hold PNG bytes under a name
+    that says otherwise) is refused before any work."""
+    for name in ("p.pdf", "p.txt", "p"):
+        code, _, err = run_here(["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100", "--plot",
+                                 str(tmp_path / name)])
+        one_line_error(code, err, 2, "must end in .png")
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_empty_output_path_is_refused():
     code, _, err = run_here(["qsolve", *A, "--law", "constant-psi", "--csv", ""])
     one_line_error(code, err, 2, "is not a path")
