@@ -496,3 +496,31 @@ def test_fuzz_every_flag_of_every_command(tmp_path, monkeypatch):
         assert list(tmp_path.iterdir()) == [], (argv, list(tmp_path.iterdir()))
         seen += 1
     assert seen > 400
+
+
+def test_an_angle_at_a_bound_from_the_aircraft_data_is_allowed():
+    """The F-16's data reach 30 deg (held as 30 * DEG, 29.999999999999996 deg back in degrees): 30 itself is inside
+    [-10, 30], for a pitch attitude and for alpha_max; a hair past it is not."""
+    for extra in (["--law", "constant-psi", "--psi", "30"], ["--law", "optimum-alpha", "--alpha-max", "30"]):
+        code, _, err = run_here(["qsolve", "--aircraft", "F-16", "--tw", "0.9", "--ramp", "15", *extra])
+        assert "is not allowed" not in err, err  # it goes on to the physics: a trim above the stall, exit 3
+        one_line_error(code, err, 3, "above F-16's stall limit")
+    code, _, err = run_here(["qsolve", "--aircraft", "F-16", "--tw", "0.9", "--ramp", "15", "--law", "constant-psi",
+                             "--psi", "30.0001"])
+    one_line_error(code, err, 2, "--psi 30.0001 deg is not allowed: it must be in [-10, 30] deg")
+
+
+def test_constant_psi_keeps_the_exit_alpha_inside_the_data():
+    """At the exit theta is the ramp angle, so constant psi flies alpha = psi - ramp there: psi 20 on a 59 deg ramp
+    would ask the polar for -39 deg (the F-16's data start at -10)."""
+    base = ["qsolve", "--aircraft", "F-16", "--tw", "0.9", "--law", "constant-psi", "--psi"]
+    code, _, err = run_here([*base, "20", "--ramp", "59"])
+    one_line_error(code, err, 2, "alpha at the exit, psi - ramp = -39 deg, must be >= -10 deg")
+    assert run_here([*base, "15", "--ramp", "25"])[0] == 0  # exactly -10 deg: allowed
+
+
+def test_a_file_that_is_not_text_is_bad_input(tmp_path):
+    bad = tmp_path / "s.csv"
+    bad.write_bytes(b"\xff\xfe\x00q")
+    code, _, err = run_here(["qsolve", *A, "--law", "scheduled", "--elevator-schedule", str(bad)])
+    one_line_error(code, err, 2, "is not a CSV text file (UTF-8)")

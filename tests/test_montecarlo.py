@@ -170,3 +170,14 @@ def test_margin_cli(tmp_path):
                 "--p-fail", "0.001", "--runs", "100")
     assert r.returncode == 2 and "use at least 3838 runs" in r.stderr
     assert math.isfinite(s["v_exit_kt"])
+
+
+def test_an_error_with_no_sigma_is_zero_not_negative_zero(f16):
+    """A zero sigma times a negative draw is -0.0 in IEEE arithmetic: the drawn errors are +0 (the Parquet table
+    keeps the sign of zero; the CSV writer would hide it)."""
+    from montecarlo.study import draw
+    table = draw(study(f16, Ideal(), 500, errors=ErrorModel(thrust_sigma=0.03)), 0, 500)
+    for column in ("weight_error", "speed_error_kt", "temp_error_c"):
+        values = table[column].to_numpy()
+        assert np.all(values == 0.0) and not np.signbit(values).any(), column
+    assert np.signbit(table["thrust_error"].to_numpy()).any()  # the drawn one does go negative
