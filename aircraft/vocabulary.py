@@ -40,9 +40,11 @@ def _terms(rows):
 TERMS = _terms([
     # the case (inputs, echoed by every command)
     ("aircraft", "", "aircraft name (or its file's name)", "aircraft"),
-    ("law", "", "angle-of-attack law after the ramp: constant-psi or optimum-alpha", "law"),
-    ("controller", "", "pitch control in the time domain: default (dynamic inversion with the effector's limits) or "
-                       "ideal (the law flown exactly)", "controller"),
+    ("law", "", "the law after the ramp: constant-psi or optimum-alpha (angle of attack), stick-fixed or scheduled "
+                "(the effector, flown by the pitching moment)", "law"),
+    ("controller", "", "pitch control in the time domain: default (dynamic inversion with the effector's limits), "
+                       "ideal (the law flown exactly) or held-effector (none: the laws that set the effector)",
+     "controller"),
     ("tw", "-", "thrust/weight at the ramp exit", "T/W"),
     ("ramp_deg", "deg", "ramp exit angle = flight-path angle theta at the exit", "ramp (deg)"),
     ("psi_deg", "deg", "pitch attitude psi = theta + alpha", "psi (deg)"),
@@ -76,7 +78,7 @@ TERMS = _terms([
     ("weight_error_sigma", "-", "input: 1-sigma weight error, fraction", "weight error sigma"),
     ("speed_error_sigma_kt", "kt", "input: 1-sigma exit-speed error", "speed error sigma (kt)"),
     ("temp_offset_sigma_c", "C", "input: 1-sigma temperature error", "temperature error sigma (C)"),
-    ("vary", "", "input: the quantity a family varies (tw or ramp)", "varied"),
+    ("vary", "", "input: the quantity a family varies (tw, ramp, or for stick fixed elevator or q-exit)", "varied"),
     ("values", "", "input: the family's values (T/W, or ramp in deg)", "values"),
     ("csv", "", "input: the CSV file written", "csv"), ("plot", "", "input: the figure written", "plot"),
     ("verbose", "", "input: JSBSim prints its messages", "verbose"),
@@ -261,6 +263,11 @@ TERMS = _terms([
      "deck run (ft)"),
     ("elevator_deg", "deg", "effector setting held (+ trailing edge down)", "elevator (deg)"),
     ("find_deck_run", "", "input: search the shortest deck run that flies out", "find deck run"),
+    ("deck_run_min_ft", "ft", "rollup --find-deck-run: the shortest deck run that flies out (the bracket's upper end)",
+     "shortest deck run (ft)"),
+    ("bracket_ft", "ft", "rollup --find-deck-run: the final bracket of the shortest deck run (fails, flies out)",
+     "bracket (ft)"),
+    ("rollups", "runs", "rollup --find-deck-run: the ground runs and fly-outs flown by the search", "rollups flown"),
     ("elevator_schedule", "", "input: scheduled law: the CSV file of the effector against Q (q,delta_deg)",
      "elevator schedule"),
     ("elevator_best_bracket_deg", "deg", "--elevator-deg best: the final bracket of the best setting",
@@ -346,7 +353,7 @@ TERMS = _terms([
     ("flyout_t_end_s", "s", "the fly-out: time it was decided", "fly-out end (s)"),
     ("flyout_t_trim_s", "s", "the fly-out: time to the trim speed", "fly-out to trim (s)"),
     ("flyout_x_trim_ft", "ft", "the fly-out: horizontal distance to the trim speed", "fly-out to trim (ft)"),
-    ("phase", "", "rollup history: deck, ramp or flight", "phase"),
+    ("phase", "", "rollup history: ground (deck and ramp, on the gear) or flyout", "phase"),
     ("nose_x_ft", "ft", "rollup history: the nose wheel's distance from brake release", "nose wheel x (ft)"),
     ("main_x_ft", "ft", "rollup history: the main wheels' distance from brake release", "main wheels x (ft)"),
     ("nose_load_lb", "lb", "rollup history: nose gear load", "nose load (lb)"),

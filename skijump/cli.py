@@ -23,6 +23,7 @@ from aircraft import (
     InputError,
     OutputSet,
     RuntimeFailure,
+    SkijumpError,
     load_aircraft,
     make_propulsion,
 )
@@ -155,11 +156,12 @@ def _add_condition(p):
     p.add_argument("--temp-offset-c", type=finite, default=0.0, help="ISA temperature offset, deg C (default 0)")
 
 
-def _add_law(p, required=True, exit_flags=True):
+def _add_law(p, required=True, exit_flags=True, default_law=None):
     p.add_argument("--law", choices=list(LAWS), required=required,
                    help="the law after the ramp: constant-psi (pitch attitude held), optimum-alpha (the alpha of "
                         "greatest climb-angle rate, up to alpha-max), stick-fixed (the effector held at "
-                        "--elevator-deg, the pitch equation flown) or scheduled (the effector scheduled in Q)")
+                        "--elevator-deg, the pitch equation flown) or scheduled (the effector scheduled in Q)"
+                        + (f" (default {default_law})" if default_law else ""))
     _add_effector_law(p, exit_flags)
     p.add_argument("--psi", type=finite, metavar="DEG",
                    help="constant-psi: pitch attitude, deg (default: the ramp angle)")
@@ -248,15 +250,40 @@ NOT_INPUTS = {"func", "command", "reference", "json", "quiet", "exit_in_flight",
 """What the namespace holds that is not an input (the command's plumbing, results kept on it)."""
 
 
+def _aircraft_defaults(args) -> dict:
+    """What an unset option stands for, in the vocabulary's names: the aircraft's weight and nominal T/W (where
+    T/W is not the varied quantity), and the law's own settings at the ramp angle (psi = the ramp for constant
+    psi, the aircraft's alpha_max for optimum alpha; ``Law.summary``)."""
+    name = getattr(args, "aircraft", None)
+    if name is None:
+        return {}
+    try:
+        aircraft = load_aircraft(name)
+        out = {"weight_lb": aircraft.weight_lb}
+        if getattr(args, "vary", None) != "tw":
+            out["tw"] = aircraft.nominal_tw
+        ramp = getattr(args, "ramp", None)
+        if getattr(args, "law", None) is not None and ramp is not None and _elevator(
+                getattr(args, "elevator_deg", None)) != "best":
+            out.update(_law(args).bind(aircraft).summary(ramp * DEG))
+    except SkijumpError:  # the command has failed on its input already, or the law is searched ("best")
+        return {}
+    return out
+
+
 def _inputs(args) -> dict:
-    """The command's inputs for its JSON: every option with its default filled in, in the vocabulary's names."""
-    out = {}
+    """The command's inputs for its JSON: every option with its default filled in, in the vocabulary's names
+    (None only where an option does not apply: a law's setting under another law, an output not asked for)."""
+    out, defaults = {}, _aircraft_defaults(args)
     for name, value in vars(args).items():
         if name in NOT_INPUTS:
             continue
         if value is None and name in TIME_DOMAIN:
             value = TIME_DOMAIN[name] if name != "controller" else DEFAULT_CONTROLLER
-        out[INPUT_KEYS.get(name, name)] = str(value) if isinstance(value, Path) else value
+        key = INPUT_KEYS.get(name, name)
+        if value is None:
+            value = defaults.get(key)
+        out[key] = str(value) if isinstance(value, Path) else value
     return dict(sorted(out.items()))
 
 
@@ -540,13 +567,17 @@ def _add_rollup(sub):
     p.add_argument("--ramp-profile", default="arc", metavar="arc|PATH",
                    help="arc (a circular arc: --ramp and --radius-ft or --ramp-length-ft) or a CSV table "
                         "distance_ft,height_ft from the ramp's start (a C2 spline through it); default arc")
-    p.add_argument("--ramp", type=finite, metavar="DEG", help="ramp exit angle, deg (a table's must match it)")
-    p.add_argument("--radius-ft", type=finite, metavar="FT", help="the arc's radius, ft")
-    p.add_argument("--ramp-length-ft", type=finite, metavar="FT", help="the arc's length along the ramp, ft")
+    p.add_argument("--ramp", type=finite, metavar="DEG",
+                   help="ramp exit angle, deg (no default: the arc needs it; a table's must match it)")
+    p.add_argument("--radius-ft", type=finite, metavar="FT",
+                   help="the arc's radius, ft (no default: give it or --ramp-length-ft)")
+    p.add_argument("--ramp-length-ft", type=finite, metavar="FT",
+                   help="the arc's length along the ramp, ft (no default: give it or --radius-ft)")
     p.add_argument("--deck-run-ft", type=finite, metavar="FT",
-                   help="deck run from the main wheels at brake release to the ramp's start, ft")
+                   help="deck run from the main wheels at brake release to the ramp's start, ft (no default: give "
+                        "it or --find-deck-run)")
     p.add_argument("--find-deck-run", action="store_true", help="find the shortest deck run that flies out")
-    _add_law(p, required=False, exit_flags=False)  # the exit state comes from the ground run
+    _add_law(p, required=False, exit_flags=False, default_law=ROLLUP_LAW)  # the exit state comes from the ground run
     p.add_argument("--controller", choices=list(CONTROLLERS), default=None,
                    help=f"the fly-out's pitch control (default {DEFAULT_CONTROLLER})")
     p.add_argument("--thrust-model", choices=list(THRUST_MODELS), default="constant",
@@ -554,7 +585,8 @@ def _add_rollup(sub):
     p.add_argument("--deck-height-ft", type=finite, default=D.EXIT_HEIGHT_FT, metavar="FT",
                    help=f"the deck above the surface below (the sea), ft (default {D.EXIT_HEIGHT_FT:g}): coming "
                         "down to it after the exit is an impact")
-    p.add_argument("--max-sink-ft", type=finite, default=0.0, help="allowed height loss after the exit, ft")
+    p.add_argument("--max-sink-ft", type=finite, default=0.0, metavar="FT",
+                   help="allowed height loss after the exit, ft (default 0: theta never below zero)")
     p.add_argument("--integrator", choices=METHODS, default="rk4", help="RK4 (default) or DOP853, both phases")
     _add_condition(p)
     p.add_argument("--json", action="store_true", help=JSON_HELP)
@@ -629,8 +661,9 @@ def _add_flight(p):
     p.set_defaults(exit_in_flight=True)
     p.add_argument("--controller", choices=list(CONTROLLERS), default=None,
                    help=f"pitch control: {DEFAULT_CONTROLLER} (the dynamic-inversion pitch controller with the "
-                        f"aircraft's effector limits; the default of every command that flies) or ideal (the law "
-                        "followed exactly, the Q domain's assumption)")
+                        f"aircraft's effector limits; the default of every command that flies), ideal (the law "
+                        "followed exactly, the Q domain's assumption) or held-effector (no controller: the laws "
+                        "that set the effector, stick-fixed and scheduled, which fly it by default)")
     p.add_argument("--exit-height-ft", type=finite, default=None, metavar="FT",
                    help=f"height of the ramp exit above the surface, ft: coming down to it is an impact (default "
                         f"{D.EXIT_HEIGHT_FT:g}, about a carrier deck above the sea)")
@@ -726,7 +759,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="tw, ramp, or for --law stick-fixed its setting (elevator, deg) or exit pitch rate (q-exit, "
                         "deg/s)")
     p.add_argument("--values", nargs="+", required=True, metavar="V",
-                   help="values of T/W or ramp (deg): numbers or START:STOP:STEP")
+                   help="values of the varied quantity (T/W; ramp, deg; elevator, deg; q-exit, deg/s): numbers "
+                        "or START:STOP:STEP")
     p.add_argument("--tw", type=finite, help="fixed T/W for --vary ramp (default: the aircraft's nominal)")
     p.add_argument("--ramp", type=finite, metavar="DEG",
                    help=f"fixed ramp angle for --vary tw, deg (default {D.RAMP_DEG:g})")

@@ -71,6 +71,8 @@ COMMANDS = {
                                 "--elevator-deg", "best", "--q-exit", "3", "--json", "--csv", "{dir}/p.csv"],
     "rollup": ["rollup", "--aircraft", "F-16", "--tw", "0.9", "--ramp", "12", "--radius-ft", "600", "--deck-run-ft",
                "500", "--json", "--csv", "{dir}/r.csv"],
+    "rollup find deck run": ["rollup", "--aircraft", "F-16", "--tw", "0.9", "--ramp", "12", "--radius-ft", "600",
+                             "--find-deck-run", "--json", "--csv", "{dir}/d.csv"],
     "optimal": ["optimal", "--aircraft", "F-16", "--ramp", "15", "--nodes", "30", "--json", "--csv", "{dir}/o.csv"],
     "margin": ["margin", *F16, "--p-fail", "0.2", "--runs", "60", "--thrust-error-sigma", "0.03", "--workers", "1",
                "--json", "--quiet", "--csv", "{dir}/m.csv"],
@@ -101,6 +103,12 @@ def test_inputs_echo_the_defaults_in_the_vocabulary_names(capsys):
     assert inputs["ramp_deg"] == 15.0 and inputs["v_exit_kt"] == 110.0
     assert inputs["controller"] == "default" and inputs["dt_s"] == 0.02 and inputs["exit_height_ft"] == 60.0
     assert inputs["alpha_exit_deg"] == 0.0 and inputs["thrust_model"] == "constant"
+    # what an unset option stands for: the aircraft file's weight, psi = the ramp angle for constant psi
+    assert inputs["weight_lb"] == load_aircraft("F-16").weight_lb and inputs["psi_deg"] == 15.0
+    code, out, err = run(capsys, "qfamily", "--aircraft", "F-16", "--law", "optimum-alpha", "--vary", "ramp",
+                         "--values", "10", "15", "--json")
+    inputs = json.loads(out)["inputs"]
+    assert code == 0 and inputs["tw"] == load_aircraft("F-16").nominal_tw and inputs["weight_lb"] == 35000.0
 
 
 @pytest.mark.parametrize("argv", [
