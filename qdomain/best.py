@@ -36,6 +36,23 @@ class BestSetting:
                 "launch_rise_1deg_below_kt": self.rise_1deg_kt[0], "launch_rise_1deg_above_kt": self.rise_1deg_kt[1]}
 
 
+def _trims(aircraft, delta_rad: float) -> bool:
+    alpha = moment_trim_alpha(aircraft, delta_rad)
+    return math.isfinite(alpha) and alpha <= aircraft.alpha_stall_rad
+
+
+def _trim_edge(aircraft, inside_rad: float, outside_rad: float | None, xtol_rad: float = 1e-10) -> float:
+    """Where the settings that trim below the stall end, between a scanned setting that does (``inside_rad``)
+    and its neighbour that does not (None: the end of the travel, which is then the edge): bisection (one
+    crossing between the two assumed, as between any two samples of the scan)."""
+    if outside_rad is None:
+        return inside_rad
+    while abs(outside_rad - inside_rad) > xtol_rad:
+        mid = 0.5 * (inside_rad + outside_rad)
+        inside_rad, outside_rad = (mid, outside_rad) if _trims(aircraft, mid) else (inside_rad, mid)
+    return inside_rad
+
+
 def best_stick_fixed(case, **solve_kwargs) -> BestSetting:
     """The fixed effector setting that gives the lowest launch speed (a bounded scalar search over the travel).
 
@@ -68,7 +85,8 @@ def best_stick_fixed(case, **solve_kwargs) -> BestSetting:
     k = np.nonzero(ok)[0]
     step = scan[1] - scan[0]
     lo, hi = max(eff.delta_min_rad, scan[k[0]] - step), min(eff.delta_max_rad, scan[k[-1]] + step)
-    trimmable = (float(scan[k[0]]), float(scan[k[-1]]))
+    trimmable = (_trim_edge(ac, float(scan[k[0]]), float(scan[k[0] - 1]) if k[0] > 0 else None),
+                 _trim_edge(ac, float(scan[k[-1]]), float(scan[k[-1] + 1]) if k[-1] + 1 < scan.size else None))
     evaluations = 0
     best = None
     for _ in range(BEST_LEVELS):

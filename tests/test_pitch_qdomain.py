@@ -323,3 +323,20 @@ def test_exit_above_the_stall_is_infeasible():
     flyout = _flyout(ac, 15.0, sol.case.law)
     m = fly(flyout, Runs.nominal(flyout, [sol.v_trim_kt], 0.52), dt=DT_S).metrics
     assert m.outcome[0] == Outcome.STALL
+
+
+def test_the_trimmable_settings_are_found_to_their_edges():
+    """--elevator-deg best reports the settings whose moment trim lies below the stall; the best setting of the
+    F-16 (-2.65 deg, trimming at 24.99 deg, a hair below its 25 deg stall) lies inside them. Each edge is where
+    the trim alpha, written out from the linear pitch model (C_m0 + C_m_alpha alpha + C_m_delta delta = 0),
+    reaches the stall or the end of the travel."""
+    from qdomain.best import best_stick_fixed
+    ac = load_aircraft("F-16")
+    best = best_stick_fixed(QCase(ac, 0.57, 15 * DEG, make_law("stick-fixed", elevator_deg=0.0)))
+    lo, hi = best.trimmable_rad
+    assert lo <= best.delta_rad <= hi
+    m, eff = ac.pitch.moment, ac.pitch.effector
+    trim_alpha = [-(m.cm0 + m.cm_delta_per_rad * d) / m.cm_alpha_per_rad for d in (lo, hi)]
+    for edge, alpha, end in zip((lo, hi), trim_alpha, (eff.delta_min_rad, eff.delta_max_rad), strict=True):
+        assert alpha == pytest.approx(ac.alpha_stall_rad, abs=1e-8) or edge == end or alpha == pytest.approx(
+            ac.aero.alpha_min_rad, abs=1e-8), (edge / DEG, alpha / DEG)
