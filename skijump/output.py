@@ -98,9 +98,9 @@ def family_text(family: Family, max_sink_ft: float = 0.0) -> str:
 HEADLINE_COLUMNS = [
     Column("aircraft", "aircraft"), Column("tw", "T/W", "{:.2f}"), Column("law", "law"),
     Column("q_launch", "Q launch", "{:.4f}"), Column("v_launch_kt_q", "V launch (kt)", "{:.2f}"),
-    Column("q_trim", "Q trim", "{:.4f}"), Column("v_trim_kt", "V trim (kt)", "{:.1f}"),
-    Column("alpha_launch_deg", "alpha launch (deg)", "{:.2f}"),
-    Column("distance_to_trim_ft", "to trim (ft)", "{:,.0f}"), Column("time_to_trim_s", "to trim (s)", "{:.2f}"),
+    Column("q_trim", "Q trim", "{:.4f}"), Column("v_trim_kt", "V trim (kt)", "{:.2f}"),
+    Column("alpha_launch_deg", "alpha launch (deg)", "{:.3f}"),
+    Column("distance_to_trim_ft", "to trim (ft)", "{:,.1f}"), Column("time_to_trim_s", "to trim (s)", "{:.2f}"),
     Column("note", "note"),
 ]
 
