@@ -79,7 +79,7 @@ TERMS = _terms([
     ("speed_error_sigma_kt", "kt", "input: 1-sigma exit-speed error", "speed error sigma (kt)"),
     ("temp_offset_sigma_c", "C", "input: 1-sigma temperature error", "temperature error sigma (C)"),
     ("vary", "", "input: the quantity a family varies (tw, ramp, or for stick fixed elevator or q-exit)", "varied"),
-    ("values", "", "input: the family's values (T/W, or ramp in deg)", "values"),
+    ("values", "", "input: the family's values (T/W; ramp or elevator in deg; q-exit in deg/s)", "values"),
     ("csv", "", "input: the CSV file written", "csv"), ("plot", "", "input: the figure written", "plot"),
     ("verbose", "", "input: JSBSim prints its messages", "verbose"),
     # Q-domain solution

@@ -26,19 +26,21 @@ from .monitor import Criteria
 from .results import Metrics
 from .setup import Flyout, Runs
 
+PLANT_ROWS = ("rho_s", "weight", "mass", "thrust", "q_trim", "trim_along_g")
+"""The per-run constants the kernel reads (``sim.dynamics.Plant``'s fields), in the order of its rows RHO_S to
+TRIM_ALONG (sim.kernel.flight, whose N_PLANT is their number)."""
+
 
 def kernel_inputs(flyout: Flyout, runs: Runs, chunk: int = ENGINE_CHUNK_RUNS):
-    """(exit states (7, n), per-run constants (6, n): rho S / 2, weight, mass, thrust, trim Q, F at trim (the
-    kernel's rows RHO_S to TRIM_ALONG)), by the numpy engine's own code, chunk by chunk (the optimum-alpha law's
-    first command is a batch solve)."""
+    """(exit states (7, n), per-run constants (``PLANT_ROWS``, n)), by the numpy engine's own code, chunk by
+    chunk (the optimum-alpha law's first command is a batch solve)."""
     n = len(runs)
-    init, plant_rows = np.empty((7, n)), np.empty((6, n))
+    init, plant_rows = np.empty((7, n)), np.empty((len(PLANT_ROWS), n))
     for start in range(0, n, chunk):
         idx = np.arange(start, min(n, start + chunk))
         plant = Plant.of(flyout, runs.take(idx))
         init[:, idx] = initial_state(flyout, plant)
-        plant_rows[:, idx] = np.vstack([plant.rho_s, plant.weight, plant.mass, plant.thrust, plant.q_trim,
-                                        plant.trim_along_g])
+        plant_rows[:, idx] = np.vstack([getattr(plant, name) for name in PLANT_ROWS])
     return init, plant_rows
 
 

@@ -352,3 +352,12 @@ def test_the_compile_cache_is_stamped_with_the_constants_compiled_in(module, con
                 f"print(getattr(importlib.import_module('{where}'), '{name}'))")
         return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert stamp_with(1) != stamp_with(1.01 if constant != "KERNEL_LANES" else 2)
+
+
+def test_the_kernel_reads_every_per_run_constant_it_is_given():
+    """sim.compiled hands the kernel the Plant's fields PLANT_ROWS; the kernel loads N_PLANT rows of them into its
+    rows RHO_S.. (a row added on one side only would be read as another or not at all)."""
+    from sim.compiled import PLANT_ROWS
+    from sim.kernel import flight
+    assert len(PLANT_ROWS) == flight.N_PLANT == flight.TRIM_ALONG - flight.RHO_S + 1
+    assert flight.P_THETA == flight.RHO_S + flight.N_PLANT  # the next rows start after them

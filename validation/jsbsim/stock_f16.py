@@ -338,8 +338,9 @@ def fly_stock(rig: StockRig, polar: StockPolar, v_exit_kt: float, record: bool =
     throttle, dt_dthrottle = rig.throttle_for(v0, s.thrust_lb, s.ramp_rad)
     psi_cmd, dt = s.ramp_rad, s.dt_s
     q_s_c = rig.area_ft2 * rig.chord_ft
-    q_trim = float(trim_q(polar.aero("trim"), s.tw, 0.0, psi_cmd))
-    trim_along = along_path_accel_g(s.tw, q_trim, psi_cmd, 0.0, 0.0, polar.aero("trim").coefficients(psi_cmd)[1])
+    trim_aero = polar.aero("trim")
+    q_trim = float(trim_q(trim_aero, s.tw, 0.0, psi_cmd))
+    trim_along = along_path_accel_g(s.tw, q_trim, psi_cmd, 0.0, 0.0, trim_aero.coefficients(psi_cmd)[1])
     w, z, ki = s.hold.omega_rad_s, s.hold.zeta, s.hold.ki_per_s3
     tab = (polar.alpha_rad, polar.cm, polar.cm_de, polar.cm_q)
 
