@@ -13,9 +13,8 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
-	# compile the fly-out kernels once (numba keeps them on disk): the first demo and tests start at once
-	$(BIN)/python -m sim.kernel.warm
-	$(BIN)/python -m sim.qkernel
+	# compile the kernels once, one process per core (numba keeps them on disk): the first demo and tests start at once
+	$(BIN)/python -m sim.warm
 	touch $(STAMP)
 
 install: $(STAMP)

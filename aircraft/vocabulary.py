@@ -64,12 +64,11 @@ TERMS = _terms([
     ("q_exit_deg_s", "deg/s", "pitch rate at the ramp exit", "pitch rate at exit (deg/s)"),
     ("thrust_model", "", "constant thrust (the report) or the aircraft file's thrust table against airspeed",
      "thrust model"),
-    ("max_sink_ft", "ft", "height loss allowed below the highest point reached (0: theta never below zero); in a "
-                          "run's row, the height it lost", "sink (ft)"),
-    ("sink_allowed_ft", "ft", "height loss allowed", "sink allowed (ft)"),
-    ("sink_ft", "ft", "height the Q-domain launch path loses below its highest point so far (a law that sets the "
-                "effector, with a sink allowed: equal to max_sink_ft, or less where the surface decides)",
-     "sink (ft)"),
+    ("max_sink_ft", "ft", "height loss allowed below the highest point reached (0: theta never below zero)",
+     "sink allowed (ft)"),
+    ("sink_ft", "ft", "height lost below the highest point reached so far: a fly-out's, or the Q-domain launch "
+                "path's (a law that sets the effector, with a sink allowed: equal to max_sink_ft, or less where "
+                "the surface decides)", "sink (ft)"),
     ("stall_alpha_deg", "deg", "stall alpha of the aircraft", "stall alpha (deg)"),
     ("method", "", "launch-speed method: q (Q domain, exact) or time (time-domain search)", "method"),
     ("rows", "", "the rows of a result that is a table (a family: one row a member)", "rows"),
@@ -347,7 +346,7 @@ TERMS = _terms([
      "fly-out below exit (ft)"),
     ("flyout_max_alpha_deg", "deg", "the fly-out: highest alpha", "fly-out max alpha (deg)"),
     ("flyout_max_nz_g", "g", "the fly-out: highest load factor", "fly-out max load factor (g)"),
-    ("flyout_max_sink_ft", "ft", "the fly-out: height lost", "fly-out sink (ft)"),
+    ("flyout_sink_ft", "ft", "the fly-out: height lost", "fly-out sink (ft)"),
     ("flyout_min_theta_deg", "deg", "the fly-out: lowest theta", "fly-out min theta (deg)"),
     ("flyout_saturation_s", "s", "the fly-out: time the effector spent at a limit", "fly-out saturated (s)"),
     ("flyout_t_end_s", "s", "the fly-out: time it was decided", "fly-out end (s)"),

@@ -82,7 +82,7 @@ class RollupResult:
                 "density_slug_ft3": float(c.rho[i]), **g.profile.summary(), "deck_run_ft": float(c.deck_run_ft[i]),
                 "elevator_deg": round(g.elevator_rad / DEG, 10), "law": ro.law.name,
                 **ro.law.summary(g.profile.exit_rad), "controller": ro.controller.name,
-                "deck_height_ft": ro.deck_height_ft, "sink_allowed_ft": ro.max_sink_ft, "t_max_s": ro.t_max_s,
+                "deck_height_ft": ro.deck_height_ft, "max_sink_ft": ro.max_sink_ft, "t_max_s": ro.t_max_s,
                 "stall_alpha_deg": round(g.aircraft.alpha_stall_rad / DEG, 10), "integrator": self.ground.method}
 
     def frame(self, i: int = 0):

@@ -18,7 +18,7 @@ from .execute import check_chunk, check_scheduler, check_workers, connect, run_d
 from .stats import CI_METHOD, percentiles, sensitivity, wilson_interval
 from .study import ERROR_NAMES, Study, draw, runs_of
 
-COMPACT = ("run", *ERROR_NAMES, "failed", "outcome", "max_sink_ft", "min_theta_deg", "max_alpha_deg", "max_nz_g",
+COMPACT = ("run", *ERROR_NAMES, "failed", "outcome", "sink_ft", "min_theta_deg", "max_alpha_deg", "max_nz_g",
            "t_trim_s", "x_trim_ft", "saturation_s")
 """The columns kept in memory for the summary (the whole table goes to the output file)."""
 
@@ -34,7 +34,7 @@ def fly_range(study: Study, bounds: tuple[int, int], engine: str = ENGINE) -> pd
     met = fly_batch(study.flyout, runs_of(inputs), dt=study.dt_s, engine=engine)
     out = inputs.assign(
         outcome=pd.Categorical.from_codes(met.outcome, categories=OUTCOMES), failed=met.outcome != Outcome.FLYAWAY,
-        max_sink_ft=met.max_sink_ft,
+        sink_ft=met.sink_ft,
         drop_below_exit_ft=met.drop_below_exit_ft, min_theta_deg=met.min_theta_rad / DEG,
         max_alpha_deg=met.max_alpha_rad / DEG, max_nz_g=met.max_nz_g, t_trim_s=met.t_trim_s,
         x_trim_ft=met.x_trim_ft, t_end_s=met.t_end_s, saturation_s=met.saturation_s)

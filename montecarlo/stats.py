@@ -25,7 +25,7 @@ def min_runs_to_show(p_fail: float, z: float = Z95) -> int:
 
 
 PERCENTILES = (1, 5, 50, 95, 99)
-METRICS = ("max_sink_ft", "min_theta_deg", "max_alpha_deg", "max_nz_g", "t_trim_s", "x_trim_ft", "saturation_s")
+METRICS = ("sink_ft", "min_theta_deg", "max_alpha_deg", "max_nz_g", "t_trim_s", "x_trim_ft", "saturation_s")
 
 
 def percentiles(table: pd.DataFrame) -> dict:

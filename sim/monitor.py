@@ -111,7 +111,7 @@ def pass_margin(metrics: Metrics, max_sink_ft: float) -> np.ndarray:
     the allowance less its sink (ft). Only a completed fly-out passes: an impact, a stall, a divergence or a
     timeout (not complete by the end of time) fails whatever the climb angle; a sink's margin is < 0."""
     ok = np.isin(metrics.outcome, (Outcome.FLYAWAY, Outcome.SINK))
-    value = metrics.min_theta_rad if max_sink_ft == 0 else max_sink_ft - metrics.max_sink_ft
+    value = metrics.min_theta_rad if max_sink_ft == 0 else max_sink_ft - metrics.sink_ft
     return np.where(ok, value, -np.inf)
 
 
@@ -145,6 +145,18 @@ class FlyoutMonitor:
     metrics of runs that leave the batch (and forgets them); ``finish(t)`` those still flying at the end
     of time. With ``stop_when_done=False`` runs go on after their end (the benchmark's fixed workload);
     their outcome is still that of their first end.
+
+    Parameters
+    ----------
+    q_trim : array_like
+        Per run, the law's trim Q (nondimensional dynamic pressure), which completion must reach.
+    trim_along_g : array_like
+        Per run, the acceleration along the path at the law's trim point in level flight, g
+        (``sim.dynamics.Plant.trim_along_g``): below zero no flight can complete (thrust below drag there).
+    criteria : Criteria
+        Stall alpha, sink allowance and surface.
+    stop_when_done : bool
+        False: runs go on after their end.
     """
 
     def __init__(self, q_trim, trim_along_g, criteria: Criteria, stop_when_done: bool = True):
@@ -200,7 +212,7 @@ class FlyoutMonitor:
         np.fmax(met.max_alpha_rad, s.alpha, out=met.max_alpha_rad)
         np.fmax(met.max_nz_g, s.nz, out=met.max_nz_g)
         np.fmin(met.min_theta_rad, np.fmin(theta_low, s.theta), out=met.min_theta_rad)
-        np.fmax(met.max_sink_ft, self.h_max - h_low, out=met.max_sink_ft)
+        np.fmax(met.sink_ft, self.h_max - h_low, out=met.sink_ft)
         np.fmax(met.drop_below_exit_ft, -h_low, out=met.drop_below_exit_ft)
         if dt_after > 0:
             met.saturation_s[s.saturated] += dt_after
@@ -208,7 +220,7 @@ class FlyoutMonitor:
         finite = s.finite
         impact = finite & (h_low <= -c.exit_height_ft)
         stalled = finite & ~impact & (s.alpha > c.stall_rad)
-        self.sank |= finite & ((met.max_sink_ft > c.max_sink_ft) | ((c.max_sink_ft == 0) & (met.min_theta_rad < 0)))
+        self.sank |= finite & ((met.sink_ft > c.max_sink_ft) | ((c.max_sink_ft == 0) & (met.min_theta_rad < 0)))
         if s.theta_dot is not None:
             holding = finite & (completion_margin(s.theta, s.theta_dot, s.q_nd, qt, s.along_g, s.nz,
                                                   self.trim_along_g) >= 0)

@@ -36,7 +36,7 @@ class Metrics:
 
     outcome: np.ndarray
     min_theta_rad: np.ndarray
-    max_sink_ft: np.ndarray  # height lost below the highest point reached so far
+    sink_ft: np.ndarray  # height lost below the highest point reached so far
     drop_below_exit_ft: np.ndarray  # lowest height below the ramp exit (0 if never below)
     max_alpha_rad: np.ndarray
     max_nz_g: np.ndarray  # largest load factor normal to the flight path
@@ -65,7 +65,7 @@ class Metrics:
         return {
             "outcome": OUTCOMES[int(self.outcome[i])],
             "min_theta_deg": float(self.min_theta_rad[i] / DEG),
-            "max_sink_ft": float(self.max_sink_ft[i]),
+            "sink_ft": float(self.sink_ft[i]),
             "drop_below_exit_ft": float(self.drop_below_exit_ft[i]) + 0.0,
             "max_alpha_deg": float(self.max_alpha_rad[i] / DEG),
             "max_nz_g": float(self.max_nz_g[i]),

@@ -135,7 +135,7 @@ def simulate_summary(result) -> dict:
         "integrator": result.method, "dt_s": result.dt_s, "tw": float(runs.tw[0]),
         "ramp_deg": deg_out(fo.ramp_rad),
         "v_exit_kt": round(float(fps_to_kt(runs.v_exit_fps[0])), 9), "weight_lb": float(runs.weight_lb[0]),
-        "density_slug_ft3": float(runs.rho[0]), "sink_allowed_ft": fo.max_sink_ft,
+        "density_slug_ft3": float(runs.rho[0]), "max_sink_ft": fo.max_sink_ft,
         "exit_height_ft": fo.exit_height_ft, "stall_alpha_deg": deg_out(fo.aircraft.alpha_stall_rad),
         "t_max_s": fo.t_max_s, **result.metrics.summary(0),
     }
@@ -157,12 +157,12 @@ def small_angle_text(deg: float) -> str:
 
 def verdict_text(s: dict) -> str:
     """Which criterion decided the outcome, in words, with its numbers."""
-    o, sink = s["outcome"], s["max_sink_ft"]
+    o, sink = s["outcome"], s["sink_ft"]
     theta = f"theta never below 0 (min {small_angle_text(s['min_theta_deg'])} deg)"
     if s["min_theta_deg"] < 0:
         theta = f"theta went below 0 (min {small_angle_text(s['min_theta_deg'])} deg)"
-    allowed = ("no height loss is allowed" if s["sink_allowed_ft"] == 0
-               else f"the allowance is {s['sink_allowed_ft']:g} ft")
+    allowed = ("no height loss is allowed" if s["max_sink_ft"] == 0
+               else f"the allowance is {s['max_sink_ft']:g} ft")
     lost = f"it lost {sink_text(sink)} ft below its highest point ({allowed})"
     if o == "flyaway":
         return (f"flyaway: past the trim speed at {s['t_trim_s']:.2f} s and climbing out, complete at "
@@ -185,14 +185,14 @@ def verdict_text(s: dict) -> str:
 
 SIM_COLUMNS = [
     Column("outcome", "outcome"), Column("min_theta_deg", "min theta (deg)", "{:.3f}"),
-    Column("max_sink_text", "max sink (ft)"), Column("max_alpha_deg", "max alpha (deg)", "{:.2f}"),
+    Column("sink_text", "sink (ft)"), Column("max_alpha_deg", "max alpha (deg)", "{:.2f}"),
     Column("max_nz_g", "max load factor (g)", "{:.3f}"), Column("t_trim_s", "to trim (s)", "{:.2f}"),
     Column("x_trim_ft", "to trim (ft)", "{:,.0f}"), Column("saturation_s", "effector saturated (s)", "{:.2f}"),
 ]
 
 
 def simulate_text(result, summary: dict) -> str:
-    row = {**summary, "max_sink_text": sink_text(summary["max_sink_ft"])}
+    row = {**summary, "sink_text": sink_text(summary["sink_ft"])}
     return "\n".join([simulate_title(result), "", format_table([row], SIM_COLUMNS), "", verdict_text(summary)])
 
 
@@ -348,7 +348,7 @@ def rollup_text(s: dict) -> str:
         lines.append(f"{s['outcome']}: the ground run ended before the ramp's edge ({s['ground_end']})")
     else:
         fly = {k[len("flyout_"):]: v for k, v in s.items() if k.startswith("flyout_")}
-        fly.update({"outcome": s["outcome"], "sink_allowed_ft": s["sink_allowed_ft"], "t_max_s": s["t_max_s"],
+        fly.update({"outcome": s["outcome"], "max_sink_ft": s["max_sink_ft"], "t_max_s": s["t_max_s"],
                     "exit_height_ft": s["deck_height_ft"] + s["h_exit_ft"], "stall_alpha_deg": s["stall_alpha_deg"]})
         lines.append("fly-out: " + verdict_text(fly))
     return "\n".join(lines)

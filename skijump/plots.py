@@ -82,7 +82,7 @@ def montecarlo_figure(result):
     ax.set_xlabel("lowest climb angle theta after the exit (deg)")
     ax.set_ylabel("runs")
     ax = axes[1, 0]
-    sink = t["max_sink_ft"].to_numpy()
+    sink = t["sink_ft"].to_numpy()
     ax.hist(sink[sink > 0], bins=60, color="C3")
     ax.set_xlabel("height lost by the runs that lose height (ft)")
     ax.set_ylabel("runs")

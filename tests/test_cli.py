@@ -134,7 +134,7 @@ def test_infeasible_case_writes_no_csv(tmp_path):
     assert r.returncode == 3 and not out.exists() and not list(tmp_path.iterdir())
 
 
-SIM_KEYS = {"min_theta_deg", "max_sink_ft", "max_alpha_deg", "max_nz_g", "t_trim_s", "outcome"}
+SIM_KEYS = {"min_theta_deg", "sink_ft", "max_alpha_deg", "max_nz_g", "t_trim_s", "outcome"}
 
 
 def test_simulate_json_csv_plot(tmp_path):
@@ -151,7 +151,7 @@ def test_simulate_json_csv_plot(tmp_path):
     assert png.stat().st_size > 20000 and png.read_bytes()[:4] == b"\x89PNG"
     r = run("simulate", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "optimum-alpha",
             "--v-exit-kt", "95", "--controller", "ideal", "--integrator", "dop853")
-    assert r.returncode == 0 and "max sink (ft)" in r.stdout and "sink" in r.stdout
+    assert r.returncode == 0 and "sink (ft)" in r.stdout and "sink" in r.stdout
 
 
 @pytest.mark.slow

@@ -41,7 +41,7 @@ from tests.conftest import NAMES
 
 THETA_TOL_RAD = 1e-13
 REL_TOL = 1e-10
-FIELDS = ("max_sink_ft", "drop_below_exit_ft", "max_alpha_rad", "max_nz_g", "t_trim_s", "x_trim_ft", "t_end_s",
+FIELDS = ("sink_ft", "drop_below_exit_ft", "max_alpha_rad", "max_nz_g", "t_trim_s", "x_trim_ft", "t_end_s",
           "saturation_s")
 
 
@@ -279,7 +279,7 @@ def test_monte_carlo_tables_agree(f16):
     rb = run_study(study, workers=1, keep_table=True, engine="numpy")
     a, b = ra.table, rb.table
     assert a.columns.equals(b.columns)
-    flown = ("max_sink_ft", "drop_below_exit_ft", "min_theta_deg", "max_alpha_deg", "max_nz_g", "t_trim_s",
+    flown = ("sink_ft", "drop_below_exit_ft", "min_theta_deg", "max_alpha_deg", "max_nz_g", "t_trim_s",
              "x_trim_ft", "t_end_s", "saturation_s")
     for col in a.columns:
         if col not in flown:  # the inputs, the outcome and the failure: identical
@@ -361,3 +361,20 @@ def test_the_kernel_reads_every_per_run_constant_it_is_given():
     from sim.kernel import flight
     assert len(PLANT_ROWS) == flight.N_PLANT == flight.TRIM_ALONG - flight.RHO_S + 1
     assert flight.P_THETA == flight.RHO_S + flight.N_PLANT  # the next rows start after them
+
+
+def test_cache_writers_side_by_side_keep_every_entry(tmp_path):
+    """Processes compiling the kernel at once (sim.warm's compilers, pytest-xdist's workers) save into one cache
+    index. sim.kernel's locked save keeps every entry, each naming its own data: here 64 writers at once (threads,
+    each opening and locking the lock file for itself, as processes do). numba's own unlocked save loses entries
+    this way (checked by hand: 62 of the 64 lost or wrong)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from numba.core import caching
+
+    import sim.kernel  # noqa: F401  (installs the locked save)
+    cache = caching.IndexDataCacheFile(str(tmp_path), "kernel", "stamp")
+    keys = [(f"signature {i}", "codegen") for i in range(64)]
+    with ThreadPoolExecutor(16) as pool:
+        list(pool.map(lambda key: cache.save(key, ("code of", key)), keys))
+    assert [cache.load(key) for key in keys] == [("code of", key) for key in keys]

@@ -30,7 +30,7 @@ def test_zero_errors_every_run_is_the_deterministic_flyout(f16):
     table = run_study(st, chunk_runs=128, workers=1, keep_table=True).table
     single = fly_rk4(st.flyout, Runs.nominal(st.flyout, [st.v_exit_kt])).metrics
     assert table["thrust_error"].eq(0).all() and table["v_exit_kt"].eq(st.v_exit_kt).all()
-    for col, attr, unit in (("max_sink_ft", "max_sink_ft", 1.0), ("min_theta_deg", "min_theta_rad", DEG),
+    for col, attr, unit in (("sink_ft", "sink_ft", 1.0), ("min_theta_deg", "min_theta_rad", DEG),
                             ("max_alpha_deg", "max_alpha_rad", DEG), ("max_nz_g", "max_nz_g", 1.0),
                             ("t_trim_s", "t_trim_s", 1.0), ("x_trim_ft", "x_trim_ft", 1.0)):
         np.testing.assert_array_equal(table[col].to_numpy(), np.full(300, getattr(single, attr)[0] / unit))
@@ -127,7 +127,7 @@ def test_montecarlo_cli_json_and_out(tmp_path):
     assert s["runs"] == 3000 and s["ci_low"] <= s["p_fail"] <= s["ci_high"]
     table = pd.read_parquet(out)
     assert len(table) == 3000 and table["failed"].sum() == s["failures"]
-    assert {"thrust_error", "speed_error_kt", "outcome", "max_sink_ft", "min_theta_deg", "max_alpha_deg", "max_nz_g",
+    assert {"thrust_error", "speed_error_kt", "outcome", "sink_ft", "min_theta_deg", "max_alpha_deg", "max_nz_g",
             "t_trim_s", "x_trim_ft"} <= set(table.columns)
     assert not list(tmp_path.glob(".*part"))
 

@@ -153,8 +153,8 @@ def test_a_sink_allowance_lowers_the_optimum_and_the_replay_keeps_to_it(speeds):
     assert sink.found, sink.reason
     assert sink.v_launch_kt < sol.v_launch_kt
     res = fly_rk4(sink.open_loop_flyout(), case.runs([sink.v_launch_kt, 0.995 * sink.v_launch_kt]), dt=REPLAY_DT_S)
-    assert abs(res.metrics.max_sink_ft[0] - 5.0) < 0.05
-    assert res.metrics.max_sink_ft[1] > 5.5
+    assert abs(res.metrics.sink_ft[0] - 5.0) < 0.05
+    assert res.metrics.sink_ft[1] > 5.5
 
 
 @pytest.mark.slow

@@ -167,6 +167,6 @@ def test_qfamily_with_a_sink_allowed_matches_rk4():
         flyout = Flyout(ac, 15 * DEG, law, HeldEffector(), 0.0, 3 * DEG, t_max_s=40.0, max_sink_ft=5.0)
         v = row["v_launch_kt_q"]
         m = fly(flyout, Runs.nominal(flyout, [v * (1 - 1e-6), v * (1 + 1e-6)], 0.52), dt=0.004).metrics
-        assert list(pass_margin(m, 5.0) >= 0) == [False, True], (m.outcome, m.max_sink_ft)
+        assert list(pass_margin(m, 5.0) >= 0) == [False, True], (m.outcome, m.sink_ft)
     text = run(*family, "--max-sink-ft", "5")
     assert text.returncode == 0 and "sink at most 5 ft" in text.stdout and "sink (ft)" in text.stdout

@@ -240,11 +240,11 @@ def test_sink_allowed_matches_rk4(allowed_ft, decides):
     flyout = replace(_flyout(ac, 15.0, law), max_sink_ft=allowed_ft)
     v = sol.v_launch_kt
     m = fly(flyout, Runs.nominal(flyout, [v * (1 - REL), v * (1 + REL)], 0.52), dt=DT_S).metrics
-    assert list(pass_margin(m, allowed_ft) >= 0) == [False, True], (m.outcome, m.max_sink_ft)
+    assert list(pass_margin(m, allowed_ft) >= 0) == [False, True], (m.outcome, m.sink_ft)
     assert np.all(m.min_theta_rad < 0)  # the allowance is used: theta goes below zero on the way
     if decides == "sink":
         assert sol.sink_ft == pytest.approx(allowed_ft, abs=1e-6)
-        assert m.max_sink_ft == pytest.approx([allowed_ft, allowed_ft], abs=1e-3)
+        assert m.sink_ft == pytest.approx([allowed_ft, allowed_ft], abs=1e-3)
     else:
         assert sol.sink_ft < allowed_ft - 10 and m.outcome[0] == Outcome.IMPACT
 
@@ -261,7 +261,7 @@ def test_scheduled_sink_allowed_matches_rk4(tmp_path):
     flyout = replace(_flyout(ac, 15.0, sol.case.law), max_sink_ft=5.0)
     v = sol.v_launch_kt
     m = fly(flyout, Runs.nominal(flyout, [v * (1 - REL), v * (1 + REL)], 0.52), dt=DT_S).metrics
-    assert list(pass_margin(m, 5.0) >= 0) == [False, True], (m.outcome, m.max_sink_ft)
+    assert list(pass_margin(m, 5.0) >= 0) == [False, True], (m.outcome, m.sink_ft)
 
 
 def test_sink_needs_a_law_flown_forward():

@@ -148,7 +148,7 @@ def test_events_end_runs_with_their_outcome(fleet):
     fo = Flyout(ac, 15 * DEG, ConstantPitch(), PitchController(), max_sink_ft=2.0)
     met = fly_rk4(fo, Runs.nominal(fo, [0.75 * v_l, 0.95 * v_l, 1.05 * v_l])).metrics
     assert [OUTCOMES[o] for o in met.outcome] == ["impact", "sink", "flyaway"]
-    assert met.drop_below_exit_ft[0] >= fo.exit_height_ft and met.max_sink_ft[1] > 2.0 and met.max_sink_ft[2] == 0.0
+    assert met.drop_below_exit_ft[0] >= fo.exit_height_ft and met.sink_ft[1] > 2.0 and met.sink_ft[2] == 0.0
     assert met.drop_below_exit_ft[1] < fo.exit_height_ft  # sank more than allowed, then flew away above the sea
     low_stall = replace(ac, alpha_stall_rad=12 * DEG)
     met = fly_rk4(replace(fo, aircraft=low_stall), Runs.nominal(fo, [1.05 * v_l])).metrics

@@ -30,7 +30,7 @@ def test_case1_an_aircraft_below_the_deck_is_not_flying_away():
         assert r.returncode == 0 and s["outcome"] == "impact", r.stderr
         assert s["drop_below_exit_ft"] >= EXIT_HEIGHT_FT and s["min_theta_deg"] < -6
     s = json.loads(run(*F4_100KT, "--exit-height-ft", "5000", "--json").stdout)
-    assert s["outcome"] == "sink" and s["max_sink_ft"] > 100 and s["drop_below_exit_ft"] > 100
+    assert s["outcome"] == "sink" and s["sink_ft"] > 100 and s["drop_below_exit_ft"] > 100
     text = run(*F4_100KT).stdout
     assert "impact: came down to the surface 60 ft below the ramp exit" in text
 

@@ -15,6 +15,7 @@ constants, the block width, the outcome codes), and a change to any of them reco
 """
 
 import hashlib
+import itertools
 import os
 import warnings
 from pathlib import Path
@@ -24,6 +25,11 @@ import numpy as np
 from numba import config
 from numba.core import caching
 from numba.core.errors import NumbaIRAssumptionWarning
+
+try:
+    import fcntl
+except ImportError:  # not POSIX: numba's own unlocked cache writes
+    fcntl = None
 
 from aircraft.constants import DEG, FT_S_PER_KT, G0_FT_S2
 from aircraft.defaults import KERNEL_LANES, STEADY_G
@@ -53,7 +59,7 @@ _OUTSIDE = (DEG, FT_S_PER_KT, G0_FT_S2, KERNEL_LANES, STEADY_G, tuple((o.name, i
 constants: numba's cache does not see a change of them, so the stamp does."""
 
 _HERE = Path(__file__).resolve().parent
-_SOURCES = sorted(_HERE.glob("*.py")) + [_HERE.parent / "monitor.py"]
+_SOURCES = sorted(_HERE.glob("*.py")) + [_HERE.parent / "monitor.py"]  # the ahead-of-use compiler is sim/warm.py
 _STAMP = hashlib.sha256(b"".join(p.read_bytes() for p in _SOURCES) + values_digest(_OUTSIDE)).hexdigest()
 
 
@@ -99,6 +105,28 @@ class _Locator(_InTree):
 
 if _Locator not in _Impl._locator_classes:
     _Impl._locator_classes.insert(0, _Locator)
+
+
+def _save_under_lock(self, key, data):
+    """numba's ``IndexDataCacheFile.save`` made safe for processes compiling one function at once (``sim.warm``'s
+    compilers, pytest-xdist's workers, a study's local workers): under an exclusive lock on a file beside the
+    index, the data file is written first, then the index that names it. numba's own reads the index, writes it
+    back with the new entry and then writes the data, unlocked: two processes saving side by side pick the same
+    data file, one index entry is lost, and an index can name the code of another signature for a while."""
+    with open(self._index_path + ".lock", "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file is closed
+        overloads = self._load_index()
+        name = overloads.get(key)
+        if name is None:
+            taken = set(overloads.values())
+            name = next(n for n in map(self._data_name, itertools.count(1)) if n not in taken)
+        self._save_data(name, data)
+        overloads[key] = name
+        self._save_index(overloads)
+
+
+if fcntl is not None:
+    caching.IndexDataCacheFile.save = _save_under_lock
 
 
 def threads(wanted: int | None) -> int:

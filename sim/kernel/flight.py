@@ -58,7 +58,7 @@ _FLYAWAY, _SINK, _STALL, _TIMEOUT, _DIVERGED, _IMPACT = (int(o) for o in (
 # monitor reads), and for the split stages the kinematics, the law's alpha and the RK4 partial sums.
 X, H, VX, VY, PSI, QR, DELTA = range(7)
 RHO_S, WEIGHT, MASS, THRUST, Q_TRIM, TRIM_ALONG = range(7, 13)
-N_PLANT = 6  # the per-run constants' rows (sim.compiled.kernel_inputs, in this order)
+N_PLANT = TRIM_ALONG - RHO_S + 1  # the per-run constants' rows (sim.compiled.kernel_inputs, in this order)
 P_THETA, P_THETA_DOT, P_ALPHA, P_Q, P_NZ, P_MARGIN, P_SAT, P_H, P_X, P_VY, P_DELTA = range(13, 24)
 K_V2, K_V, K_INV_V, K_THETA, K_COS, K_SIN, K_QBAR_S, K_Q, K_THRUST, K_TAU, K_LAW = range(24, 35)
 S0 = 35  # 7 rows: the stage's state

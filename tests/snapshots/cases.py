@@ -17,7 +17,10 @@ renamed in the file (``v_launch_kt`` -> ``v_launch_kt_q`` in the Q domain and ``
 domain; ``q_launch_kt``, ``v_q_launch_kt`` -> ``v_launch_kt_q``; ``v_nominal_kt`` -> ``v_exit_kt_nominal``; a
 family's list under ``rows``), so the test still shows every number unchanged. The keys it added are left out
 of the comparison (``ADDED``): ``inputs`` (the command line echoed) and the margin's case description; and
-issue 14's ``psi_launch_deg`` (the ramp angle plus the recorded alpha at launch).
+issue 14's ``psi_launch_deg`` (the ramp angle plus the recorded alpha at launch). Later (2026-12-18) the height
+a run lost was renamed ``max_sink_ft`` -> ``sink_ft`` (``simulate``'s output, the Monte Carlo percentiles), so
+that ``max_sink_ft`` is the allowance everywhere (``simulate``'s ``sink_allowed_ft`` -> ``max_sink_ft``), again in
+the file, the numbers kept.
 
 Issue 14 (JSBSim flying the stick-fixed law) changed the JSBSim cross-check on purpose and its record alone was
 re-recorded (2026-12-17): the generated model's pitch-damping term now uses this step's c/2V (JSBSim updated

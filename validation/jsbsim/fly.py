@@ -101,8 +101,8 @@ class JsbsimFlight:
         return float(self.metrics.min_theta_rad[0])
 
     @property
-    def max_sink_ft(self) -> float:
-        return float(self.metrics.max_sink_ft[0])
+    def sink_ft(self) -> float:
+        return float(self.metrics.sink_ft[0])
 
     @property
     def max_alpha_rad(self) -> float:
