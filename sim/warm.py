@@ -138,7 +138,7 @@ def main(argv=None) -> int:
     # every kernel read back here: a combination the pool's cache writes missed is compiled now
     again = [_fly(i) for i in range(count)]
     slow = [f"{label} ({seconds:.0f} s)" for label, seconds in again if seconds > 5.0]
-    print(f"{count} fly-out kernels and the Q-domain kernels ready in {compiled:.0f} s on {workers} processes; "
+    print(f"{count} fly-out combinations and the Q-domain kernels ready in {compiled:.0f} s on {workers} processes; "
           f"all read back from the cache in {sum(s for _, s in again):.1f} s"
           + (f" (compiled again: {', '.join(slow)})" if slow else ""), file=sys.stderr)
     return 0
