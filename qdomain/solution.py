@@ -206,8 +206,9 @@ class QSolution:
         return pd.DataFrame([self.summary()])
 
     def path_frame(self) -> pd.DataFrame:
-        """The whole path as a table with units in the column names (degrees, kt, ft, s),
-        distance and time measured from the ramp exit (negative before it, on a path continued
+        """The whole path as a table with units in the column names (degrees, kt, ft, s), named as the
+        time domain's histories name the same quantities (``q_nd``, ``t_s``, ``h_ft``), distance and time
+        measured from the ramp exit (negative before it, on a path continued
         past the launch point)."""
         if self.path is None:
             raise ValueError("no path was recorded for this solution")
@@ -215,11 +216,11 @@ class QSolution:
         s0, t0, x0, h0 = ((self.s_launch_nd, self.t_launch_nd, self.x_launch_nd, self.h_launch_nd)
                           if self.feasible else (p.s_nd[0], p.t_nd[0], p.x_nd[0], p.h_nd[0]))
         return pd.DataFrame({
-            "q": p.q, "v_kt": c.v_kt(p.q), "theta_deg": p.theta_rad / DEG, "alpha_deg": p.alpha_rad / DEG,
+            "q_nd": p.q, "v_kt": c.v_kt(p.q), "theta_deg": p.theta_rad / DEG, "alpha_deg": p.alpha_rad / DEG,
             "psi_deg": p.psi_rad / DEG, "accel_along_g": p.accel_along_g, "accel_normal_g": p.accel_normal_g,
             "dtheta_dq": p.dtheta_dq, "level_flight": p.level,
             "distance_ft": (p.s_nd - s0) * c.distance_scale_ft, "x_ft": (p.x_nd - x0) * c.distance_scale_ft,
-            "height_ft": (p.h_nd - h0) * c.distance_scale_ft, "time_s": (p.t_nd - t0) * c.time_scale_s,
+            "h_ft": (p.h_nd - h0) * c.distance_scale_ft, "t_s": (p.t_nd - t0) * c.time_scale_s,
         })
 
 

@@ -25,10 +25,10 @@ def test_qsolve_json_and_csv(tmp_path):
     assert data["alpha_launch_deg"] == 15.0 and data["ramp_deg"] == 15.0
     assert 0.26 < data["q_launch"] < 0.28
     path = pd.read_csv(out)
-    assert {"q", "v_kt", "theta_deg", "alpha_deg", "psi_deg", "accel_along_g", "accel_normal_g", "dtheta_dq",
-            "distance_ft", "time_s"} <= set(path.columns)
+    assert {"q_nd", "v_kt", "theta_deg", "alpha_deg", "psi_deg", "accel_along_g", "accel_normal_g", "dtheta_dq",
+            "distance_ft", "x_ft", "h_ft", "t_s"} <= set(path.columns)
     assert path["theta_deg"].iloc[0] == pytest.approx(15.0) and path["theta_deg"].iloc[-1] == 0.0
-    assert path["q"].iloc[0] == pytest.approx(data["q_launch"], rel=1e-9)  # CSV keeps 10 digits
+    assert path["q_nd"].iloc[0] == pytest.approx(data["q_launch"], rel=1e-9)  # CSV keeps 10 digits
     assert not list(tmp_path.glob("*.part"))
 
 
