@@ -3,6 +3,7 @@
 from aircraft import jsonable, write_atomic, write_csv_atomic, write_frame_csv
 from aircraft.constants import DEG, deg_out, fps_to_kt
 from aircraft.defaults import EXIT_HEIGHT_FT
+from aircraft.vocabulary import decimals, header
 from qdomain import Family, QSolution
 
 from .tables import Column, format_table
@@ -19,9 +20,9 @@ def _condition_line(sol: QSolution) -> str:
 
 POINT_COLUMNS = [
     Column("point", "point"), Column("q", "Q", "{:.4f}"), Column("v_kt", "V (kt)", "{:.2f}"),
-    Column("theta_deg", "theta (deg)", "{:.2f}"), Column("alpha_deg", "alpha (deg)", "{:.2f}"),
+    Column("theta_deg", "theta (deg)"), Column("alpha_deg", "alpha (deg)"),
     Column("accel_along_g", "along-path accel (g)", "{:.3f}"),
-    Column("accel_normal_g", "normal accel (g)", "{:.3f}"), Column("dtheta_dq", "dtheta/dQ (rad)", "{:.3f}"),
+    Column("accel_normal_g", "normal accel (g)", "{:.3f}"), Column("dtheta_dq", "dtheta/dQ (rad)"),
 ]
 
 
@@ -56,9 +57,9 @@ FAMILY_COLUMNS = [
     Column("tw", "T/W", "{:.3g}"), Column("ramp_deg", "ramp (deg)", "{:g}"),
     Column("q_launch", "Q launch", "{:.4f}"), Column("v_launch_kt_q", "V launch (kt)", "{:.2f}"),
     Column("q_trim", "Q trim", "{:.4f}"), Column("v_trim_kt", "V trim (kt)", "{:.2f}"),
-    Column("alpha_launch_deg", "alpha launch (deg)", "{:.2f}"),
+    Column("alpha_launch_deg", "alpha launch (deg)"),
     Column("accel_along_g", "along accel (g)", "{:.3f}"), Column("accel_normal_g", "normal accel (g)", "{:.3f}"),
-    Column("dtheta_dq", "dtheta/dQ (rad)", "{:.3f}"), Column("note", "note"),
+    Column("dtheta_dq", "dtheta/dQ (rad)"), Column("note", "note"),
 ]
 
 
@@ -71,7 +72,7 @@ def _rows(solutions):
     return rows
 
 
-SINK_COLUMN = Column("sink_ft", "sink (ft)", "{:.2f}")
+SINK_COLUMN = Column("sink_ft", "sink (ft)")
 
 
 def family_text(family: Family, max_sink_ft: float = 0.0) -> str:
@@ -185,9 +186,9 @@ def verdict_text(s: dict) -> str:
 
 SIM_COLUMNS = [
     Column("outcome", "outcome"), Column("min_theta_deg", "min theta (deg)", "{:.3f}"),
-    Column("sink_text", "sink (ft)"), Column("max_alpha_deg", "max alpha (deg)", "{:.2f}"),
+    Column("sink_text", "sink (ft)"), Column("max_alpha_deg", "max alpha (deg)"),
     Column("max_nz_g", "max load factor (g)", "{:.3f}"), Column("t_trim_s", "to trim (s)", "{:.2f}"),
-    Column("x_trim_ft", "to trim (ft)", "{:,.0f}"), Column("saturation_s", "effector saturated (s)", "{:.2f}"),
+    Column("x_trim_ft", "to trim (ft)"), Column("saturation_s", "effector saturated (s)", "{:.2f}"),
 ]
 
 
@@ -229,12 +230,14 @@ def montecarlo_text(s: dict) -> str:
         f"{s['elapsed_s']:.2f} s, {s['runs_per_s']:,.0f} runs/s, seed {s['seed']}",
         "",
     ]
-    cols = [Column("metric", "metric")] + [Column(f"p{p}", f"p{p}", "{:.4g}") for p in (1, 5, 50, 95, 99)]
-    rows = [{"metric": m, **v} for m, v in s["percentiles"].items()]
+    # a row a metric: its words and unit, its values with the vocabulary's decimals for it
+    cols = [Column("metric", "metric")] + [Column(f"p{p}", f"p{p}") for p in (1, 5, 50, 95, 99)]
+    rows = [{"metric": header(m), **{k: Column(m, "", decimals(m)).cell({m: x}) for k, x in v.items()}}
+            for m, v in s["percentiles"].items()]
     lines.append(format_table(rows, cols))
     if s["sensitivity"]:
         lines += ["", "what drives the failures (errors in units of their sigma):",
-                  format_table(s["sensitivity"], [
+                  format_table([{**row, "error": header(row["error"])} for row in s["sensitivity"]], [
                       Column("error", "error"), Column("sigma", "1 sigma", "{:g}"),
                       Column("corr_with_failure", "corr. with failure", "{:+.3f}"),
                       Column("mean_z_of_failures", "mean of failures (sigma)", "{:+.2f}"),
@@ -316,13 +319,13 @@ def crosscheck_text(r) -> str:
 ROLLUP_COLUMNS = [
     Column("deck_run_ft", "deck run (ft)", "{:,.1f}"), Column("v_exit_kt", "V exit (kt)", "{:.2f}"),
     Column("theta_exit_deg", "theta exit (deg)", "{:.3f}"), Column("alpha_exit_deg", "alpha exit (deg)", "{:.3f}"),
-    Column("q_exit_deg_s", "q exit (deg/s)", "{:+.3f}"), Column("h_exit_ft", "CG height (ft)", "{:.2f}"),
+    Column("q_exit_deg_s", "q exit (deg/s)", "{:+.3f}"), Column("h_exit_ft", "CG height (ft)"),
     Column("t_ground_s", "ground run (s)", "{:.2f}"),
 ]
 GEAR_COLUMNS = [
     Column("unit", "unit"), Column("static_lb", "static (lb)", "{:,.0f}"), Column("peak_lb", "peak (lb)", "{:,.0f}"),
     Column("ratio", "peak / static", "{:.3f}"), Column("ramp_ft", "at ramp station (ft)", "{:.1f}"),
-    Column("t_s", "at time (s)", "{:.3f}"), Column("stroke_ft", "max stroke (ft)", "{:.3f}"),
+    Column("t_s", "at time (s)"), Column("stroke_ft", "max stroke (ft)", "{:.3f}"),
     Column("bottomed", "oleo bottomed"),
 ]
 

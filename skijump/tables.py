@@ -4,12 +4,17 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from aircraft.vocabulary import decimals
+
 
 @dataclass(frozen=True)
 class Column:
+    """A column of ``row[key]`` under ``header``; numbers shown with ``fmt``, by default the vocabulary's decimals
+    for the key's unit (``aircraft.vocabulary.decimals``: one format per quantity in every table)."""
+
     key: str
     header: str
-    fmt: str = "{:.4g}"
+    fmt: str | None = None
 
     def cell(self, row: dict) -> str:
         value = row.get(self.key)
@@ -19,7 +24,7 @@ class Column:
             return "yes" if value else "no"
         if isinstance(value, str):
             return value
-        text = self.fmt.format(value)
+        text = (self.fmt or decimals(self.key)).format(value)
         # no negative zero: a value that rounds to zero is shown without a sign
         return text.lstrip("-") if text.startswith("-") and not any(ch in "123456789" for ch in text) else text
 

@@ -174,3 +174,28 @@ def test_every_option_says_what_it_is_and_its_default():
 
     walk(build_parser(), "skijump")
     assert not missing, missing
+
+
+# The only table columns that show a quantity otherwise than the vocabulary's decimals for its unit, and why.
+OWN_FORMAT = {
+    ("FAMILY_COLUMNS", "ramp_deg"): "the value the family varies, shown as given (12, not 12.000)",
+    ("ROLLUP_COLUMNS", "q_exit_deg_s"): "the vocabulary's 3 decimals with a sign: nose up or down at the exit",
+}
+
+
+def test_every_table_shows_a_quantity_with_the_vocabularys_decimals():
+    """One format per quantity: every column of the command line's tables with a unit shows it as the vocabulary
+    says (``aircraft.vocabulary.decimals``), apart from the few listed above with their reason."""
+    import skijump.optimal_output
+    import skijump.output
+    from aircraft.vocabulary import decimals
+    from skijump.tables import Column
+
+    own = {}
+    for module in (skijump.output, skijump.optimal_output):
+        for name, value in vars(module).items():
+            for column in value if isinstance(value, list) else [value]:
+                if (isinstance(column, Column) and column.key in TERMS and TERMS[column.key].unit not in ("", "-")
+                        and column.fmt not in (None, decimals(column.key))):
+                    own[(name, column.key)] = column.fmt
+    assert set(own) == set(OWN_FORMAT), own
