@@ -21,7 +21,7 @@ from aircraft.defaults import DT_S, ENGINE, ENGINE_CHUNK_RUNS
 
 from .dynamics import DELTA, VY, H, Plant, X, history_rows, initial_state, rates
 from .monitor import Criteria, FlyoutMonitor, Sample
-from .results import HISTORY_COLUMNS, History, Metrics
+from .results import History, Metrics
 from .setup import Flyout, Runs
 
 
@@ -165,5 +165,5 @@ def _fly_chunk(flyout, runs, dt, record, stop_when_done):
         d4, _ = rates(flyout, plant, state + dt * d3)
         state = state + (dt / 6.0) * (d1 + 2.0 * (d2 + d3) + d4)
     met.put(act, monitor.finish(steps * dt))
-    histories = {i: History(pd.DataFrame(np.vstack(rows[i]), columns=HISTORY_COLUMNS)) for i in record if rows[i]}
+    histories = {i: History.of(rows[i]) for i in record if rows[i]}
     return met, histories

@@ -13,13 +13,12 @@ for single runs where the step should not matter.
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 from scipy.integrate import solve_ivp
 
 from .dynamics import VY, H, Plant, history_rows, initial_state, rates
 from .engine import FlyoutResult, sample_of
 from .monitor import Criteria, FlyoutMonitor, Outcome, completion_margin, stall_margin
-from .results import HISTORY_COLUMNS, History, Metrics
+from .results import History, Metrics
 from .setup import Flyout, Runs
 
 RTOL, ATOL = 1e-10, 1e-10
@@ -149,7 +148,7 @@ def _one(flyout: Flyout, run: Runs, rtol, atol, history_dt):
         th = np.append(np.arange(0.0, t_end, history_dt), t_end)
         yh = sol.sol(th)
         _, ph = rates(flyout, plant.take(np.zeros(th.size, dtype=int)), yh, with_point=True)
-        history = History(pd.DataFrame(history_rows(flyout, th, yh, ph), columns=HISTORY_COLUMNS))
+        history = History.of(history_rows(flyout, th, yh, ph))
     return metrics, history, sol
 
 

@@ -91,3 +91,11 @@ class History:
     """One run's time history (columns as HISTORY_COLUMNS, units in the names)."""
 
     frame: pd.DataFrame
+
+    @classmethod
+    def of(cls, rows) -> "History":
+        """The history of a run's samples (rows of HISTORY_COLUMNS, as floats): ``saturated`` as True/False, as
+        every other yes-or-no column the project writes."""
+        frame = pd.DataFrame(np.vstack(rows), columns=HISTORY_COLUMNS)
+        frame["saturated"] = frame["saturated"] != 0.0
+        return cls(frame)
