@@ -2,12 +2,12 @@
 
 numba compiles the fly-out kernel (``sim.kernel``) once per combination of the classes of the law, controller,
 aerodynamic and pitch models and thrust model, and the Q-domain pitch kernel (``sim.qkernel``) once per model and
-law class, and keeps each on disk (``cache=True``); a cold compile takes about half a minute a kernel. This flies
-one short run of every combination the shipped aircraft use (the ideal laws with both controllers, the effector
-laws with the held effector, the replay controllers of an optimal control's histories; constant and tabulated
-thrust where the aircraft has a table) and of an aircraft with tabulated aerodynamics (an aircraft file's
-``aero`` table, linear or cubic), so that the first `skijump demo`, `report` or test run of an installed
-checkout starts at once.
+law class, and keeps each on disk (``cache=True``); a cold compile takes 10-20 s a kernel, 1-2 minutes for the
+optimum-alpha law's. This flies one short run of every combination the shipped aircraft use (the ideal laws with
+both controllers, the effector laws with the held effector, the replay controllers of an optimal control's
+histories; constant and tabulated thrust where the aircraft has a table), an aircraft with tabulated
+aerodynamics (an aircraft file's ``aero`` table, linear or cubic) and the stock JSBSim F-16's cross-check, so that
+the first `skijump demo`, `report`, `crosscheck` or test run of an installed checkout starts at once.
 
 The compiles are independent: they run side by side on one process per core (numba compiles in one thread),
 then every kernel is read back from the cache in this process, which proves the cache complete (any that is
@@ -127,8 +127,9 @@ def main(argv=None) -> int:
     count = len(list(combinations()))
     # spawn: each compiler a fresh interpreter, none inheriting this one's numba state
     with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        # longest first: the optimum-alpha kernels (about 90 s each here), the Q-domain set (about 60 s), the rest
-        slow = sum(1 for label, _ in combinations() if "optimum-alpha" in label)
+        # longest first: the optimum-alpha kernels (combinations() lists them first; 60-115 s each here), the
+        # Q-domain set (about 60 s), the rest
+        slow = sum(1 for label, _ in combinations() if " optimum-alpha " in label)
         jobs = ([pool.submit(_fly, i) for i in range(slow)] + [pool.submit(_qdomain)]
                 + [pool.submit(_fly, i) for i in range(slow, count)])
         for job in as_completed(jobs):
@@ -137,10 +138,10 @@ def main(argv=None) -> int:
     compiled = time.perf_counter() - t0
     # every kernel read back here: a combination the pool's cache writes missed is compiled now
     again = [_fly(i) for i in range(count)]
-    slow = [f"{label} ({seconds:.0f} s)" for label, seconds in again if seconds > 5.0]
+    recompiled = [f"{label} ({seconds:.0f} s)" for label, seconds in again if seconds > 5.0]
     print(f"{count} fly-out combinations and the Q-domain kernels ready in {compiled:.0f} s on {workers} processes; "
           f"all read back from the cache in {sum(s for _, s in again):.1f} s"
-          + (f" (compiled again: {', '.join(slow)})" if slow else ""), file=sys.stderr)
+          + (f" (compiled again: {', '.join(recompiled)})" if recompiled else ""), file=sys.stderr)
     return 0
 
 
