@@ -510,7 +510,8 @@ class PitchSearchKernel:
 
 def warm() -> int:
     """Compile (or load from the cache) the flights of every combination of model and law classes the
-    shipped aircraft use with the laws that set the effector: ``python -m sim.qkernel`` (``make install``). numba
+    shipped aircraft use with the laws that set the effector: ``python -m sim.qkernel``, or with every other kernel
+    ``python -m sim.warm`` (``make install``). numba
     specialises on the classes, not the numbers: one flight of made-up constants compiles each."""
     import sys
     import time

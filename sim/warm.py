@@ -139,7 +139,8 @@ def main(argv=None) -> int:
     # every kernel read back here: a combination the pool's cache writes missed is compiled now
     again = [_fly(i) for i in range(count)]
     recompiled = [f"{label} ({seconds:.0f} s)" for label, seconds in again if seconds > 5.0]
-    print(f"{count} fly-out combinations and the Q-domain kernels ready in {compiled:.0f} s on {workers} processes; "
+    print(f"{count} fly-out combinations and the Q-domain kernels ready in {compiled:.0f} s on {workers} "
+          f"process{'es' if workers > 1 else ''}; "
           f"all read back from the cache in {sum(s for _, s in again):.1f} s"
           + (f" (compiled again: {', '.join(recompiled)})" if recompiled else ""), file=sys.stderr)
     return 0
