@@ -9,7 +9,8 @@ histories; constant and tabulated thrust where the aircraft has a table), an air
 aerodynamics (an aircraft file's ``aero`` table, linear or cubic) and the stock JSBSim F-16's cross-check, so that
 the first `skijump demo`, `report`, `crosscheck` or test run of an installed checkout starts at once.
 
-The compiles are independent: they run side by side on one process per core (numba compiles in one thread),
+The compiles are independent: they run side by side on one process per core (numba compiles in one thread; at
+most one per 2 GB of memory),
 then every kernel is read back from the cache in this process, which proves the cache complete (any that is
 not is compiled then). Already-compiled combinations are read from the cache in well under a second.
 """
@@ -118,10 +119,24 @@ def _qdomain() -> tuple[str, float]:
     return QDOMAIN_JOB, time.perf_counter() - t
 
 
+COMPILER_MEMORY_BYTES = 2 * 1024**3
+"""Memory to allow one compiling process (the largest measured here: 1.6 GB)."""
+
+
+def default_workers() -> int:
+    """One compiling process per core, as many as the machine's memory holds."""
+    try:
+        memory = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        memory = COMPILER_MEMORY_BYTES
+    return max(1, min(os.cpu_count() or 1, memory // COMPILER_MEMORY_BYTES))
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m sim.warm", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
-                        help="processes compiling side by side (default: one per core)")
+    parser.add_argument("--workers", type=int, default=default_workers(),
+                        help="processes compiling side by side (default: one per core, as many as memory holds at "
+                             "2 GB each)")
     workers = max(1, parser.parse_args(argv).workers)
     t0 = time.perf_counter()
     count = len(list(combinations()))
