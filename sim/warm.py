@@ -10,9 +10,9 @@ aerodynamics (an aircraft file's ``aero`` table, linear or cubic) and the stock 
 the first `skijump demo`, `report`, `crosscheck` or test run of an installed checkout starts at once.
 
 The compiles are independent: they run side by side on one process per core (numba compiles in one thread; at
-most one per 2 GB of memory),
-then every kernel is read back from the cache in this process, which proves the cache complete (any that is
-not is compiled then). Already-compiled combinations are read from the cache in well under a second.
+most one per 2 GB of memory), then every kernel is read back from the cache in this process, which proves the
+cache complete (any that is not is compiled then). Already-compiled combinations are read from the cache in well
+under a second.
 """
 
 import argparse
