@@ -103,13 +103,18 @@ def combinations():
                 yield f"{name} {law_name} {controller_name} {thrust}", flyout
 
 
-def _fly(index: int) -> tuple[str, float]:
-    """Compile (or read back) the ``index``-th combination's kernel: (its label, seconds taken)."""
+def _fly_once(flyout) -> float:
+    """Compile (or read back) ``flyout``'s kernel by flying one short run: seconds taken."""
     from .compiled import fly_compiled
-    label, flyout = list(combinations())[index]
     t = time.perf_counter()
     fly_compiled(flyout, Runs.nominal(flyout, [150.0], flyout.aircraft.nominal_tw), threads=1)
-    return label, time.perf_counter() - t
+    return time.perf_counter() - t
+
+
+def _fly(index: int) -> tuple[str, float]:
+    """In a compiling process: the ``index``-th combination's kernel, (its label, seconds taken)."""
+    label, flyout = list(combinations())[index]
+    return label, _fly_once(flyout)
 
 
 def _qdomain() -> tuple[str, float]:
@@ -139,12 +144,13 @@ def main(argv=None) -> int:
                              "2 GB each)")
     workers = max(1, parser.parse_args(argv).workers)
     t0 = time.perf_counter()
-    count = len(list(combinations()))
+    combos = list(combinations())
+    count = len(combos)
     # spawn: each compiler a fresh interpreter, none inheriting this one's numba state
     with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
         # longest first: the optimum-alpha kernels (combinations() lists them first; 60-115 s each here), the
         # Q-domain set (about 60 s), the rest
-        slow = sum(1 for label, _ in combinations() if " optimum-alpha " in label)
+        slow = sum(1 for label, _ in combos if " optimum-alpha " in label)
         jobs = ([pool.submit(_fly, i) for i in range(slow)] + [pool.submit(_qdomain)]
                 + [pool.submit(_fly, i) for i in range(slow, count)])
         for job in as_completed(jobs):
@@ -152,7 +158,7 @@ def main(argv=None) -> int:
             print(f"kernel ready: {label} ({seconds:.1f} s)", file=sys.stderr, flush=True)
     compiled = time.perf_counter() - t0
     # every kernel read back here: a combination the pool's cache writes missed is compiled now
-    again = [_fly(i) for i in range(count)]
+    again = [(label, _fly_once(flyout)) for label, flyout in combos]
     recompiled = [f"{label} ({seconds:.0f} s)" for label, seconds in again if seconds > 5.0]
     print(f"{count} fly-out combinations and the Q-domain kernels ready in {compiled:.0f} s on {workers} "
           f"process{'es' if workers > 1 else ''}; "

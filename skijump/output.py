@@ -3,7 +3,7 @@
 from aircraft import jsonable, write_atomic, write_csv_atomic, write_frame_csv
 from aircraft.constants import DEG, deg_out, fps_to_kt
 from aircraft.defaults import EXIT_HEIGHT_FT
-from aircraft.vocabulary import decimals, header
+from aircraft.vocabulary import header
 from qdomain import Family, QSolution
 
 from .tables import Column, format_table
@@ -230,9 +230,9 @@ def montecarlo_text(s: dict) -> str:
         f"{s['elapsed_s']:.2f} s, {s['runs_per_s']:,.0f} runs/s, seed {s['seed']}",
         "",
     ]
-    # a row a metric: its words and unit, its values with the vocabulary's decimals for it
+    # a row a metric: its words and unit, its values as a column of that metric shows them (its own decimals)
     cols = [Column("metric", "metric")] + [Column(f"p{p}", f"p{p}") for p in (1, 5, 50, 95, 99)]
-    rows = [{"metric": header(m), **{k: Column(m, "", decimals(m)).cell({m: x}) for k, x in v.items()}}
+    rows = [{"metric": header(m), **{k: Column(m, "").cell({m: x}) for k, x in v.items()}}
             for m, v in s["percentiles"].items()]
     lines.append(format_table(rows, cols))
     if s["sensitivity"]:

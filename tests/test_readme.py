@@ -56,7 +56,10 @@ def _pattern(shown: list[str]) -> re.Pattern:
     return re.compile("".join(parts))
 
 
-@pytest.mark.parametrize("command, shown", _examples(), ids=[c[:60] for c, _ in _examples()])
+EXAMPLES = _examples()
+
+
+@pytest.mark.parametrize("command, shown", EXAMPLES, ids=[command[:60] for command, _ in EXAMPLES])
 def test_readme_example_prints_what_it_shows(command, shown):
     """Every command the README shows, run as written (in this process, kernels compiled): it prints what the
     README says it prints, so an example cannot drift from the code."""
