@@ -9,14 +9,16 @@ import numpy as np
 from aircraft.constants import G0_FT_S2
 
 
-def normal_accel_g(tau, q, alpha, theta, alpha_e, cl):
-    """N, acceleration normal to the flight path in g (eq 2.22)."""
-    return tau * np.sin(alpha + alpha_e) + cl * q - np.cos(theta)
+def normal_accel_g(tau, q, alpha, theta, alpha_e, cl, *, cos_theta=None):
+    """N, acceleration normal to the flight path in g (eq 2.22). ``cos_theta``: cos(theta) where the caller
+    has it already (a search over alpha at fixed theta evaluates it once)."""
+    return tau * np.sin(alpha + alpha_e) + cl * q - (np.cos(theta) if cos_theta is None else cos_theta)
 
 
-def along_path_accel_g(tau, q, alpha, theta, alpha_e, cd):
-    """F, acceleration along the flight path in g (eq 2.23)."""
-    return tau * np.cos(alpha + alpha_e) - cd * q - np.sin(theta)
+def along_path_accel_g(tau, q, alpha, theta, alpha_e, cd, *, sin_theta=None):
+    """F, acceleration along the flight path in g (eq 2.23). ``sin_theta``: sin(theta) where the caller has
+    it already."""
+    return tau * np.cos(alpha + alpha_e) - cd * q - (np.sin(theta) if sin_theta is None else sin_theta)
 
 
 def normal_accel_slope(tau, q, alpha, alpha_e, cl_slope):

@@ -12,10 +12,11 @@ import numpy as np
 
 from .equations import (
     along_path_accel_curvature,
+    along_path_accel_g,
     along_path_accel_slope,
     normal_accel_curvature,
+    normal_accel_g,
     normal_accel_slope,
-    path_accels_g,
 )
 
 OPTIMUM_GRID_POINTS = 9
@@ -61,24 +62,66 @@ def _safeguarded_newton(fun, lo, hi, x, lo_sign, iterations=60, xtol=1e-14):
     return x
 
 
-def _normal_and_slope(aero, tau, alpha_e, q, theta):
+@dataclass(frozen=True, eq=False)
+class _Points:
+    """The points (Q, theta) of one alpha search with their aircraft's parameters (elementwise arrays, rad):
+    the aerodynamic model (stacked or scalar), T/W, the thrust angle. Every alpha tried at a point shares its
+    theta, so cos and sin of theta are evaluated once here; N and F are evaluated only where asked for."""
+
+    aero: object
+    tau: np.ndarray
+    alpha_e: np.ndarray
+    q: np.ndarray
+    theta: np.ndarray
+    cos_theta: np.ndarray
+    sin_theta: np.ndarray
+
+    @classmethod
+    def of(cls, aero, tau, alpha_e, q, theta) -> "_Points":
+        return cls(aero, tau, alpha_e, q, theta, np.cos(theta), np.sin(theta))
+
+    def take(self, i) -> "_Points":
+        return _Points(self.aero.take(i), self.tau[i], self.alpha_e[i], self.q[i], self.theta[i], self.cos_theta[i],
+                       self.sin_theta[i])
+
+    def normal(self, a, cl):
+        return normal_accel_g(self.tau, self.q, a, self.theta, self.alpha_e, cl, cos_theta=self.cos_theta)
+
+    def along(self, a, cd):
+        return along_path_accel_g(self.tau, self.q, a, self.theta, self.alpha_e, cd, sin_theta=self.sin_theta)
+
+    def accels(self, a):
+        """(N, F) at alpha a, g."""
+        cl, cd = self.aero.coefficients(a)
+        return self.normal(a, cl), self.along(a, cd)
+
+    def ratio(self, a):
+        """N/F at alpha a where F > 0, -inf elsewhere (where no climb-angle slope is defined)."""
+        n, f = self.accels(a)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(f > 0.0, n / f, -np.inf)
+
+
+def _normal_and_slope(pts: _Points):
     def fun(a):
-        n, _ = path_accels_g(aero, tau, alpha_e, q, a, theta)
-        return n, normal_accel_slope(tau, q, a, alpha_e, aero.lift_slope(a))
+        return pts.normal(a, pts.aero.coefficients(a)[0]), normal_accel_slope(pts.tau, pts.q, a, pts.alpha_e,
+                                                                              pts.aero.lift_slope(a))
     return fun
 
 
-def _along_and_slope(aero, tau, alpha_e, q, theta):
+def _along_and_slope(pts: _Points):
     def fun(a):
-        _, f = path_accels_g(aero, tau, alpha_e, q, a, theta)
-        return f, along_path_accel_slope(tau, q, a, alpha_e, aero.drag_slope(a))
+        return pts.along(a, pts.aero.coefficients(a)[1]), along_path_accel_slope(pts.tau, pts.q, a, pts.alpha_e,
+                                                                                 pts.aero.drag_slope(a))
     return fun
 
 
-def _ratio_slope(aero, tau, alpha_e, q, theta):
+def _ratio_slope(pts: _Points):
     """a -> (h, dh/da) with h = N' F - N F', the numerator of d(N/F)/d alpha (so its sign)."""
+    aero, tau, alpha_e, q = pts.aero, pts.tau, pts.alpha_e, pts.q
+
     def fun(a):
-        n, f = path_accels_g(aero, tau, alpha_e, q, a, theta)
+        n, f = pts.accels(a)
         dn = normal_accel_slope(tau, q, a, alpha_e, aero.lift_slope(a))
         df = along_path_accel_slope(tau, q, a, alpha_e, aero.drag_slope(a))
         d2n = normal_accel_curvature(tau, q, a, alpha_e, aero.lift_curvature(a))
@@ -87,9 +130,9 @@ def _ratio_slope(aero, tau, alpha_e, q, theta):
     return fun
 
 
-def _level_alpha(aero, tau, alpha_e, q, theta, lo, hi):
+def _level_alpha(pts: _Points, lo, hi):
     """alpha in [lo, hi] with N(alpha) = 0, given N(hi) >= 0 (lo itself where N(lo) >= 0)."""
-    fun = _normal_and_slope(aero, tau, alpha_e, q, theta)
+    fun = _normal_and_slope(pts)
     n_lo, _ = fun(lo)
     root = _safeguarded_newton(fun, lo.copy(), hi.copy(), hi.copy(), -1.0)
     return np.where(n_lo >= 0.0, lo, root)
@@ -128,21 +171,22 @@ def optimum_alpha(aero, tau, alpha_e, q, theta, alpha_max) -> AlphaChoice:
     """
     shape, (q, theta, tau, alpha_e, amax) = _flat(q, theta, tau, alpha_e, alpha_max)
     amin = np.broadcast_to(np.asarray(aero.alpha_min_rad, dtype=float), shape).ravel()
+    pts = _Points.of(aero, tau, alpha_e, q, theta)
     alpha = np.full(q.shape, np.nan)
-    n_hi, f_hi = path_accels_g(aero, tau, alpha_e, q, amax, theta)
+    n_hi, f_hi = pts.accels(amax)
     level = (n_hi >= 0.0) & (f_hi > 0.0)
     if level.any():
         i = np.nonzero(level)[0]
-        sub = aero.take(i)
-        a_level = _level_alpha(sub, tau[i], alpha_e[i], q[i], theta[i], amin[i], amax[i])
-        _, f_level = path_accels_g(sub, tau[i], alpha_e[i], q[i], a_level, theta[i])
+        sub = pts.take(i)
+        a_level = _level_alpha(sub, amin[i], amax[i])
+        f_level = sub.along(a_level, sub.aero.coefficients(a_level)[1])
         ok = f_level > 0.0
         alpha[i[ok]] = a_level[ok]
         level[i[~ok]] = False
     r = np.nonzero(~level)[0]
     if r.size:
-        alpha[r] = _best_ratio_alpha(aero.take(r), tau[r], alpha_e[r], q[r], theta[r], amin[r], amax[r])
-    normal, along = path_accels_g(aero, tau, alpha_e, q, alpha, theta)
+        alpha[r] = _best_ratio_alpha(pts.take(r), amin[r], amax[r])
+    normal, along = pts.accels(alpha)
     return AlphaChoice(alpha.reshape(shape), normal.reshape(shape), along.reshape(shape), level.reshape(shape))
 
 
@@ -158,21 +202,18 @@ def search_grid(aero, amin, amax):
     return grid
 
 
-def _best_ratio_alpha(aero, tau, alpha_e, q, theta, amin, amax):
+def _best_ratio_alpha(pts: _Points, amin, amax):
     """argmax of N/F over alpha in [amin, amax] with F > 0 (NaN where F <= 0 everywhere)."""
-    grid = search_grid(aero, amin, amax)
+    grid = search_grid(pts.aero, amin, amax)
     k, m = grid.shape
-    rep = np.repeat(np.arange(k), m)
-    n, f = path_accels_g(aero.take(rep), tau[rep], alpha_e[rep], q[rep], grid.ravel(), theta[rep])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(f > 0.0, n / f, -np.inf).reshape(k, m)
+    ratio = pts.take(np.repeat(np.arange(k), m)).ratio(grid.ravel()).reshape(k, m)
     best = np.argmax(ratio, axis=1)  # first of equal values: grid[best - 1] < grid[best]
     rows = np.arange(k)
     feasible = np.isfinite(ratio[rows, best])
     mid = grid[rows, best]
     result = mid.copy()
     # The usual answer: N/F still rising into alpha_max, which is then the choice exactly.
-    slope_at_max, _ = _ratio_slope(aero, tau, alpha_e, q, theta)(amax)
+    slope_at_max, _ = _ratio_slope(pts)(amax)
     refine = np.nonzero(feasible & ~((mid == amax) & (slope_at_max >= 0.0)))[0]
     if refine.size:
         j = refine
@@ -181,40 +222,31 @@ def _best_ratio_alpha(aero, tau, alpha_e, q, theta, amin, amax):
         lo, hi = grid[j, i_lo], grid[j, i_hi]
         c = np.clip(best[j], 1, m - 2)  # three samples around the best, inside the grid
         start = _parabola_vertex(*(grid[j, c + d] for d in (-1, 0, 1)), *(ratio[j, c + d] for d in (-1, 0, 1)))
-        result[j] = _refine_max(aero.take(j), tau[j], alpha_e[j], q[j], theta[j], lo, mid[j], hi, amin[j], amax[j],
-                                start)
+        result[j] = _refine_max(pts.take(j), lo, mid[j], hi, amin[j], amax[j], start)
     lost = np.nonzero(~feasible)[0]
     if lost.size:  # no sample has F > 0: F > 0 may still hold on an interval narrower than the samples' spacing
-        found = _narrow_interval_best(aero.take(lost), tau[lost], alpha_e[lost], q[lost], theta[lost], amin[lost],
-                                      amax[lost])
+        found = _narrow_interval_best(pts.take(lost), amin[lost], amax[lost])
         result[lost], feasible[lost] = found, np.isfinite(found)
     return np.where(feasible, result, np.nan)
 
 
-def _narrow_interval_best(aero, tau, alpha_e, q, theta, amin, amax):
+def _narrow_interval_best(pts: _Points, amin, amax):
     """Where F <= 0 at every sample: the largest F over [amin, amax] (F is concave in alpha: one maximum),
     and where it is > 0, the maximum of N/F inside the interval of alpha where F > 0 (N/F falls to -inf
     at its ends): golden section. NaN where F <= 0 at every alpha. This is where a path nears its
     turning point (F -> 0): the interval shrinks to a point, and the law must still find it."""
     def along(a):
-        return path_accels_g(aero, tau, alpha_e, q, a, theta)[1]
+        return pts.along(a, pts.aero.coefficients(a)[1])
 
     a_f = _golden_max(along, amin.copy(), amax.copy())
-    out = np.full(q.shape, np.nan)
+    out = np.full(pts.q.shape, np.nan)
     k = np.nonzero(along(a_f) > 0.0)[0]
     if k.size == 0:
         return out
-    sub = aero.take(k)
-    args = (tau[k], alpha_e[k], q[k], theta[k])
-    lo = _inside_positive_f(sub, *args, a_f[k], amin[k].copy())
-    hi = _inside_positive_f(sub, *args, a_f[k], amax[k].copy())
-
-    def ratio(a):
-        n, f = path_accels_g(sub, *args[:3], a, args[3])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(f > 0.0, n / f, -np.inf)
-
-    out[k] = _golden_max(ratio, lo, hi)
+    sub = pts.take(k)
+    lo = _inside_positive_f(sub, a_f[k], amin[k].copy())
+    hi = _inside_positive_f(sub, a_f[k], amax[k].copy())
+    out[k] = _golden_max(sub.ratio, lo, hi)
     return out
 
 
@@ -227,15 +259,15 @@ def _parabola_vertex(x0, x1, x2, y0, y1, y2):
         return 0.5 * (x0 + x1) - f01 / (2.0 * f012)
 
 
-def _inside_positive_f(aero, tau, alpha_e, q, theta, inner, end):
+def _inside_positive_f(pts: _Points, inner, end):
     """``end`` moved towards ``inner`` (where F > 0) up to F = 0, wherever F <= 0 at ``end``."""
-    _, f_end = path_accels_g(aero, tau, alpha_e, q, end, theta)
+    f_end = pts.along(end, pts.aero.coefficients(end)[1])
     k = np.nonzero(~(f_end > 0.0))[0]
     if k.size == 0:
         return end
     up = end[k] > inner[k]
     lo, hi = np.where(up, inner[k], end[k]), np.where(up, end[k], inner[k])
-    fun = _along_and_slope(aero.take(k), tau[k], alpha_e[k], q[k], theta[k])
+    fun = _along_and_slope(pts.take(k))
     out = end.copy()
     out[k] = _safeguarded_newton(fun, lo, hi, 0.5 * (lo + hi), np.where(up, 1.0, -1.0), xtol=ROOT_XTOL_RAD)
     return out
@@ -245,7 +277,7 @@ ROOT_XTOL_RAD = 1e-12  # the optimum is flat in alpha: N/F there is then exact t
 ONE_SIDE_RAD = 1e-9  # offset for one-sided slopes at a sample (a table row may be a kink)
 
 
-def _refine_max(aero, tau, alpha_e, q, theta, lo, mid, hi, amin, amax, start):
+def _refine_max(pts: _Points, lo, mid, hi, amin, amax, start):
     """The maximum of N/F near the best sample ``mid`` (F > 0 there), its neighbours lo < mid < hi
     enclosing no kink of the model other than possibly ``mid`` itself; ``start`` is a guess.
 
@@ -254,7 +286,7 @@ def _refine_max(aero, tau, alpha_e, q, theta, lo, mid, hi, amin, amax, start):
     (where N/F falls to -inf), then Newton on the slope of N/F inside the bracket; golden section
     on N/F is the last resort where the slope does not change sign across it.
     """
-    slope = _ratio_slope(aero, tau, alpha_e, q, theta)
+    slope = _ratio_slope(pts)
     has_left, has_right = mid > amin, mid < amax
     s_minus, _ = slope(np.where(has_left, mid - ONE_SIDE_RAD, mid))
     s_plus, _ = slope(np.where(has_right, mid + ONE_SIDE_RAD, mid))
@@ -267,11 +299,10 @@ def _refine_max(aero, tau, alpha_e, q, theta, lo, mid, hi, amin, amax, start):
     r = rising[side]
     b_lo = np.where(r, mid[side], lo[side])
     b_hi = np.where(r, hi[side], mid[side])
-    sub = aero.take(side)
-    args = (tau[side], alpha_e[side], q[side], theta[side])
-    b_lo = _inside_positive_f(sub, *args, mid[side], b_lo)
-    b_hi = _inside_positive_f(sub, *args, mid[side], b_hi)
-    fun = _ratio_slope(sub, *args)
+    sub = pts.take(side)
+    b_lo = _inside_positive_f(sub, mid[side], b_lo)
+    b_hi = _inside_positive_f(sub, mid[side], b_hi)
+    fun = _ratio_slope(sub)
     s_lo = np.where(r, s_plus[side], fun(b_lo + ONE_SIDE_RAD)[0])
     s_hi = np.where(r, fun(b_hi - ONE_SIDE_RAD)[0], s_minus[side])
     at_upper = r & (b_hi == amax[side]) & (s_hi >= 0.0)  # still rising at alpha_max
@@ -279,20 +310,13 @@ def _refine_max(aero, tau, alpha_e, q, theta, lo, mid, hi, amin, amax, start):
     out = np.where(at_upper, b_hi, mid[side])
     i = np.nonzero(bracketed)[0]
     if i.size:
-        fi = _ratio_slope(sub.take(i), *(a[i] for a in args))
+        fi = _ratio_slope(sub.take(i))
         guess = start[side][i]
         inside = np.isfinite(guess) & (guess > b_lo[i]) & (guess < b_hi[i])
         out[i] = _safeguarded_newton(fi, b_lo[i], b_hi[i], np.where(inside, guess, 0.5 * (b_lo[i] + b_hi[i])), 1.0,
                                      xtol=ROOT_XTOL_RAD)
     g = np.nonzero(~bracketed & ~at_upper)[0]
     if g.size:
-        sg = sub.take(g)
-
-        def ratio(a):
-            n, f = path_accels_g(sg, *(x[g] for x in args[:3]), a, args[3][g])
-            with np.errstate(divide="ignore", invalid="ignore"):
-                return np.where(f > 0.0, n / f, -np.inf)
-
-        out[g] = _golden_max(ratio, b_lo[g], b_hi[g])
+        out[g] = _golden_max(sub.take(g).ratio, b_lo[g], b_hi[g])
     result[side] = out
     return result

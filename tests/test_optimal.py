@@ -105,6 +105,11 @@ def test_effector_history_holds_a_constant_schedule_and_refuses_bad_ones():
 
 # --- the ski-jump optimum -------------------------------------------------------------------------------
 
+# The tests of the optimum share one solve per aircraft: a module fixture, so they run on one xdist worker
+# (loadgroup), which solves it once, not once on each.
+OPTIMUM = pytest.mark.xdist_group("optimal-speeds")
+
+
 @pytest.fixture(scope="module", params=AIRCRAFT)
 def speeds(request):
     ac = load_aircraft(request.param)
@@ -112,6 +117,7 @@ def speeds(request):
 
 
 @pytest.mark.slow
+@OPTIMUM
 def test_a_optimal_history_flies_open_loop_at_the_optimum_and_fails_half_a_percent_below(speeds):
     sol = speeds.optimal
     assert sol.found, sol.reason
@@ -128,6 +134,7 @@ def test_a_optimal_history_flies_open_loop_at_the_optimum_and_fails_half_a_perce
 
 @pytest.mark.slow
 @pytest.mark.jsbsim
+@OPTIMUM
 def test_a_optimal_history_flies_open_loop_in_jsbsim_too(speeds):
     """The same schedule in JSBSim's model generated from the aircraft file (its own integrators, the effector
     stepped from Python at 480 Hz through a 1 ms servo, so the schedule is followed sample by sample)."""
@@ -143,6 +150,7 @@ def test_a_optimal_history_flies_open_loop_in_jsbsim_too(speeds):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("speeds", ["A-10"], indirect=True)  # one aircraft: the F-16's sink solve takes ~1,300
+@OPTIMUM
 def test_a_sink_allowance_lowers_the_optimum_and_the_replay_keeps_to_it(speeds):  # IPOPT iterations
     """With 5 ft of sink allowed (the running maximum of height in the NLP) the optimum is lower, and flown open
     loop it sinks 5 ft (to the collocation's resolution: the constraint holds at its points) and more than
@@ -158,6 +166,7 @@ def test_a_sink_allowance_lowers_the_optimum_and_the_replay_keeps_to_it(speeds):
 
 
 @pytest.mark.slow
+@OPTIMUM
 def test_b_doubling_the_mesh_moves_the_minimum_by_less_than_1e_4(speeds):
     sol = speeds.optimal
     fine = solve_optimal(OptimalCase(sol.case.flyout, sol.case.tw, Mesh(2 * sol.case.mesh.intervals)),
@@ -167,6 +176,7 @@ def test_b_doubling_the_mesh_moves_the_minimum_by_less_than_1e_4(speeds):
 
 
 @pytest.mark.slow
+@OPTIMUM
 def test_c_ordering_of_the_four_speeds(speeds):
     sol = speeds.optimal
     assert speeds.v_q_optimum_alpha_kt <= sol.v_launch_kt
@@ -182,6 +192,7 @@ def test_c_ordering_of_the_four_speeds(speeds):
 
 
 @pytest.mark.slow
+@OPTIMUM
 def test_d_lifting_the_authority_tends_to_the_q_domain_bound(speeds):
     sol = speeds.optimal
     base = sol.case.flyout
@@ -198,6 +209,7 @@ def test_d_lifting_the_authority_tends_to_the_q_domain_bound(speeds):
 
 
 @pytest.mark.slow
+@OPTIMUM
 def test_reference_following_reaches_the_optimum_within_half_a_percent(speeds):
     """The optimum as a technique: its effector history fed forward and the default controller's dynamic
     inversion closed on its attitude, searched in the time domain like any controller."""
@@ -205,6 +217,7 @@ def test_reference_following_reaches_the_optimum_within_half_a_percent(speeds):
 
 
 @pytest.mark.slow
+@OPTIMUM
 def test_a_solve_that_does_not_converge_is_a_failed_result_in_words(speeds):
     sol = speeds.optimal
     short = solve_optimal(OptimalCase(sol.case.flyout, sol.case.tw, sol.case.mesh, max_iter=2), sol.warm)

@@ -21,7 +21,7 @@ from validation.report.page import (
 )
 from validation.report.pitch_family import Q_EXITS_DEG_S, RAMPS_DEG
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("report-stick")]  # one worker builds the section once
 
 JSBSIM_EXCESS = 2e-4  # the stand-in JSBSim rows' launch speed over the Q domain's
 
