@@ -84,6 +84,12 @@ class _Points:
         return _Points(self.aero.take(i), self.tau[i], self.alpha_e[i], self.q[i], self.theta[i], self.cos_theta[i],
                        self.sin_theta[i])
 
+    def repeat(self, m: int) -> "_Points":
+        """Each point m times in a row (a search grid's samples, point by point)."""
+        k = self.q.size
+        return _Points(self.aero.take(np.repeat(np.arange(k), m)), *(np.repeat(v, m) for v in (
+            self.tau, self.alpha_e, self.q, self.theta, self.cos_theta, self.sin_theta)))
+
     def normal(self, a, cl):
         return normal_accel_g(self.tau, self.q, a, self.theta, self.alpha_e, cl, cos_theta=self.cos_theta)
 
@@ -206,7 +212,7 @@ def _best_ratio_alpha(pts: _Points, amin, amax):
     """argmax of N/F over alpha in [amin, amax] with F > 0 (NaN where F <= 0 everywhere)."""
     grid = search_grid(pts.aero, amin, amax)
     k, m = grid.shape
-    ratio = pts.take(np.repeat(np.arange(k), m)).ratio(grid.ravel()).reshape(k, m)
+    ratio = pts.repeat(m).ratio(grid.ravel()).reshape(k, m)
     best = np.argmax(ratio, axis=1)  # first of equal values: grid[best - 1] < grid[best]
     rows = np.arange(k)
     feasible = np.isfinite(ratio[rows, best])
