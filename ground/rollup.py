@@ -215,11 +215,13 @@ def shortest_deck_run(rollup: Rollup, tw=None, weight_lb=None, atmosphere: Atmos
     ok = bool(found.found[0])
     at = None
     if ok:
-        # the shortest deck run found is interpolated inside the last bracket; fly the passing end
+        # The answer is the bracket's passing end, a deck run that was flown and flies out; the search's root
+        # estimate inside the bracket (where a launch speed is reported) may lie just on the failing side.
         at = fly_rollup(rollup, [float(found.high[0])], tw, weight, atmosphere, method, ground_dt_s, flyout_dt_s,
                         record=[0])
     reason = found.reason[0] + ("" if ok else " (it does not fly out from any deck run up to the limit)")
-    return DeckRun(ok, float(found.value[0]), (float(found.low[0]), float(found.high[0])), flown[0], reason, at)
+    return DeckRun(ok, float(found.high[0]) if ok else math.nan, (float(found.low[0]), float(found.high[0])),
+                   flown[0], reason, at)
 
 
 __all__ = ["DeckRun", "FlyoutResult", "Rollup", "RollupResult", "fly_rollup", "flyout_margin", "shortest_deck_run"]

@@ -73,3 +73,18 @@ def test_shortest_deck_run_is_the_boundary(capsys):
     shorter = 0.99 * s["deck_run_min_ft"]
     code, out, _ = _run(capsys, [*BASE, "--deck-run-ft", f"{shorter:.3f}", "--json"])
     assert code == 0 and json.loads(out)["outcome"] != "flyaway"
+
+
+@pytest.mark.slow
+def test_the_shortest_deck_run_reported_flies_out_when_flown_again(capsys):
+    """The deck run reported is one that was flown and flew out (the bracket's passing end), not the search's
+    root estimate inside the bracket: flown again from the command line, exactly as printed in the JSON, it flies
+    away, and the bracket's failing end does not (a case whose root estimate sank by 3e-7 deg)."""
+    code, out, _ = _run(capsys, [*BASE, "--find-deck-run", "--json"])
+    assert code == 0
+    s = json.loads(out)
+    low, high = s["bracket_ft"]
+    assert s["deck_run_min_ft"] == high and s["outcome"] == "flyaway"
+    for deck_ft, flies in ((s["deck_run_min_ft"], True), (low, False)):
+        code, out, _ = _run(capsys, [*BASE, "--deck-run-ft", repr(deck_ft), "--json"])
+        assert code == 0 and (json.loads(out)["outcome"] == "flyaway") == flies, (deck_ft, out)
