@@ -7,6 +7,7 @@ import pytest
 
 from aircraft import shipped_aircraft_files
 from tests.cli import run_in_process
+from tests.keys import not_in_vocabulary
 
 run = run_in_process
 
@@ -228,6 +229,7 @@ def test_crosscheck_jsbsim_json_and_errors(tmp_path):
             "max_dh_ft"} <= set(data)
     assert abs(data["v_launch_kt_jsbsim"] / data["v_launch_kt_q"] - 1) < 5e-3 and data["max_dtheta_deg"] < 0.1
     assert r.stderr == "" and png.stat().st_size > 20000  # JSBSim itself printed nothing
+    assert not_in_vocabulary(data) == []  # the world studies' and JSBSim's settings' keys too
     r = run("crosscheck", "jsbsim", "--aircraft", "F-15", "--tw", "0.71", "--ramp", "15", "--law", "constant-psi",
             "--stock")
     assert r.returncode == 2 and "use --aircraft F-16" in r.stderr

@@ -14,8 +14,10 @@ import pytest
 
 from aircraft import DEG, InputError, load_aircraft
 from aircraft.constants import G0_FT_S2, kt_to_fps
+from aircraft.files import jsonable
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve
 from sim import Flyout, PitchController
+from tests.keys import not_in_vocabulary
 from validation.jsbsim.compare import crosscheck, crosscheck_figure
 from validation.jsbsim.fly import JsbsimSetup, actuator_step, fly, launch_speed, sim_history
 from validation.jsbsim.model import Planet, model_xml
@@ -239,6 +241,7 @@ def test_stock_crosscheck_gap_sources_agree_with_independent_estimates():
     against the Q domain; the flap-switching effect against the Q domain with the flap locked."""
     r = crosscheck("F-16", 0.57, 15.0, "constant-psi", stock=True, rel_tol=1e-4)
     g = r["gap"]
+    assert not_in_vocabulary(jsonable(dict(r))) == []  # what `crosscheck jsbsim --stock --json` prints
     assert {"v_launch_kt_q", "v_launch_kt_sim", "v_launch_kt_jsbsim", "max_dtheta_deg", "max_dv_kt",
             "max_dh_ft"} <= set(r)
     assert g["thrust_change_with_speed_kt"] > 0 and g["thrust_change_with_speed_kt"] == pytest.approx(

@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from tests.keys import columns_not_in_vocabulary
 from validation.report.checks import DIFFERS, FAIL, PASS
 from validation.report.page import write_report
 
@@ -30,6 +31,7 @@ def test_page_and_tables(data, tmp_path):
         assert section in page
     for path in res.csv_paths:
         assert len(pd.read_csv(path)) > 0, path.name
+        assert columns_not_in_vocabulary(path) == [], path.name
     assert res.passed, [r for r in res.rows if r["result"] == FAIL]
 
 

@@ -12,6 +12,7 @@ import pytest
 from aircraft import load_aircraft
 from aircraft.vocabulary import TERMS, markdown_table
 from tests.cli import run_in_process
+from tests.keys import keys_of
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 F16 = ["--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"]
@@ -21,19 +22,6 @@ def run(capsys, *argv):
     """A command in this process: its exit status, stdout and stderr."""
     done = run_in_process(*argv)
     return done.returncode, done.stdout, done.stderr
-
-
-def keys_of(obj, found=None):
-    """Every key of every object in a JSON document."""
-    found = set() if found is None else found
-    if isinstance(obj, dict):
-        for k, v in obj.items():
-            found.add(k)
-            keys_of(v, found)
-    elif isinstance(obj, list):
-        for v in obj:
-            keys_of(v, found)
-    return found
 
 
 def test_readme_table_is_the_vocabulary():
