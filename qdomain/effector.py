@@ -107,6 +107,9 @@ class _EffectorLaw:
                              "aircraft's pitch model)")
         return self.alpha_trim_rad
 
+    def option_values(self, ramp_rad: float) -> dict:
+        return {k: v for k, v in self.summary(ramp_rad).items() if k in self.options}
+
     def held_attitude(self, ramp_rad: float) -> None:
         return None
 

@@ -62,6 +62,10 @@ class Law(Protocol):
     def summary(self, ramp_rad: float) -> dict:
         """The law's own parameters for output, units in the names."""
 
+    def option_values(self, ramp_rad: float) -> dict:
+        """Each of ``options`` with the value the law flies (what an unset option stands for), in the
+        vocabulary's names: the echo of a command's inputs."""
+
     def held_attitude(self, ramp_rad: float) -> float | None:
         """The pitch attitude the law holds constant, if it holds one."""
 
@@ -136,6 +140,9 @@ class ConstantPitch:
     def summary(self, ramp_rad: float) -> dict:
         return {"psi_deg": deg_out(self.psi(ramp_rad))}
 
+    def option_values(self, ramp_rad: float) -> dict:
+        return self.summary(ramp_rad)
+
     def held_attitude(self, ramp_rad: float) -> float:
         return self.psi(ramp_rad)
 
@@ -204,6 +211,9 @@ class OptimumAlpha:
 
     def summary(self, ramp_rad: float) -> dict:
         return {"alpha_max_deg": deg_out(self.alpha_max_rad)}
+
+    def option_values(self, ramp_rad: float) -> dict:
+        return {**self.summary(ramp_rad), "alpha_trim_deg": deg_out(self.trim_alpha())}
 
     def held_attitude(self, ramp_rad: float) -> None:
         return None

@@ -259,15 +259,23 @@ def _aircraft_defaults(args) -> dict:
         return {}
     try:
         aircraft = load_aircraft(name)
-        out = {"weight_lb": aircraft.weight_lb}
-        if getattr(args, "vary", None) != "tw":
-            out["tw"] = aircraft.nominal_tw
-        ramp = getattr(args, "ramp", None)
+    except SkijumpError:  # the command has failed on its input already
+        return {}
+    out = {"weight_lb": aircraft.weight_lb}
+    vary = getattr(args, "vary", None)
+    if vary != "tw":
+        out["tw"] = aircraft.nominal_tw
+    ramp = getattr(args, "ramp", None)
+    if ramp is None and vary not in (None, "ramp"):  # a family over another quantity, at the default ramp
+        ramp = out["ramp_deg"] = D.RAMP_DEG
+    if getattr(args, "workers", None) is None and "workers" in vars(args) and getattr(args, "scheduler", None) is None:
+        out["workers"] = check_workers(None)
+    try:
         if getattr(args, "law", None) is not None and ramp is not None and _elevator(
                 getattr(args, "elevator_deg", None)) != "best":
-            out.update(_law(args).bind(aircraft).summary(ramp * DEG))
-    except SkijumpError:  # the command has failed on its input already, or the law is searched ("best")
-        return {}
+            out.update(_law(args).bind(aircraft).option_values(ramp * DEG))
+    except SkijumpError:  # the law is refused (the command says so) or searched ("best")
+        pass
     return out
 
 
@@ -284,6 +292,11 @@ def _inputs(args) -> dict:
         if value is None:
             value = defaults.get(key)
         out[key] = str(value) if isinstance(value, Path) else value
+    if isinstance(out.get("values"), list):  # a family's members as numbers, ranges expanded
+        try:
+            out["values"] = _values(out["values"])
+        except SkijumpError:
+            pass
     return dict(sorted(out.items()))
 
 

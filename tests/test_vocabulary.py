@@ -99,6 +99,33 @@ def test_inputs_echo_the_defaults_in_the_vocabulary_names(capsys):
     assert code == 0 and inputs["tw"] == load_aircraft("F-16").nominal_tw and inputs["weight_lb"] == 35000.0
 
 
+
+@pytest.mark.parametrize("argv, want", [
+    # a family over T/W at the default ramp: the ramp and the law's psi there, the members as numbers
+    (["qfamily", "--aircraft", "F-16", "--law", "constant-psi", "--vary", "tw", "--values", "0.5", "0.6:0.7:0.1"],
+     {"ramp_deg": 15.0, "psi_deg": 15.0, "values": [0.5, 0.6, 0.7], "tw": None}),
+    # optimum alpha: alpha_max from the aircraft, alpha_trim = alpha_max when not given
+    (["qsolve", *F16[:-1], "optimum-alpha"], {"alpha_max_deg": 15.0, "alpha_trim_deg": 15.0}),
+    (["qsolve", *F16[:-1], "optimum-alpha", "--alpha-max", "14", "--alpha-trim", "12"],
+     {"alpha_max_deg": 14.0, "alpha_trim_deg": 12.0}),
+    (["qfamily", "--aircraft", "F-16", "--law", "optimum-alpha", "--vary", "tw", "--values", "0.5"],
+     {"alpha_max_deg": 15.0, "alpha_trim_deg": 15.0, "ramp_deg": 15.0}),
+    (["rollup", "--aircraft", "F-16", "--tw", "0.9", "--ramp", "12", "--radius-ft", "600", "--deck-run-ft", "500"],
+     {"weight_lb": 35000.0}),
+    (["montecarlo", *F16, "--margin-kt", "3", "--runs", "50", "--seed", "1", "--quiet"], {"workers": "cores"}),
+])
+def test_inputs_fill_what_the_command_used(argv, want, capsys):
+    """The echo says what was flown, not null, wherever an option's default was used (the review's cases)."""
+    code, out, err = run(capsys, *argv, "--json")
+    assert code == 0, err
+    inputs = json.loads(out)["inputs"]
+    for key, value in want.items():
+        if value == "cores":  # local workers: one per core unless asked
+            assert isinstance(inputs[key], int) and inputs[key] >= 1, inputs[key]
+        else:
+            assert inputs[key] == value, (key, inputs[key])
+
+
 @pytest.mark.parametrize("argv", [
     ["qsolve", *F16], ["qfamily", "--aircraft", "F-16", "--law", "constant-psi", "--vary", "tw", "--values", "0.2",
                        "0.5", "0.7"],
