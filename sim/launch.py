@@ -16,6 +16,7 @@ import numpy as np
 from aircraft import SEA_LEVEL, Atmosphere, InputError, checks
 from aircraft.constants import kt_to_fps
 from aircraft.defaults import DT_S, ENGINE, MAX_SINK_LIMIT_FT, SEARCH_REL_TOL, SPEEDS_PER_ROUND, V_SEARCH_KT
+from aircraft.progress import bar as progress_bar
 from qdomain import Bracketing, QCase, lowest_passing, q_from_airspeed, solve_batch
 
 from .dynamics import Plant
@@ -51,7 +52,7 @@ class LaunchSpeed:
 def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = SEA_LEVEL,
                   max_sink_ft: float = 0.0, method: str = "rk4", dt: float = DT_S, rel_tol: float = SEARCH_REL_TOL,
                   speeds_per_round: int = SPEEDS_PER_ROUND, rho=None, guess_kt=None,
-                  engine: str = ENGINE) -> list[LaunchSpeed]:
+                  engine: str = ENGINE, progress: bool = False) -> list[LaunchSpeed]:
     """Time-domain launch speeds of ``flyout`` for each T/W in ``tw``, searched together.
 
     Parameters
@@ -72,6 +73,8 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
         One first guess per case, kt; by default the Q-domain launch speed.
     engine : {"compiled", "numpy"}
         The RK4 engine (``sim.engine.resolve_engine``).
+    progress : bool
+        Fly-outs flown and their rate on stderr (``aircraft.progress``), a round of the search at a time.
 
     Returns
     -------
@@ -95,6 +98,7 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
     def evaluate(case_index, v_kt):
         runs = Runs(kt_to_fps(v_kt), tw[case_index], weight[case_index], rho[case_index])
         met = fly_batch(search, runs, dt=dt, engine=engine) if method == "rk4" else fly_dop853(search, runs).metrics
+        bar.update(len(v_kt))
         return pass_margin(met, max_sink_ft)
 
     if guess_kt is None:
@@ -104,7 +108,8 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
                           else 0.5 * sum(V_SEARCH_KT) for q, r in zip(qs, rho, strict=True)])
     else:
         guess = np.broadcast_to(np.asarray(guess_kt, dtype=float), (n,)).copy()
-    found = lowest_passing(evaluate, guess, Bracketing(), rel_tol, speeds_per_round)
+    with progress_bar(None, "launch-speed search", "fly-outs", progress) as bar:
+        found = lowest_passing(evaluate, guess, Bracketing(), rel_tol, speeds_per_round)
     # F at the law's trim point (the exit speed does not enter it): below zero no fly-out can complete
     trim_along_g = Plant.of(search, Runs(np.full(n, kt_to_fps(V_SEARCH_KT[0])), tw, weight, rho)).trim_along_g
     out = []

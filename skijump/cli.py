@@ -413,7 +413,7 @@ def cmd_launch_speed(args, outputs: OutputSet):
         atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
         found = launch_speed(flyout, args.tw, weight_lb=args.weight_lb, atmosphere=atmosphere,
                              max_sink_ft=args.max_sink_ft, method=_time(args, "integrator"), dt=_time(args, "dt"),
-                             engine=_time(args, "engine"))
+                             engine=_time(args, "engine"), progress=not args.quiet)
         if not found.found:
             raise InfeasibleError(found.reason)
         summary = {**found.summary(), "ramp_deg": args.ramp, "weight_lb": found.weight_lb,
@@ -698,6 +698,11 @@ def _add_flight(p):
     _add_condition(p)
 
 
+def _add_quiet(p):
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: a bar on a terminal, "
+                   f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
+
+
 def _add_errors(p, runs_default=None):
     p.add_argument("--runs", type=whole, required=runs_default is None, default=runs_default,
                    help="number of runs" + ("" if runs_default is None else f" (default {runs_default:,})"))
@@ -717,8 +722,7 @@ def _add_errors(p, runs_default=None):
     p.add_argument("--workers", type=whole, help="local worker processes (default: one per core)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="a Dask scheduler (tcp://host:8786) instead of local workers (default: local)")
-    p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: a bar on a terminal, "
-                   f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
+    _add_quiet(p)
 
 
 def _add_q_sink(p):
@@ -744,8 +748,7 @@ def _add_report_options(p):
                    help="where the sections' results are kept, keyed by their inputs and the code's version "
                         "(default: $XDG_CACHE_HOME/skijump or ~/.cache/skijump)")
     p.add_argument("--no-cache", action="store_true", help="compute every section afresh and keep nothing")
-    p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: a bar on a terminal, "
-                   f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
+    _add_quiet(p)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -804,6 +807,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="allowed height loss, ft (default 0: theta never below zero); with --method q for the laws "
                         "that set the effector (stick-fixed, scheduled)")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
+    _add_quiet(p)
     p.set_defaults(func=cmd_launch_speed)
 
     p = sub.add_parser("montecarlo", help="thrust, weight, speed and temperature errors around a fly-out")
@@ -832,8 +836,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("figures", help="the report's figures 1-33, regenerated from the Q-domain solver")
     p.add_argument("--out", type=path, required=True, help="folder for fig01.png ... fig33.png")
     p.add_argument("--numbers", type=whole, nargs="+", metavar="N", help="only these figures (1-33; default all)")
-    p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: a bar on a terminal, "
-                   f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
+    _add_quiet(p)
     p.set_defaults(func=cmd_figures)
 
     p = sub.add_parser("crosscheck", help="cross-checks against an independent reference")
@@ -853,8 +856,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "generated from the aircraft file")
     p.add_argument("--verbose", action="store_true", help="let JSBSim print its messages")
     p.add_argument("--json", action="store_true", help=JSON_HELP)
-    p.add_argument("--quiet", action="store_true", help="no progress on stderr (default: a bar on a terminal, "
-                   f"a line every {D.PROGRESS_LINE_EVERY_S:g} s elsewhere)")
+    _add_quiet(p)
     p.add_argument("--plot", type=png_path, metavar="PATH.png", help="the two fly-outs against time")
     p.set_defaults(func=cmd_crosscheck, psi=None, alpha_trim=None, weight_lb=None, altitude_ft=0.0,
                    temp_offset_c=0.0)

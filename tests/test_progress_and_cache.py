@@ -29,6 +29,21 @@ def test_progress_away_from_a_terminal_is_whole_lines_on_stderr():
     assert "2,000/2,000 runs (100 %)" in lines[-1] or "2000/2000 runs (100 %)" in lines[-1]
 
 
+def test_a_time_domain_launch_speed_search_shows_the_fly_outs_it_flies():
+    """launch-speed --method time (a DOP853 search takes minutes): fly-outs flown on stderr, JSON alone on stdout;
+    --quiet silences it."""
+    argv = ["launch-speed", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi", "--method",
+            "time", "--json"]
+    r = run(*argv)
+    assert r.returncode == 0, r.stderr
+    found = json.loads(r.stdout)
+    lines = r.stderr.strip().splitlines()
+    assert lines and all(line.startswith("launch-speed search: ") for line in lines), r.stderr
+    assert f"{found['flyouts']} fly-outs" in lines[-1], (lines[-1], found["flyouts"])
+    quiet = run(*argv, "--quiet")
+    assert quiet.returncode == 0 and quiet.stderr == "" and json.loads(quiet.stdout) == found
+
+
 def test_quiet_prints_no_progress():
     r = run(*MC, "--quiet")
     assert r.returncode == 0 and r.stderr == ""
