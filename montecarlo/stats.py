@@ -16,7 +16,10 @@ def wilson_interval(failures, runs, z: float = Z95):
     denom = 1.0 + z * z / n
     centre = (p + z * z / (2.0 * n)) / denom
     half = z * np.sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / denom
-    return np.clip(centre - half, 0.0, 1.0), np.clip(centre + half, 0.0, 1.0)
+    # with no failure (or no success) the end is 0 (1) exactly: centre and half are then equal, but rounded
+    low = np.where(k == 0, 0.0, np.clip(centre - half, 0.0, 1.0))
+    high = np.where(k == n, 1.0, np.clip(centre + half, 0.0, 1.0))
+    return (low, high) if low.ndim else (float(low), float(high))
 
 
 def min_runs_to_show(p_fail: float, z: float = Z95) -> int:

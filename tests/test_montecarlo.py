@@ -84,6 +84,12 @@ def test_wilson_interval_textbook_values():
     assert lo == 0.0 and hi == pytest.approx(1.959964 ** 2 / (10 + 1.959964 ** 2), rel=1e-6)
     lo, hi = wilson_interval(5, 10)
     assert (lo, hi) == (pytest.approx(0.23659, abs=1e-5), pytest.approx(0.76341, abs=1e-5))
+    # no failure: the lower end is 0 exactly at any number of runs (rounding left 8.7e-19 at 400 runs, and a
+    # non-zero end at 933 of the first 5,000 counts); every run failing: the upper end is 1 (was 1 - 1.1e-16)
+    for n in (3, 400, 10_000, 38_411, 10**8):
+        assert wilson_interval(0, n)[0] == 0.0 and wilson_interval(n, n)[1] == 1.0
+    lo, hi = wilson_interval(np.array([0, 3, 10_000]), 10_000)
+    assert lo[0] == 0.0 and 0 < lo[1] < 3e-4 < hi[1] and hi[2] == 1.0
 
 
 @pytest.mark.slow
