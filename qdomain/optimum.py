@@ -179,8 +179,11 @@ def optimum_alpha(aero, tau, alpha_e, q, theta, alpha_max) -> AlphaChoice:
     amin = np.broadcast_to(np.asarray(aero.alpha_min_rad, dtype=float), shape).ravel()
     pts = _Points.of(aero, tau, alpha_e, q, theta)
     alpha = np.full(q.shape, np.nan)
-    n_hi, f_hi = pts.accels(amax)
-    level = (n_hi >= 0.0) & (f_hi > 0.0)
+    # Level flight is possible where N >= 0 at alpha_max (N rises with alpha, so N = 0 at some alpha <= alpha_max)
+    # and F > 0 at that alpha; F at alpha_max itself does not enter: above the trim speed of alpha_max (an
+    # alpha_trim below alpha_max) the drag at alpha_max exceeds the thrust while level flight is easy.
+    n_hi = pts.normal(amax, pts.aero.coefficients(amax)[0])
+    level = n_hi >= 0.0
     if level.any():
         i = np.nonzero(level)[0]
         sub = pts.take(i)

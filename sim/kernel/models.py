@@ -665,8 +665,7 @@ def optimum_alpha_1(law, aero, tau, alpha_e, q, theta):
     st, ct = sincos(theta)
     amin, amax = law.alpha_min_rad, law.alpha_max_rad
     n_hi = tau * law.max_sin + law.max_cl * q - ct
-    f_hi = tau * law.max_cos - law.max_cd * q - st
-    if n_hi >= 0.0 and f_hi > 0.0:  # level flight is possible: N = 0
+    if n_hi >= 0.0:  # level flight may be possible: N = 0 at some alpha <= alpha_max, if F > 0 there
         if _eval(_NORMAL, aero, tau, alpha_e, q, amin, ct, st)[0] >= 0.0:
             a = amin
         else:
@@ -719,9 +718,8 @@ def optimum_alpha_rows(law, aero, alpha_e, w, n, lanes, tau_row, q_row, theta_ro
         st, ct = sincos(theta)
         w[st_r + i], w[ct_r + i] = st, ct
         n_hi = tau * law.max_sin + law.max_cl * q - ct
-        f_hi = tau * law.max_cos - law.max_cd * q - st
         trimmed = q >= w[qt_o + i]
-        level = (n_hi >= 0.0) & (f_hi > 0.0)
+        level = n_hi >= 0.0
         at_min = (tau * sn_min + cl_min * q - ct) >= 0.0
         use_newton = (not trimmed) & level & (not at_min)
         mode = _TRIMMED if trimmed else (_NEWTON if use_newton else (_LEVEL_FOUND if level else _RATIO_SEARCH))
