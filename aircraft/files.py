@@ -2,7 +2,8 @@
 
 Every file the project writes goes through :func:`write_atomic` (or :class:`AtomicFile` when it is
 streamed): the content goes to a temporary file of a unique name in the target's folder, which is
-renamed over the target only when complete. A folder written as one thing (the report) is an
+renamed over the target only when complete (a device or a named pipe, which a rename would destroy, has the
+complete bytes copied into it instead). A folder written as one thing (the report) is an
 :class:`AtomicFolder`: written beside the target and swapped in whole. A command's outputs are one
 :class:`OutputSet`, committed together at its end.
 """
@@ -10,9 +11,11 @@ renamed over the target only when complete. A folder written as one thing (the r
 import contextlib
 import math
 import os
+import re
 import shutil
 import signal
 import stat
+import sys
 import tempfile
 from pathlib import Path
 
@@ -34,25 +37,41 @@ class AtomicFile:
     The path is checked when the file is made, before any work: an empty path, a folder, a path under a
     file or one that cannot be written is an InputError naming ``parameter``. A symbolic link is written
     through (its target is replaced, the link stays). Two writers of the same path each have their own
-    temporary: the last to commit wins, whole."""
+    temporary: the last to commit wins, whole.
+
+    An existing target that is not a regular file (a character or block device such as /dev/null or a
+    terminal, a named pipe, a shell's ``>(...)``), or an open descriptor (/dev/stdout, whatever it is), is
+    ``streamed``: it cannot be replaced by a rename without destroying it, so the temporary is made in the
+    system's temporary folder and its bytes are copied into the target, opened for writing, on :meth:`commit`."""
 
     def __init__(self, path, parameter: str = "path"):
         if str(path).strip() == "":
             raise InputError(f"`{parameter}` '' is not allowed: give the path of a file")
         given = Path(path)
-        target = given.resolve() if given.is_symlink() else given
-        self.path, self.parameter = target, parameter
-        if target.is_dir():
-            raise InputError(f"`{parameter}` '{given}' is a folder: give the path of a file")
-        _checked_parent(given, target, parameter)
+        self.parameter = parameter
+        self.streamed = _is_special(given)
+        if self.streamed:  # written through its own name: /dev/stdout resolves to a pipe that has no path
+            if not os.access(given, os.W_OK):
+                raise InputError(f"`{parameter}` '{given}' cannot be written (permission denied)")
+            self.path, folder = given, None
+        else:
+            target = given.resolve() if given.is_symlink() else given
+            self.path = target
+            if target.is_dir():
+                raise InputError(f"`{parameter}` '{given}' is a folder: give the path of a file")
+            _checked_parent(given, target, parameter)
+            folder = target.parent
         try:
-            fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
+            fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".part", dir=folder)
         except OSError as exc:
             raise InputError(f"`{parameter}` '{given}' cannot be written ({exc.strerror})") from None
         os.close(fd)
         self.tmp = Path(tmp)
 
     def commit(self) -> None:
+        if self.streamed:
+            self._copy_in()
+            return
         try:
             os.chmod(self.tmp, 0o666 & ~_umask())  # mkstemp makes it private; give it the usual mode of a new file
             os.replace(self.tmp, self.path)
@@ -60,8 +79,54 @@ class AtomicFile:
             raise RuntimeFailure(f"the temporary file {self.tmp} disappeared before it could be renamed over "
                                  f"{self.path}: {self.path} was not written") from None
 
+    def _copy_in(self) -> None:
+        """The finished temporary's bytes into the device, pipe or descriptor (opening a pipe waits for its
+        reader), appended (a descriptor that is a regular file keeps what the command printed into it first); a
+        reader that went away is a BrokenPipeError (the command ends quietly, as for its stdout)."""
+        sys.stdout.flush()  # what the command printed comes first when the target is its own stdout
+        try:
+            with open(self.tmp, "rb") as source, open(self.path, "ab") as sink:
+                shutil.copyfileobj(source, sink)
+        except BrokenPipeError:
+            raise
+        except OSError as exc:
+            raise RuntimeFailure(f"{self.path} could not be written ({exc.strerror})") from None
+        finally:
+            self.tmp.unlink(missing_ok=True)
+
     def abort(self) -> None:
         self.tmp.unlink(missing_ok=True)
+
+
+def _is_special(path: Path) -> bool:
+    """Whether ``path`` is written into rather than replaced: an existing target (through symbolic links) that is
+    neither a regular file nor a folder, or an open descriptor (/dev/stdout, /dev/fd/N, /proc/self/fd/N: a
+    rename would replace the file the shell opened, losing what the command prints into it)."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:  # nothing there yet (or under a file: said where the path is checked)
+        return False
+    return not (stat.S_ISREG(mode) or stat.S_ISDIR(mode)) or _through_a_descriptor(path)
+
+
+def _through_a_descriptor(path: Path) -> bool:
+    """Whether ``path``'s chain of symbolic links passes through a process's descriptor folder /proc/PID/fd."""
+    for _ in range(40):  # the kernel's own limit on a chain of links
+        if re.fullmatch(r"/proc/[^/]+/fd", os.path.realpath(path.parent)):
+            return True
+        if not path.is_symlink():
+            return False
+        path = path.parent / os.readlink(path)
+    return False
+
+
+def same_file(a, b) -> bool:
+    """Whether two paths name one file: the same file on disk (through symbolic links and hard links), or,
+    where either does not exist yet, the same path once resolved."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return Path(a).resolve() == Path(b).resolve()
 
 
 def _checked_parent(given: Path, target: Path, parameter: str) -> None:
@@ -82,6 +147,7 @@ class AtomicFolder:
     so that no file of the user's is ever removed. A symbolic link is written through."""
 
     MANIFEST = ".skijump-files"
+    streamed = False  # always renamed into place (see AtomicFile)
 
     def __init__(self, path, parameter: str = "path", earlier=None):
         """``earlier``: a test ``folder -> bool`` for a folder an earlier version wrote without a list of its
@@ -161,22 +227,57 @@ class OutputSet:
     """Every file one command writes, committed together. ``reserve`` checks a path and makes its temporary
     (before the work: a bad path fails before anything is computed); the command writes into ``.tmp``;
     ``commit`` renames them all into place at the end. On any failure (``abort``, or leaving the ``with``
-    block by an exception, an interrupt included) no file is written and no temporary is left."""
+    block by an exception, an interrupt included) no file is written and no temporary is left.
+
+    ``read`` names the command's input files: an output that is one of them, or that is another output of
+    the set (through symbolic links too), is an InputError when it is reserved."""
 
     def __init__(self):
         self.files: list[AtomicFile | AtomicFolder] = []
+        self.inputs: list[tuple[Path, str]] = []
+
+    def read(self, path, parameter: str, what: str | None = None) -> None:
+        """``path`` is an input of the command, given to ``parameter``; ``what`` says what it is when it is not
+        that parameter's own file (default: "the file given to `parameter`")."""
+        what = what or f"the file given to `{parameter}`"
+        for f in self.files:
+            if same_file(f.path, path):
+                raise InputError(f"`{f.parameter}` '{f.path}' is not allowed: it is {what}, an input of the "
+                                 "command: give the output another path")
+        self.inputs.append((Path(path), what))
+
+    def _check_new(self, path, parameter: str) -> None:
+        for given, what in self.inputs:
+            if same_file(given, path):
+                raise InputError(f"`{parameter}` '{path}' is not allowed: it is {what}, an input of the command: "
+                                 "give the output another path")
+        for f in self.files:
+            if same_file(f.path, path):
+                raise InputError(f"`{parameter}` '{path}' is not allowed: it is the file given to `{f.parameter}` "
+                                 "too: give each output its own path")
 
     def reserve(self, path, parameter: str = "path") -> AtomicFile:
+        self._check_new(path, parameter)
         f = AtomicFile(path, parameter)
         self.files.append(f)
         return f
 
     def reserve_folder(self, path, parameter: str = "path", earlier=None) -> AtomicFolder:
+        self._check_new(path, parameter)
         f = AtomicFolder(path, parameter, earlier)
         self.files.append(f)
         return f
 
     def commit(self) -> None:
+        # devices and pipes first, interruptible (opening a pipe waits for its reader; they cannot be taken
+        # back, and a failure there leaves the renamed files unwritten)
+        try:
+            for f in [f for f in self.files if f.streamed]:
+                f.commit()
+                self.files.remove(f)
+        except BaseException:
+            self.abort()
+            raise
         # the renames are not interrupted half-way: SIGINT and SIGTERM wait until they are done
         blocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
         try:

@@ -95,6 +95,7 @@ class _Reader:
     def __init__(self, path: Path, doc: dict):
         self.path, self.doc = path, doc
         self.sources: dict[str, str] = {}
+        self.data_files: dict[str, Path] = {}
 
     def fail(self, field: str, problem: str):
         raise AircraftFileError(f"aircraft file '{self.path}': {field}: {problem}")
@@ -159,6 +160,7 @@ class _Reader:
         if not target.is_file():
             self.fail(name, f"data file '{target}' not found")
         self.sources[name] = entry["source"]
+        self.data_files[name] = target
         return target
 
     def csv_columns(self, field: str, path: Path, columns: list[str]) -> dict[str, np.ndarray]:
@@ -334,6 +336,7 @@ def load_aircraft_file(path: str | Path) -> Aircraft:
         wing_area_ft2=values["wing_area_ft2"], mean_chord_ft=values["mean_chord_ft"],
         alpha_stall_rad=values["alpha_stall_deg"] * DEG, aero=aero, iyy_slug_ft2=values["iyy_slug_ft2"],
         pitch=pitch, thrust_table=thrust_table, gear=gear, sources=dict(r.sources), path=path,
+        data_files=dict(r.data_files),
     )
 
 

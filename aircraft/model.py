@@ -45,7 +45,9 @@ class Aircraft:
     ``nominal_tw`` is the T/W the report flies this aircraft at (its rounded value of thrust/weight).
     ``thrust_angle_rad`` is alpha_e, the thrust line above the fuselage reference line.
     ``iyy_slug_ft2``, ``pitch`` and ``gear`` may be absent (the Q domain needs none of them).
-    ``sources`` maps each field (as written in the file, e.g. ``aero.cd0``) to its source.
+    ``sources`` maps each field (as written in the file, e.g. ``aero.cd0``) to its source; ``path`` is the
+    file it was read from and ``data_files`` the tables that file names (field -> path, e.g.
+    ``propulsion.thrust_table``).
     """
 
     name: str
@@ -64,6 +66,7 @@ class Aircraft:
     gear: LandingGear | None = None
     sources: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
     path: Path | None = field(default=None, compare=False)
+    data_files: Mapping[str, Path] = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def wing_loading_psf(self) -> float:

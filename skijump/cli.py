@@ -54,7 +54,8 @@ FLAGS = {
     "speed_sigma_kt": "--speed-error-sigma-kt", "temp_sigma_c": "--temp-offset-sigma-c", "stock": "--stock",
     "vary": "--vary", "values": "--values", "intervals": "--nodes",
     "elevator_deg": "--elevator-deg", "delta_rad": "--elevator-deg", "elevator_schedule": "--elevator-schedule",
-    "alpha_exit_deg": "--alpha-exit", "q_exit_deg_s": "--q-exit",
+    "alpha_exit_deg": "--alpha-exit", "q_exit_deg_s": "--q-exit", "aircraft": "--aircraft",
+    "ramp_profile": "--ramp-profile", "cache_dir": "--cache-dir",
 }
 """Library parameter -> command-line flag: an input error names `parameter`; the command line shows its flag."""
 
@@ -242,6 +243,22 @@ def _csv(frame, target) -> None:
     output.write_frame_csv(frame, target.tmp)
 
 
+def _reserve(args, outputs: OutputSet, *names) -> list:
+    """The command's output files ``names`` (argparse destinations) reserved in ``outputs`` (None for one not
+    asked for), once its input files are named there, so that no output replaces one: the aircraft file and
+    the tables it names, the elevator schedule, a ramp profile table."""
+    if getattr(args, "aircraft", None) is not None:
+        aircraft = load_aircraft(args.aircraft)
+        outputs.read(aircraft.path, "aircraft")
+        for field, table in aircraft.data_files.items():
+            outputs.read(table, "aircraft", f"the table {field} of the aircraft file given to `aircraft`")
+    if getattr(args, "elevator_schedule", None) is not None:
+        outputs.read(args.elevator_schedule, "elevator_schedule")
+    if getattr(args, "ramp_profile", "arc") != "arc":
+        outputs.read(args.ramp_profile, "ramp_profile")
+    return [outputs.reserve(getattr(args, name), name) if getattr(args, name) else None for name in names]
+
+
 INPUT_KEYS = {"ramp": "ramp_deg", "psi": "psi_deg", "alpha_max": "alpha_max_deg", "alpha_trim": "alpha_trim_deg",
               "alpha_exit": "alpha_exit_deg", "q_exit": "q_exit_deg_s", "t_max": "t_max_s", "dt": "dt_s",
               "p_fail": "p_fail_target"}
@@ -294,7 +311,7 @@ def _print_json(args, result) -> None:
 
 
 def cmd_qsolve(args, outputs: OutputSet):
-    csv = outputs.reserve(args.csv, "csv") if args.csv else None
+    [csv] = _reserve(args, outputs, "csv")
     case = _case(args, args.tw, args.ramp)
     sol = solve(case, max_sink_ft=args.max_sink_ft, engine=_q_engine(args))
     if not sol.feasible:
@@ -306,7 +323,7 @@ def cmd_qsolve(args, outputs: OutputSet):
 
 
 def cmd_qfamily(args, outputs: OutputSet):
-    csv = outputs.reserve(args.csv, "csv") if args.csv else None
+    [csv] = _reserve(args, outputs, "csv")
     values = _values(args.values)
     if args.vary == "tw" and args.tw is not None:
         raise InputError("--vary tw takes its T/W values from --values; give --ramp, not --tw")
@@ -364,8 +381,7 @@ def _effector_summary(flyout) -> dict:
 
 
 def cmd_simulate(args, outputs: OutputSet):
-    csv = outputs.reserve(args.csv, "csv") if args.csv else None
-    plot = outputs.reserve(args.plot, "plot") if args.plot else None
+    csv, plot = _reserve(args, outputs, "csv", "plot")
     flyout = _flyout(args)
     atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
     runs = Runs.nominal(flyout, [args.v_exit_kt], args.tw, args.weight_lb, atmosphere)
@@ -419,7 +435,7 @@ def _study(args, **nominal):
 
 
 def cmd_montecarlo(args, outputs: OutputSet):
-    plot = outputs.reserve(args.plot, "plot") if args.plot else None
+    [plot] = _reserve(args, outputs, "plot")
     study, v_q = _study(args, margin_kt=args.margin_kt, v_exit_kt=args.v_exit_kt)
     result = run_study(study, chunk_runs=args.chunk_runs, workers=args.workers, scheduler=args.scheduler,
                        out=args.out, progress=not args.quiet, v_launch_kt_q=v_q, outputs=outputs,
@@ -432,8 +448,7 @@ def cmd_montecarlo(args, outputs: OutputSet):
 
 
 def cmd_margin(args, outputs: OutputSet):
-    csv = outputs.reserve(args.csv, "csv") if args.csv else None
-    plot = outputs.reserve(args.plot, "plot") if args.plot else None
+    csv, plot = _reserve(args, outputs, "csv", "plot")
     study, _ = _study(args)
     result = margin_study(study, args.p_fail, workers=args.workers, scheduler=args.scheduler,
                           progress=not args.quiet, engine=_time(args, "engine"))
@@ -457,7 +472,7 @@ def cmd_figures(args, outputs: OutputSet):
 
 def cmd_crosscheck(args, outputs: OutputSet):
     from validation.jsbsim.compare import crosscheck
-    plot = outputs.reserve(args.plot, "plot") if args.plot else None
+    [plot] = _reserve(args, outputs, "plot")
     if args.stock and load_aircraft(args.aircraft).name != "F-16":
         raise InputError("--stock flies JSBSim's shipped f16: use --aircraft F-16")
     case = _case(args, args.tw, args.ramp)  # the inputs' own checks (exit 2), before JSBSim starts
@@ -524,8 +539,7 @@ def cmd_rollup(args, outputs: OutputSet):
 
     if args.find_deck_run == (args.deck_run_ft is not None):
         raise InputError("give --deck-run-ft L, or --find-deck-run for the shortest deck run (one of them)")
-    csv = outputs.reserve(args.csv, "csv") if args.csv else None
-    plot = outputs.reserve(args.plot, "plot") if args.plot else None
+    csv, plot = _reserve(args, outputs, "csv", "plot")
     aircraft = load_aircraft(args.aircraft)
     profile = profile_of(args.ramp_profile, None if args.ramp is None else args.ramp * DEG, args.radius_ft,
                          args.ramp_length_ft)
@@ -597,8 +611,7 @@ def _add_rollup(sub):
 
 
 def cmd_optimal(args, outputs: OutputSet):
-    csv = outputs.reserve(args.csv, "csv") if args.csv else None
-    plot = outputs.reserve(args.plot, "plot") if args.plot else None
+    csv, plot = _reserve(args, outputs, "csv", "plot")
     from optimal import Mesh, OptimalCase, four_speeds
 
     aircraft = load_aircraft(args.aircraft)

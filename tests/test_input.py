@@ -4,9 +4,13 @@ at every numeric flag of every command."""
 
 import argparse
 import json
+import os
 import signal
+import stat
 import subprocess
 import sys
+import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -14,6 +18,7 @@ import pandas as pd
 import pytest
 
 from aircraft import AtomicFile, AtomicFolder, InputError, OutputSet, RuntimeFailure, shipped_aircraft_files
+from ground.ramp import shipped_profiles
 from skijump.cli import build_parser, finite, whole
 from tests.cli import run_in_process
 
@@ -283,6 +288,124 @@ def test_a_symlink_is_written_through(tmp_path):
     code, _, err = run_here(["qsolve", *A, "--law", "constant-psi", "--csv", str(link)])
     assert code == 0, err
     assert link.is_symlink() and link.resolve() == real and "theta_deg" in real.read_text()
+
+
+
+QSOLVE = ["qsolve", *A, "--law", "constant-psi"]
+
+
+def test_a_named_pipe_is_written_into_not_replaced(tmp_path):
+    """A FIFO given as an output stays a FIFO; its reader gets exactly the CSV a regular file would hold, and no
+    temporary is left beside it."""
+    code, _, err = run_here([*QSOLVE, "--csv", str(tmp_path / "regular.csv")])
+    assert code == 0, err
+    fifo = tmp_path / "pipe.csv"
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_bytes()), daemon=True)
+    reader.start()
+    code, _, err = run_here([*QSOLVE, "--csv", str(fifo)])
+    reader.join(timeout=60)
+    assert code == 0, err
+    assert not reader.is_alive(), "the reader never got an end of file: the pipe was not written into"
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+    assert got == [(tmp_path / "regular.csv").read_bytes()] and b"theta_deg" in got[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe.csv", "regular.csv"]
+
+
+def test_dev_null_is_written_into_and_stays_a_device():
+    """/dev/null as an output: its temporary is in the system's temporary folder (never beside the device, never
+    renamed over it: checked first, so that a regression cannot replace /dev/null), the command succeeds and
+    /dev/null is still a character device."""
+    guard = AtomicFile("/dev/null", "csv")
+    guard.abort()
+    assert guard.streamed and guard.tmp.parent == Path(tempfile.gettempdir())
+    code, out, err = run_here([*QSOLVE, "--csv", "/dev/null"])
+    assert code == 0, err
+    assert "F-15" in out and stat.S_ISCHR(os.stat("/dev/null").st_mode)
+
+
+@pytest.mark.parametrize("into", ["pipe", "file"])
+def test_dev_stdout_is_written_after_what_the_command_prints(tmp_path, into):
+    """/dev/stdout, a pipe or a regular file the shell opened: the CSV follows the printed text there (the file
+    is not replaced by a rename, which would lose the text)."""
+    if into == "pipe":
+        done = run(*QSOLVE, "--csv", "/dev/stdout")
+        assert done.returncode == 0, done.stderr
+        stdout = done.stdout
+    else:
+        with open(tmp_path / "out.txt", "w") as out:
+            done = subprocess.run([sys.executable, "-m", "skijump.cli", *QSOLVE, "--csv", "/dev/stdout"], stdout=out,
+                                  stderr=subprocess.PIPE, text=True, timeout=600)
+        assert done.returncode == 0, done.stderr
+        stdout = (tmp_path / "out.txt").read_text()
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["out.txt"]
+    text, _, csv = stdout.partition("q_nd,v_kt,theta_deg")
+    assert "F-15" in text and "theta_deg" not in text and len(csv.splitlines()) > 10
+
+
+def _input_files(tmp_path):
+    """An aircraft file with its own thrust table, an elevator schedule and a ramp profile, in ``tmp_path``."""
+    jet = Path(_variant(tmp_path, 'file = "shipped:f16_thrust.csv"', 'file = "thrust.csv"'))
+    (tmp_path / "thrust.csv").write_text("airspeed_kt,thrust_ratio\n0,1.03\n400,0.9\n")
+    (tmp_path / "s.csv").write_text("q,delta_deg\n0.5,-2\n1.0,-3\n")
+    (tmp_path / "ramp.csv").write_bytes(Path(shipped_profiles()["arc_12deg_r600"]).read_bytes())
+    (tmp_path / "link.csv").symlink_to(jet)
+    return jet
+
+
+@pytest.mark.parametrize("argv, flag, output", [
+    (["qsolve", "--aircraft", "{jet}", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"], "--aircraft",
+     ["--csv", "{jet}"]),
+    (["qsolve", "--aircraft", "{jet}", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"], "--aircraft",
+     ["--csv", "{dir}/link.csv"]),
+    (["qsolve", "--aircraft", "{jet}", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"],
+     "propulsion.thrust_table of the aircraft file given to --aircraft", ["--csv", "{dir}/thrust.csv"]),
+    (["simulate", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "scheduled", "--elevator-schedule",
+      "{dir}/s.csv", "--v-exit-kt", "120"], "--elevator-schedule", ["--csv", "{dir}/s.csv"]),
+    (["rollup", "--aircraft", "F-16", "--ramp-profile", "{dir}/ramp.csv", "--deck-run-ft", "300"], "--ramp-profile",
+     ["--csv", "{dir}/ramp.csv"]),
+    ([*MC, "--aircraft", "{jet}", "--runs", "20"], "--aircraft", ["--out", "{dir}/link.csv"]),
+])
+def test_an_output_never_replaces_an_input(tmp_path, argv, flag, output):
+    jet = _input_files(tmp_path)
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    fill = [a.format(jet=jet, dir=tmp_path) for a in [*argv, *output]]
+    code, _, err = run_here(fill)
+    one_line_error(code, err, 2, f"{output[0]} ")
+    assert f"is the file given to {flag}" in err or f"the table {flag}" in err, err
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
+
+
+@pytest.mark.parametrize("argv", [
+    ["simulate", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi", "--v-exit-kt", "110"],
+    ["margin", *A, "--law", "optimum-alpha", "--p-fail", "0.1", "--runs", "40"],
+    ["rollup", "--aircraft", "F-16", "--tw", "0.9", "--ramp", "12", "--radius-ft", "600", "--deck-run-ft", "300"],
+])
+@pytest.mark.parametrize("through_a_link", [False, True])
+def test_two_outputs_of_one_command_cannot_be_one_file(tmp_path, argv, through_a_link):
+    if through_a_link:
+        (tmp_path / "lnk.png").symlink_to(tmp_path / "a.csv")
+        paths = [tmp_path / "a.csv", tmp_path / "lnk.png"]
+    else:
+        paths = [tmp_path / "outs" / "same.png"] * 2
+    code, _, err = run_here([*argv, "--csv", str(paths[0]), "--plot", str(paths[1])])
+    one_line_error(code, err, 2, "--plot")
+    assert "is the file given to --csv" in err, err
+    assert sorted(p.name for p in tmp_path.rglob("*")) == (["lnk.png"] if through_a_link else ["outs"])
+
+
+def test_an_output_set_refuses_one_path_twice(tmp_path):
+    with OutputSet() as outputs:
+        outputs.read(tmp_path / "in.csv", "schedule")
+        with pytest.raises(InputError, match="`a` .* is the file given to `schedule`"):
+            outputs.reserve(tmp_path / "in.csv", "a")
+        outputs.reserve(tmp_path / "x.csv", "b").tmp.write_text("b\n")
+        with pytest.raises(InputError, match="`c` .* is the file given to `b` too"):
+            outputs.reserve(tmp_path / "sub" / ".." / "x.csv", "c")
+        with pytest.raises(InputError, match="`d` .* is the file given to `b` too"):
+            outputs.reserve_folder(tmp_path / "x.csv", "d")
+    assert (tmp_path / "x.csv").read_text() == "b\n"
 
 
 def _folder_names(path):
