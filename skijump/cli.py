@@ -491,11 +491,12 @@ def cmd_crosscheck(args, outputs: OutputSet):
 
 
 def _cache_dir(args):
-    """The report's cache folder: --cache-dir, else the user's cache (none with --no-cache)."""
+    """The report's cache folder: --cache-dir (checked: exit 2 if it cannot be used), else the user's cache (none
+    with --no-cache)."""
     if args.no_cache:
         return None
-    from validation.report.cache import default_cache_dir
-    return args.cache_dir if args.cache_dir is not None else default_cache_dir()
+    from validation.report.cache import default_cache_dir, usable_cache_dir
+    return default_cache_dir() if args.cache_dir is None else usable_cache_dir(args.cache_dir)
 
 
 def cmd_report(args, outputs: OutputSet):
@@ -507,16 +508,17 @@ def cmd_report(args, outputs: OutputSet):
 
 def cmd_demo(args, outputs: OutputSet):
     folder = None
-    if not args.no_report:  # its folder and workers are checked before anything is printed
+    if not args.no_report:  # its folder, workers and cache are checked before anything is printed
         from validation.report.page import reserve_report_folder
         check_workers(args.workers)
         folder = reserve_report_folder(outputs, args.out)
+        cache_dir = _cache_dir(args)
     print(output.headline_text(solve_batch(headline_cases(D.RAMP_DEG * DEG))))
     if folder is not None:
         from validation.report.page import compute_report, write_report_into
         print("\nthe quick cross-validation report (time domain, JSBSim, Monte Carlo, figures on a reduced grid) ...",
               flush=True)
-        data = compute_report(quick=True, workers=args.workers, cache_dir=_cache_dir(args), progress=not args.quiet)
+        data = compute_report(quick=True, workers=args.workers, cache_dir=cache_dir, progress=not args.quiet)
         print(output.report_text(write_report_into(data, folder)))
         print(f"the full report (every aircraft and law, all 33 figures; about {D.FULL_REPORT_MINUTES} minutes on 2 "
               f"cores the first time, seconds from its cache after): skijump report --out {args.out}-full")

@@ -88,6 +88,24 @@ def test_unwritable_cache_is_skipped(tmp_path):
     assert cache.get("time", True) is None
 
 
+
+@pytest.mark.parametrize("command", [["report", "--quick"], ["demo"]])
+@pytest.mark.parametrize("given", ["{file}", "{file}/cache", "/proc/skijump-cache"])
+def test_a_cache_folder_asked_for_that_cannot_be_used_is_refused_at_once(tmp_path, command, given):
+    """--cache-dir given by name but a file, under a file, or where no folder can be made (/proc): exit 2, one line
+    naming --cache-dir, before any section is computed (no report folder, nothing printed)."""
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    done = run(*command, "--out", str(tmp_path / "rep"), "--cache-dir", given.format(file=blocker))
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert "--cache-dir" in done.stderr and "is not allowed" in done.stderr and done.stdout == ""
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
+
+
+def test_a_cache_folder_asked_for_is_made_and_left_empty_of_probes(tmp_path):
+    folder = report_cache.usable_cache_dir(tmp_path / "a" / "b")
+    assert folder.is_dir() and list(folder.iterdir()) == []
+
 @pytest.mark.slow
 @pytest.mark.xdist_group("report")
 def test_second_report_reads_its_sections_from_the_cache(quick_report):

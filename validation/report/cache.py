@@ -15,6 +15,8 @@ from dataclasses import dataclass
 from importlib import import_module
 from pathlib import Path
 
+from aircraft import InputError
+
 PACKAGES = ("aircraft", "qdomain", "sim", "montecarlo", "validation")
 LIBRARIES = ("numpy", "scipy", "pandas", "jsbsim", "matplotlib")
 CODE_SUFFIXES = (".py", ".toml", ".csv", ".xml")
@@ -25,6 +27,27 @@ def default_cache_dir(environ=os.environ) -> Path:
     """$XDG_CACHE_HOME/skijump, or ~/.cache/skijump."""
     base = environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
     return Path(base) / "skijump"
+
+
+def usable_cache_dir(folder, parameter: str = "cache_dir") -> Path:
+    """A cache folder asked for by name, checked before the work: made if missing, and a file can be made in it
+    (a probe, removed at once). A file, a path under a file or a folder that cannot be written is an InputError
+    naming ``parameter`` (the default cache, not asked for, is skipped quietly where it cannot be written: the
+    report does not depend on it)."""
+    folder = Path(folder)
+    allowed = "give a folder that can be written (it is made if missing)"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".probe.", dir=folder)
+    except (FileExistsError, NotADirectoryError):
+        what = "is a file" if folder.exists() else "is under a file"
+        raise InputError(f"`{parameter}` '{folder}' is not allowed: it {what}: {allowed}") from None
+    except OSError as exc:
+        raise InputError(f"`{parameter}` '{folder}' is not allowed: it cannot be written ({exc.strerror}): "
+                         f"{allowed}") from None
+    os.close(fd)
+    os.unlink(probe)
+    return folder
 
 
 def code_digest() -> str:
