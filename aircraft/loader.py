@@ -76,8 +76,10 @@ _EFFECTOR = {"delta_min_deg": _Num(-90.0, 0.0), "delta_max_deg": _Num(0.0, 90.0)
              "delta_rate_deg_s": _Num(0.0, 1000.0, low_open=True)}
 GYRATION_CHORDS = (0.05, 10.0)
 """The pitch radius of gyration sqrt(Iyy g / W) allowed, in mean chords (fighters: about 0.5)."""
-TABLE_LIMITS = {"cl": (-10.0, 10.0), "cd": (0.0, 10.0), "cm": (-10.0, 10.0), "thrust_ratio": (0.0, 10.0)}
-"""Ranges of the tabulated coefficients (C_D and the thrust ratio must be positive: see the readers)."""
+TABLE_LIMITS = {"cl": (-10.0, 10.0), "cd": (0.0, 10.0), "cm": (-10.0, 10.0), "thrust_ratio": (0.0, 10.0),
+                "airspeed_kt": (0.0, 3000.0)}
+"""Ranges of the tabulated columns (C_D and the thrust ratio must be positive: see the readers; a true airspeed
+is not negative, and 3,000 kt is beyond any fighter's)."""
 TEXT_LIMITS = {"name": 80, "description": 500}
 _TOP_KEYS = {"schema", "name", "description", "mass", "geometry", "propulsion", "limits", "aero", "pitch", "gear"}
 _GEAR_UNIT = {
@@ -184,8 +186,9 @@ class _Reader:
         out = {c: data[:, i] for i, c in enumerate(columns)}
         for c, (lo, hi) in TABLE_LIMITS.items():
             if c in out and not np.all((out[c] >= lo) & (out[c] <= hi)):
-                bad = out[c][~((out[c] >= lo) & (out[c] <= hi))][0]
-                self.fail(field, f"'{path.name}': {c} {bad:g} is out of range: allowed {lo:g} to {hi:g}")
+                k = int(np.argmax(~((out[c] >= lo) & (out[c] <= hi))))
+                self.fail(field, f"'{path.name}': data row {k + 1}: {c} {out[c][k]:g} is out of range: allowed "
+                          f"{lo:g} to {hi:g}")
         return out
 
     def text(self, key: str, required: bool) -> str:

@@ -515,6 +515,9 @@ def _variant(tmp_path, old, new, extra=None):
      {"aero.csv": "alpha_deg,cl,cd\n-10,-0.4,0.05\n0,0.4,-0.01\n30,2.7,0.9\n"}, "cd -0.01 is out of range"),
     ('thrust_table = { file = "shipped:f16_thrust.csv",', 'thrust_table = { file = "t.csv",',
      {"t.csv": "airspeed_kt,thrust_ratio\n0,1\n400,1e300\n"}, "thrust_ratio 1e+300 is out of range"),
+    ('thrust_table = { file = "shipped:f16_thrust.csv",', 'thrust_table = { file = "t.csv",',
+     {"t.csv": "airspeed_kt,thrust_ratio\n-10,1.03\n0,1\n400,0.9\n"},
+     "'t.csv': data row 1: airspeed_kt -10 is out of range: allowed 0 to 3000"),
     ('name = "F-16"', 'name = "F-16\\nbad: line"', None, "one line of printable characters"),
 ])
 def test_aircraft_files_at_the_extremes(tmp_path, old, new, extra, message):
