@@ -25,6 +25,9 @@ from aircraft.defaults import DECK_RUN_MAX_FT, RAMP_MAX_DEG, RAMP_RADIUS_FT
 
 TABLE_COLUMNS = ["distance_ft", "height_ft"]
 CHECK_POINTS = 2001  # where a tabulated profile's slope and curvature are checked
+CLIMB_TOL_RAD = 1e-9
+"""How far below zero a tabulated profile's slope may go (the rounding of a slope that starts at zero, on the
+deck); any more and the ramp dips."""
 EDGE_TOL_FT = 1e-6
 """The surface reaches this far past the edge, ft: the ground run lands its step on a wheel's crossing of the
 edge (to about 1e-9 ft) and then takes that wheel off; the tolerance keeps the step's last stage on the ramp."""
@@ -96,7 +99,8 @@ def table(distance_ft, height_ft, source: str, name: str = "ramp profile") -> Ra
     ----------
     distance_ft, height_ft : array of float
         Horizontal distance from the ramp start (ft, strictly increasing, from 0) and height above the deck
-        (ft, from 0); at least 4 points.
+        (ft, from 0, strictly increasing: a ramp climbs, and the spline through it must not dip between the
+        points); at least 4 points.
     source : str
         Where the profile comes from.
     """
@@ -115,8 +119,16 @@ def table(distance_ft, height_ft, source: str, name: str = "ramp profile") -> Ra
     exit_rad = math.atan(float(spline(u[-1], 1)))
     if not 0.0 < exit_rad < RAMP_MAX_DEG * DEG:
         raise InputError(f"{name}: its exit angle is {exit_rad / DEG:.4g} deg: it must be in (0, {RAMP_MAX_DEG:g}) deg")
+    if np.any(np.diff(h) <= 0.0):
+        k = int(np.argmax(np.diff(h) <= 0.0))
+        raise InputError(f"{name}: height_ft must increase strictly with distance, a ramp climbing from the deck to "
+                         f"its exit (row {k + 2}: {h[k + 1]:g} ft after {h[k]:g} ft)")
     grid = np.linspace(0.0, u[-1], CHECK_POINTS)
     slope = np.arctan(spline(grid, 1))
+    if np.min(slope) < -CLIMB_TOL_RAD:
+        j = int(np.argmin(slope))
+        raise InputError(f"{name}: its spline falls between the points (slope {slope[j] / DEG:.3g} deg at "
+                         f"{grid[j]:.4g} ft): a ramp climbs all the way to its exit; add points where it dips")
     kappa = spline(grid, 2) / (1.0 + spline(grid, 1) ** 2) ** 1.5
     if not np.all(np.isfinite(kappa)):
         raise InputError(f"{name}: its curvature is not finite")

@@ -84,6 +84,12 @@ def test_rising_curvature_profile():
     ([0, 10, 20, 30], [0, -0.1, -0.4, -1.0], r"exit angle is -?\d.* it must be in \(0, 60\) deg"),
     ([0, 10, 20, 30], [0, 0.1, 10.0, 40.0], "exit angle|slope reaches|smallest radius"),
     ([0, 10, 20, 30], [0, 0.1, float("nan"), 1.0], "finite"),
+    # a ramp climbs: a table whose height falls at its end, or stays level, is refused (the spline's end
+    # condition would otherwise give an exit angle of about 8 deg to a last segment sloping down)
+    ([0, 30, 60, 90, 120], [0, 2, 8, 5, 3], r"height_ft must increase strictly .*\(row 4: 5 ft after 8 ft\)"),
+    ([0, 30, 60, 90, 120], [0, 2, 4, 4, 6], r"height_ft must increase strictly .*\(row 4: 4 ft after 4 ft\)"),
+    # heights that climb, but a spline through them that dips between 40 and 80 ft
+    ([0, 40, 80, 120, 160], [0, 0.5, 0.6, 6, 11], r"spline falls between the points \(slope -\d"),
 ])
 def test_bad_tables_are_refused(u, h, message):
     with pytest.raises(InputError, match=message):
