@@ -242,15 +242,13 @@ class OutputSet:
         what = what or f"the file given to `{parameter}`"
         for f in self.files:
             if same_file(f.path, path):
-                raise InputError(f"`{f.parameter}` '{f.path}' is not allowed: it is {what}, an input of the "
-                                 "command: give the output another path")
+                raise _replaces_an_input(f.parameter, f.path, what)
         self.inputs.append((Path(path), what))
 
     def _check_new(self, path, parameter: str) -> None:
         for given, what in self.inputs:
             if same_file(given, path):
-                raise InputError(f"`{parameter}` '{path}' is not allowed: it is {what}, an input of the command: "
-                                 "give the output another path")
+                raise _replaces_an_input(parameter, path, what)
         for f in self.files:
             if same_file(f.path, path):
                 raise InputError(f"`{parameter}` '{path}' is not allowed: it is the file given to `{f.parameter}` "
@@ -303,6 +301,11 @@ class OutputSet:
             self.commit()
         else:
             self.abort()
+
+
+def _replaces_an_input(parameter: str, path, what: str) -> InputError:
+    return InputError(f"`{parameter}` '{path}' is not allowed: it is {what}, an input of the command: give the "
+                      "output another path")
 
 
 @contextlib.contextmanager

@@ -405,6 +405,8 @@ def test_an_output_set_refuses_one_path_twice(tmp_path):
             outputs.reserve(tmp_path / "sub" / ".." / "x.csv", "c")
         with pytest.raises(InputError, match="`d` .* is the file given to `b` too"):
             outputs.reserve_folder(tmp_path / "x.csv", "d")
+        with pytest.raises(InputError, match="`b` .* is the file given to `table`, an input"):
+            outputs.read(tmp_path / "x.csv", "table")  # an input named after the output: refused as well
     assert (tmp_path / "x.csv").read_text() == "b\n"
 
 
