@@ -46,6 +46,17 @@ def test_rollup_table_profile_text(capsys):
     assert "ramp table 12 deg" in out and "fly-out:" in out and "peak / static" in out
 
 
+def test_a_ramp_profile_that_falls_at_its_end_is_refused(capsys, tmp_path):
+    """The reviewer's profile: it climbs to 8 ft at 60 ft, then falls to 3 ft at 120 ft; the spline's end condition
+    gave it an exit angle of 8.03 deg up. A ramp climbs: refused, one line naming the row."""
+    table = tmp_path / "falls.csv"
+    table.write_text("distance_ft,height_ft\n0,0\n30,2\n60,8\n90,5\n120,3\n")
+    code, out, err = _run(capsys, ["rollup", "--aircraft", "F-16", "--ramp-profile", str(table), "--deck-run-ft",
+                                   "300"])
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, err
+    assert "height_ft must increase strictly" in err and "row 4: 5 ft after 8 ft" in err
+
+
 @pytest.mark.parametrize("argv, message", [
     ([*BASE[:6], "60", "--radius-ft", "600", "--deck-run-ft", "300"], "--ramp 60 deg is not allowed"),
     ([*BASE, "--deck-run-ft", "-5"], "--deck-run-ft -5 ft is not allowed"),

@@ -40,7 +40,7 @@ def usable_cache_dir(folder, parameter: str = "cache_dir") -> Path:
         folder.mkdir(parents=True, exist_ok=True)
         fd, probe = tempfile.mkstemp(prefix=".probe.", dir=folder)
     except (FileExistsError, NotADirectoryError):
-        what = "is a file" if folder.exists() else "is under a file"
+        what = "is not a folder" if folder.exists() else "is under a file"
         raise InputError(f"`{parameter}` '{folder}' is not allowed: it {what}: {allowed}") from None
     except OSError as exc:
         raise InputError(f"`{parameter}` '{folder}' is not allowed: it cannot be written ({exc.strerror}): "
