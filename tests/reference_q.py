@@ -46,11 +46,12 @@ def accels(m, tau, q, a, th):
 
 def best_alpha(m, tau, q, th, amax):
     """(alpha, level) of the optimum law at one point, by brute-force scalar optimisation."""
-    n_hi, f_hi = accels(m, tau, q, amax, th)
-    if n_hi >= 0 and f_hi > 0:
-        if accels(m, tau, q, m.amin, th)[0] >= 0:
-            return m.amin, True
-        return brentq(lambda a: accels(m, tau, q, a, th)[0], m.amin, amax, xtol=1e-15, rtol=1e-15), True
+    n_hi, _ = accels(m, tau, q, amax, th)
+    if n_hi >= 0:  # SPEC 2: some alpha <= alpha_max gives N >= 0: level flight, at the alpha with N = 0
+        a = m.amin if accels(m, tau, q, m.amin, th)[0] >= 0 else brentq(
+            lambda a: accels(m, tau, q, a, th)[0], m.amin, amax, xtol=1e-15, rtol=1e-15)
+        if accels(m, tau, q, a, th)[1] > 0:  # (where F <= 0 there the path cannot go on in Q: the search below)
+            return a, True
 
     def neg_ratio(a):
         n, f = accels(m, tau, q, a, th)

@@ -8,7 +8,7 @@ import pytest
 
 from aircraft import DEG
 from aircraft.defaults import COMPLETION_HOLD_S, EXIT_HEIGHT_FT
-from qdomain import ConstantPitch, OptimumAlpha, QCase, solve, solve_batch
+from qdomain import ConstantPitch, OptimumAlpha, QCase, path_accels_g, solve, solve_batch
 from sim import OUTCOMES, Flyout, Ideal, PitchController, Runs, fly_batch, fly_rk4, launch_speeds
 from tests.cli import run_in_process
 from tests.reference_q import REPORT_AERO, solve_reference
@@ -105,6 +105,30 @@ def test_optimum_alpha_through_the_turning_point_converges_to_the_q_domain(fleet
     runs = Runs.nominal(fo, [sol.v_launch_kt], 0.34)
     err = [abs(fly_batch(fo, runs, dt=dt, engine="compiled").min_theta_rad[0]) for dt in (0.01, 0.005, 0.0025)]
     assert err[2] < err[1] < err[0] and err[2] < 1e-4, err
+
+
+def test_optimum_alpha_trimmed_below_alpha_max_flies_level_where_alpha_max_drags_more(fleet):
+    """alpha_trim below alpha_max (the report's case (5) of 3.2.3 has 15 and 20 deg): between the two trim speeds
+    the law flies level (SPEC 2: some alpha <= alpha_max gives N >= 0), though at alpha_max the drag exceeds the
+    thrust there. The law once took F > 0 at alpha_max as a condition of level flight, sent such points to its N/F
+    search, whose maximum is at F = 0+, and the F-15 below never got past its trim point (qsolve ran for ever).
+    Checked against the independent reference (its own law from the SPEC) and the time domain (ideal controller)."""
+    ac, tau = fleet["F-15"], 0.71
+    law = OptimumAlpha(20 * DEG, 5 * DEG)
+    q_trim = (1 - tau * np.sin(5 * DEG)) / ac.aero.coefficients(5 * DEG)[0]  # Q_trim at alpha_trim (theta 0, N 0)
+    n_max, f_max = path_accels_g(ac.aero, tau, 0.0, q_trim, 20 * DEG, 0.0)
+    assert n_max > 0 and f_max < 0  # alpha_max: lift to spare, drag above the thrust
+    choice = law.choose(ac.aero, tau, 0.0, np.array([q_trim, 0.8 * q_trim]), np.zeros(2))
+    assert choice.level.all() and choice.alpha_rad[0] == pytest.approx(5 * DEG, abs=1e-12)
+    np.testing.assert_allclose(choice.normal_g, 0.0, atol=1e-12)
+    assert (choice.along_g > 0.4).all()
+    sol = solve(QCase(ac, tau, 15 * DEG, law))
+    assert sol.feasible, sol.reason
+    ref = solve_reference(REPORT_AERO["F-15"], tau, 15, "optimum-alpha", alpha_max_deg=20, alpha_trim_deg=5,
+                          rtol=1e-10)
+    assert sol.q_launch == pytest.approx(ref["q_launch"], rel=1e-6) and sol.q_trim == pytest.approx(ref["q_trim"])
+    found = launch_speeds(Flyout(ac, 15 * DEG, law, Ideal()), [tau], dt=0.005, rel_tol=1e-7, engine="compiled")[0]
+    assert found.found and found.v_launch_kt == pytest.approx(sol.v_launch_kt, rel=1e-4), (found, sol.v_launch_kt)
 
 
 def test_case3_thrust_below_drag_never_flies_away():
