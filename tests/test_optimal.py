@@ -255,6 +255,24 @@ def test_cli_optimal_json_csv_and_plot(tmp_path):
     assert png.stat().st_size > 10_000
 
 
+def test_text_says_when_the_law_is_no_bound():
+    """The review's A-10 (T/W 0.34, ramp 18 deg, alpha <= 15 deg): optimal control below the optimum-alpha law's
+    Q-domain speed is said in words (not "closes 444.8 % of the gap"), and constant psi = 18 deg is said to fly
+    above the alpha limit."""
+    from skijump.optimal_output import optimal_text
+    s = {"aircraft": "A-10", "tw": 0.34, "ramp_deg": 18.0, "alpha_exit_deg": 0.0, "q_exit_deg_s": 0.0,
+         "alpha_max_deg": 15.0, "max_sink_ft": 0.0, "v_launch_kt_q_optimum_alpha": 108.29, "v_launch_kt_optimal": 97.5,
+         "v_launch_kt_controller": 110.71, "v_launch_kt_constant_psi": 98.11, "v_launch_kt_reference_following": 98.0,
+         "solver_status": "Solve_Succeeded", "iterations": 40, "nodes": 60, "controller_max_alpha_deg": 15.0,
+         "reachable_share_of_bound": (110.71 - 97.5) / (110.71 - 108.29), "t_final_s": 5.0}
+    text = optimal_text(s)
+    assert "%" not in text.split("\n")[-1] and "10.79 kt faster than the optimum-alpha law" in text
+    assert "alpha up to about 18 deg, above the limit" in text
+    s.update(v_launch_kt_optimal=109.0, reachable_share_of_bound=(110.71 - 109.0) / (110.71 - 108.29), ramp_deg=15.0)
+    text = optimal_text(s)
+    assert "closes 70.7% of the gap" in text and "above the limit" not in text
+
+
 def test_cli_optimal_refuses_a_mesh_out_of_range_before_any_work():
     r = _cli("optimal", "--aircraft", "F-16", "--ramp", "12", "--nodes", "3")
     assert r.returncode == 2
