@@ -16,74 +16,38 @@ line over all of them. Angles are radians in the API (``DEG`` converts), degrees
 
 __version__ = "0.1.0"
 
-from aircraft import (
-    DEG,
-    SEA_LEVEL,
-    Aircraft,
-    Atmosphere,
-    ConstantThrust,
-    InfeasibleError,
-    InputError,
-    RuntimeFailure,
-    SkijumpError,
-    TabulatedThrust,
-    load_aircraft,
-    load_aircraft_file,
-    make_propulsion,
-    shipped_aircraft_files,
-    shipped_aircraft_names,
-)
-from ground import (
-    GroundRun,
-    Rollup,
-    RollupResult,
-    arc,
-    fly_rollup,
-    read_table,
-    shortest_deck_run,
-)
-from montecarlo import (
-    ErrorModel,
-    MarginResult,
-    Study,
-    StudyResult,
-    failure_curve,
-    margin_study,
-    nominal_study,
-    run_study,
-)
-from optimal import FourSpeeds, Mesh, OptimalCase, OptimalSolution, four_speeds, solve_optimal
-from qdomain import (
-    LAWS,
-    ConstantPitch,
-    Family,
-    Law,
-    OptimumAlpha,
-    QCase,
-    QSolution,
-    make_law,
-    solve,
-    solve_batch,
-    solve_family,
-)
-from sim import (
-    CONTROLLERS,
-    EffectorHistory,
-    Flyout,
-    FlyoutResult,
-    Ideal,
-    LaunchSpeed,
-    Metrics,
-    Outcome,
-    PitchController,
-    ReferenceFollowing,
-    Runs,
-    fly,
-    launch_speed,
-    launch_speeds,
-    pitch_engine,
-)
+import importlib
 
+_EXPORTS = {
+    "aircraft": ("DEG", "SEA_LEVEL", "Aircraft", "Atmosphere", "ConstantThrust", "InfeasibleError", "InputError",
+                 "RuntimeFailure", "SkijumpError", "TabulatedThrust", "load_aircraft", "load_aircraft_file",
+                 "make_propulsion", "shipped_aircraft_files", "shipped_aircraft_names"),
+    "ground": ("GroundRun", "Rollup", "RollupResult", "arc", "fly_rollup", "read_table", "shortest_deck_run"),
+    "montecarlo": ("ErrorModel", "MarginResult", "Study", "StudyResult", "failure_curve", "margin_study",
+                   "nominal_study", "run_study"),
+    "optimal": ("FourSpeeds", "Mesh", "OptimalCase", "OptimalSolution", "four_speeds", "solve_optimal"),
+    "qdomain": ("LAWS", "ConstantPitch", "Family", "Law", "OptimumAlpha", "QCase", "QSolution", "make_law", "solve",
+                "solve_batch", "solve_family"),
+    "sim": ("CONTROLLERS", "EffectorHistory", "Flyout", "FlyoutResult", "Ideal", "LaunchSpeed", "Metrics", "Outcome",
+            "PitchController", "ReferenceFollowing", "Runs", "fly", "launch_speed", "launch_speeds", "pitch_engine"),
+}
+"""Package -> the names ``skijump`` gives from it. They are imported on first use (PEP 562), not by ``import
+skijump``: the command's entry point (``skijump.entry``) is in this package and must install its signal handling
+before numpy, scipy and numba are loaded (an interrupt during their import would otherwise show a traceback)."""
+_HOME = {name: package for package, names in _EXPORTS.items() for name in names}
+
+
+def __getattr__(name):
+    package = _HOME.get(name)
+    if package is None:
+        raise AttributeError(f"module 'skijump' has no attribute {name!r}")
+    value = getattr(importlib.import_module(package), name)
+    globals()[name] = value  # once found, an ordinary attribute
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_HOME))
 
 def crosscheck_jsbsim(aircraft, tw: float, ramp_deg: float, law="constant-psi", **kwargs):
     """The same fly-out in JSBSim against ``sim`` and the Q domain (``validation.jsbsim.compare.crosscheck``).

@@ -878,7 +878,11 @@ def main(argv=None) -> int:
         args = build_parser().parse_args(argv)
     except _UsageError as exc:
         _fail(str(exc), EXIT_USAGE, as_json)
-    previous = signal.signal(signal.SIGTERM, _terminate)
+    # Ctrl-C as KeyboardInterrupt and SIGTERM as Terminated from here on, so that every clean-up on the way out
+    # runs (the console script's early handlers, skijump.entry, only covered the imports and the parsing)
+    previous = {signal.SIGTERM: signal.signal(signal.SIGTERM, _terminate)}
+    if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:  # a background job's ignored Ctrl-C stays ignored
+        previous[signal.SIGINT] = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         with OutputSet() as outputs:  # committed together at the end, or not at all
             args.func(args, outputs)
@@ -902,7 +906,8 @@ def main(argv=None) -> int:
         _fail(f"internal error: {type(exc).__name__}: {exc} (set SKIJUMP_DEBUG=1 for the traceback)",
               EXIT_FAILURE, as_json)
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
     return EXIT_OK
 
 

@@ -216,6 +216,43 @@ def test_a_signal_stops_a_study_on_threads(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+
+def _console_script():
+    """The ``skijump`` console script as pip writes it, from pyproject's entry point (module:function)."""
+    import tomllib
+    target = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text())["project"]["scripts"]["skijump"]
+    module, function = target.split(":")
+    return f"import sys; from {module} import {function}; sys.exit({function}())"
+
+
+def _numpy_loaded(pid):
+    try:
+        return "_multiarray_umath" in Path(f"/proc/{pid}/maps").read_text()
+    except OSError:
+        return False
+
+
+@pytest.mark.parametrize("sig, status, word", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143,
+                                                                                      "terminated")])
+@pytest.mark.parametrize("when", ["at 0.2 s", "mid-import"])
+@pytest.mark.parametrize("how", ["console script", "python -m skijump"])
+def test_a_signal_during_the_imports_is_one_line(tmp_path, sig, status, word, when, how):
+    """Ctrl-C or SIGTERM while numpy, scipy and the project are still being imported (the first seconds): the
+    same one line and status as later, the JSON error object under --json, no traceback."""
+    start = ["-c", _console_script()] if how == "console script" else ["-m", "skijump"]
+    proc = subprocess.Popen([sys.executable, *start, *MC, "--runs", "2000000", "--workers", "1", "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_as_from_a_shell,
+                            cwd=tmp_path)
+    if when == "at 0.2 s":
+        time.sleep(0.2)
+    else:  # numpy is in, scipy, numba and the project are still to come
+        while not _numpy_loaded(proc.pid) and proc.poll() is None:
+            time.sleep(0.005)
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == status and err == f"skijump: error: {word}\n", (proc.returncode, err)
+    assert json.loads(out) == {"error": word}
+
 @pytest.mark.slow
 def test_workers_die_with_their_parent_even_on_sigkill(tmp_path):
     proc, kids = _start_study(tmp_path)
