@@ -16,7 +16,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from aircraft import InputError
+from aircraft import InputError, checks
 from aircraft.aero import describe_themselves
 from aircraft.defaults import DT_S, ENGINE_CHUNK_RUNS, KERNEL_GROUP_RUNS
 
@@ -77,8 +77,7 @@ def fly_compiled(flyout: Flyout, runs: Runs, dt: float = DT_S, stop_when_done: b
     from .kernel import threads as kernel_threads  # numba: imported only when the compiled engine flies
     from .kernel.flight import N_METRICS, N_SETTINGS, fly_groups
 
-    if not (dt > 0 and math.isfinite(dt)):
-        raise InputError("dt must be > 0")
+    checks.time_step(dt, flyout.t_max_s)  # the step's one rule, as every engine has it
     if not group >= 1:
         raise InputError("kernel group must be >= 1")
     ac = flyout.aircraft

@@ -113,6 +113,20 @@ def test_unbounded_work_is_refused_with_how_to_ask_for_more(argv, text):
     one_line_error(code, err, 2, text)
 
 
+
+@pytest.mark.parametrize("dt", ["0", "-0.01"])
+@pytest.mark.parametrize("argv", [
+    ["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100"],
+    ["launch-speed", *A, "--law", "constant-psi", "--method", "time"],
+    [*MC, "--runs", "20"],
+    ["margin", *A, "--law", "constant-psi", "--p-fail", "0.1", "--runs", "40"],
+])
+def test_every_command_states_the_step_range(argv, dt):
+    """A step of zero or below: every command (compiled engine or numpy) says the range, [0.0001, 0.1] s
+    (aircraft.defaults DT_MIN_S, DT_MAX_S)."""
+    code, _, err = run_here([*argv, "--dt", dt])
+    one_line_error(code, err, 2, f"--dt {dt} s is not allowed: it must be in [0.0001, 0.1] s")
+
 # ---- 4. signals ------------------------------------------------------------------------------------
 
 def _as_from_a_shell():
