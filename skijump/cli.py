@@ -315,10 +315,12 @@ def cmd_qfamily(args, outputs: OutputSet):
     # the varied quantity at its default in the base case: solve_family replaces it (and names --values)
     if args.vary in ("elevator", "q-exit") and args.law != "stick-fixed":
         raise InputError(f"--vary {args.vary} varies the stick-fixed law: give --law stick-fixed")
-    if args.vary == "elevator" and args.elevator_deg is None:
-        args.elevator_deg = "0"  # each member's setting comes from --values
+    if args.vary == "elevator" and args.elevator_deg is not None:
+        raise InputError("--vary elevator takes its settings from --values; do not give --elevator-deg")
     if args.vary == "q-exit" and args.q_exit is not None:
         raise InputError("--vary q-exit takes its exit pitch rates from --values; do not give --q-exit")
+    if args.vary == "elevator":
+        args.elevator_deg = "0"  # each member's setting comes from --values
     if _elevator(getattr(args, "elevator_deg", None)) == "best":
         raise InputError("--elevator-deg best is searched for one case (qsolve, simulate, launch-speed): give a "
                          "number to qfamily")
@@ -345,6 +347,9 @@ def _time(args, name):
 
 
 def _flyout(args) -> Flyout:
+    if _time(args, "integrator") == "dop853" and args.dt is not None:
+        raise InputError("--integrator dop853 chooses its own steps (adaptive, to a tolerance): --dt is the RK4 "
+                         "step and conflicts with it; give one of them")
     aircraft = load_aircraft(args.aircraft)
     # a law that sets the effector flies with the effector where it puts it (no controller)
     default = HeldEffector.name if LAWS[args.law].pitch_dynamics else DEFAULT_CONTROLLER
@@ -411,6 +416,9 @@ def cmd_launch_speed(args, outputs: OutputSet):
 
 def _study(args, **nominal):
     """The Monte Carlo study of the command line, and the nominal Q-domain launch speed."""
+    if _time(args, "integrator") != "rk4":
+        raise InputError(f"--integrator {args.integrator}: {args.command} flies its runs in RK4 batches (step --dt); "
+                         "the DOP853 reference flies one fly-out at a time (simulate, launch-speed)")
     errors = ErrorModel(args.thrust_error_sigma, args.weight_error_sigma, args.speed_error_sigma_kt,
                         args.temp_offset_sigma_c)
     return nominal_study(_flyout(args), args.tw, errors, args.runs, args.seed,

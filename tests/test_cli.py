@@ -209,6 +209,30 @@ def test_launch_speed_bad_combinations():
     assert r.returncode == 2 and "--max-sink-ft -1 ft is not allowed: it must be in [0, 10000] ft" in r.stderr
 
 
+FLY = ["--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["simulate", *FLY, "--v-exit-kt", "110", "--integrator", "dop853", "--dt", "0.05"],
+     "--integrator dop853 chooses its own steps (adaptive, to a tolerance): --dt is the RK4 step and conflicts"),
+    (["launch-speed", *FLY, "--method", "time", "--integrator", "dop853", "--dt", "0.01"],
+     "--integrator dop853 chooses its own steps"),
+    (["montecarlo", *FLY, "--margin-kt", "5", "--runs", "20", "--seed", "1", "--integrator", "dop853"],
+     "--integrator dop853: montecarlo flies its runs in RK4 batches (step --dt)"),
+    (["margin", *FLY, "--p-fail", "0.1", "--runs", "40", "--integrator", "dop853"],
+     "--integrator dop853: margin flies its runs in RK4 batches"),
+    (["qfamily", "--aircraft", "F-16", "--law", "stick-fixed", "--vary", "elevator", "--values=-5:5:5",
+      "--elevator-deg", "3"], "--vary elevator takes its settings from --values; do not give --elevator-deg"),
+    (["qfamily", "--aircraft", "F-16", "--law", "stick-fixed", "--vary", "elevator", "--values=-5:5:5",
+      "--elevator-deg", "best"], "do not give --elevator-deg"),
+])
+def test_contradictory_flags_are_refused(argv, message):
+    """A flag the command would drop (the RK4 step beside the adaptive DOP853; a setting beside the settings
+    varied) or a DOP853 asked of a command that flies RK4 batches (and would echo dop853): exit 2, one line."""
+    r = run(*argv, "--json")
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and message in r.stderr, r.stderr
+    assert set(json.loads(r.stdout)) == {"error"}
+
 def test_figures_command(tmp_path):
     r = run("figures", "--out", str(tmp_path), "--numbers", "3", "29")
     assert r.returncode == 0, r.stderr
