@@ -94,9 +94,12 @@ def _values(text_list):
             start, stop, step = (_number(p, "--values") for p in parts)
             if step <= 0 or stop < start:
                 raise InputError(f"--values: range '{text}' needs STEP > 0 and STOP >= START")
-            count = int(math.floor((stop - start) / step + 1e-9)) + 1
-            if len(out) + count > D.FAMILY_MAX:
-                raise InputError(f"--values: '{text}' makes {count:,} members: at most {D.FAMILY_MAX:,} in a family; "
+            steps = (stop - start) / step  # a tiny STEP makes 1e+298 of them, or more than a float holds
+            count = math.floor(steps + 1e-9) + 1 if steps < 1e15 else None  # counted exactly where it can be
+            if count is None or len(out) + count > D.FAMILY_MAX:
+                many = (f"{count:,}" if count is not None else f"about {steps:.3g}" if math.isfinite(steps)
+                        else "more than 1e+308")
+                raise InputError(f"--values: '{text}' makes {many} members: at most {D.FAMILY_MAX:,} in a family; "
                                  "take a larger STEP")
             out += [round(start + i * step, 12) for i in range(count)]
         else:

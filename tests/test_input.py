@@ -127,6 +127,17 @@ def test_every_command_states_the_step_range(argv, dt):
     code, _, err = run_here([*argv, "--dt", dt])
     one_line_error(code, err, 2, f"--dt {dt} s is not allowed: it must be in [0.0001, 0.1] s")
 
+
+@pytest.mark.parametrize("values, many", [
+    ("0.4:0.41:1e-300", "makes about 1e+298 members"),  # 0.01 / 1e-300: the count in 3 figures, not 299 digits
+    ("0:1e300:1e-300", "makes more than 1e+308 members"),  # the count overflows a float
+    ("0:1:0.0001", "makes 10,001 members"),  # one past the limit: exact
+])
+def test_a_family_too_large_says_its_size_sanely(values, many):
+    code, _, err = run_here(["qfamily", "--aircraft", "F-16", "--law", "constant-psi", "--vary", "tw", "--values",
+                             values])
+    one_line_error(code, err, 2, f"{many}: at most 10,000 in a family; take a larger STEP")
+
 # ---- 4. signals ------------------------------------------------------------------------------------
 
 def _as_from_a_shell():
