@@ -15,7 +15,10 @@ from .errors import InputError
 
 
 def _bound(x: float) -> str:
-    """A bound as written: whole numbers in full (1000000, not 1e+06), others shortest."""
+    """A bound as written: whole numbers in full (1000000, not 1e+06; an int exactly, 2**63 - 1 as
+    9223372036854775807), others shortest."""
+    if isinstance(x, int | np.integer):
+        return str(int(x))
     return str(int(x)) if float(x).is_integer() and abs(x) < 1e16 else f"{x:g}"
 
 

@@ -378,12 +378,19 @@ def load_aircraft(name_or_path: str | Path) -> Aircraft:
     """
     text = str(name_or_path)
     files = shipped_aircraft_files()
+    names = ", ".join(shipped_aircraft_names())
+    if not text.strip():  # Path('') is '.', the current folder: say what was given
+        raise UnknownAircraftError(f"`aircraft` '{text}' is not allowed: choose one of {names}, or give the path "
+                                   "of a .toml file")
     if _key(text) in files and not Path(text).suffix:
         return load_aircraft_file(files[_key(text)])
     path = Path(text)
     if path.suffix == ".toml" or path.exists():
+        if path.is_dir():
+            raise UnknownAircraftError(f"aircraft file '{path}' is a folder: give the path of a .toml file in it")
+        if path.exists() and not path.is_file():
+            raise UnknownAircraftError(f"aircraft file '{path}' is not a regular file: give the path of a .toml file")
         if not path.is_file():
             raise UnknownAircraftError(f"aircraft file '{path}' not found")
         return load_aircraft_file(path)
-    names = ", ".join(shipped_aircraft_names())
     raise UnknownAircraftError(f"unknown aircraft '{text}': choose one of {names}, or give the path of a .toml file")

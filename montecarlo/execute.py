@@ -31,13 +31,14 @@ def default_workers() -> int:
     return cores()
 
 
-def check_workers(workers: int | None) -> int:
-    """Local worker processes: default one per core, at most WORKERS_PER_CORE_MAX per core."""
+def check_workers(workers: int | None, cluster: bool = True) -> int:
+    """Local worker processes: default one per core, at most WORKERS_PER_CORE_MAX per core. ``cluster``: the
+    caller can run on a Dask cluster instead (`scheduler`), which the message then offers for more."""
     if workers is None:
         return default_workers()
     most = WORKERS_PER_CORE_MAX * cores()
-    return checks.integer("workers", workers, 1, most, how_to_ask=f"this machine has {cores()} cores; for more "
-                          "processes, use a Dask cluster (`scheduler`)")
+    more = "; for more processes, use a Dask cluster (`scheduler`)" if cluster else ""
+    return checks.integer("workers", workers, 1, most, how_to_ask=f"this machine has {cores()} cores{more}")
 
 
 def check_chunk(chunk_runs: int, most: int) -> int:

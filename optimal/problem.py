@@ -54,6 +54,16 @@ IPOPT_INFEASIBLE = ("Infeasible_Problem_Detected",)
 TF_WEIGHT = 1e-7
 
 
+def check_alpha_max(aircraft, alpha_max_rad: float) -> float:
+    """The optimum's alpha limit (rad): above 0 and at most the stall alpha, inside the aerodynamic data (the
+    optimum-alpha law it is compared with flies it too); the message states that whole range at once."""
+    aero = aircraft.aero
+    low = max(0.0, aero.alpha_min_rad / DEG)
+    high = min(aircraft.alpha_stall_rad, aero.alpha_max_rad) / DEG
+    return checks.angle("alpha_max_rad", alpha_max_rad, low, high, low_open=True,
+                        how_to_ask=f"above 0 and at most {aircraft.name}'s stall alpha, inside its aerodynamic data")
+
+
 @dataclass(frozen=True)
 class OptimalCase:
     """One optimal-control problem.
@@ -79,8 +89,7 @@ class OptimalCase:
         checks.number("tol", self.tol, 1e-14, 1e-3)
         Runs.nominal(self.flyout, [1.0], self.tw, self.weight_lb, self.atmosphere)  # checks tw, weight
         if self.alpha_max_rad is not None:
-            checks.angle("alpha_max_rad", self.alpha_max_rad, 0.0, ac.alpha_stall_rad / DEG, low_open=True,
-                         how_to_ask=f"at most {ac.name}'s stall alpha")
+            check_alpha_max(ac, self.alpha_max_rad)
 
     @property
     def alpha_limit_rad(self) -> float:

@@ -8,6 +8,7 @@ at the end, or not at all.
 """
 
 import argparse
+import decimal
 import json
 import math
 import os
@@ -68,11 +69,22 @@ class _UsageError(Exception):
     """argparse refused the command line; main reports it like any other bad input."""
 
 
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*(e[-+]?\d+)?|\.\d+(e[-+]?\d+)?|inf|infinity|nan)$", re.IGNORECASE)
+"""What argparse takes as a value, not a flag, after an option: every negative number float() reads (-1e-3, -inf,
+-nan; argparse's own pattern has only -1 and -1.5, so ``--ramp -inf`` was "expected one argument")."""
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (no usage dump); main adds the JSON error object under --json."""
+    """argparse with one-line errors (no usage dump) in the project's form, ``skijump: error: ...`` (main adds the
+    prefix, and the JSON error object under --json), naming the command's own help."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER  # argparse reads it to tell a value from a flag
 
     def error(self, message):
-        raise _UsageError(f"{self.prog}: error: {message} (see {self.prog} --help)")
+        message = re.sub(r"^argument (\S+?)(/\S+)?: ", r"\1: ", message)  # "--tw: ...", as the project's own
+        raise _UsageError(f"{message} (see {self.prog} --help)")
 
 
 def _fail(message: str, code: int, as_json: bool):
@@ -130,12 +142,26 @@ def finite(text: str) -> float:
     return value
 
 
+WHOLE_DIGITS_MAX = 30
+"""The most digits a whole number written in exponent form may have (1e30): far above every bound of the
+command line (--seed's is 2**63 - 1, 19 digits), small enough that 1e999999 is not written out in full."""
+
+
 def whole(text: str) -> int:
-    """argparse type: a whole number written as one (1000, not 1e3)."""
+    """argparse type: a whole number, written as one (1000) or in exponent form (1e3, 2.5e6); 1.5 is not one."""
     try:
         return int(text)
     except ValueError:
+        pass
+    try:  # exactly, in decimal: 1e9 is 1000000000, 9.223372036854775807e18 is not rounded by a float
+        value = decimal.Decimal(text.strip())
+    except decimal.InvalidOperation:
+        value = None
+    if value is None or not value.is_finite() or value != value.to_integral_value():
         raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+    if value.adjusted() >= WHOLE_DIGITS_MAX:
+        raise argparse.ArgumentTypeError(f"'{text}' is not allowed: it has more than {WHOLE_DIGITS_MAX} digits")
+    return int(value)
 
 
 def path(text: str) -> Path:
@@ -505,7 +531,7 @@ def cmd_demo(args, outputs: OutputSet):
     folder = None
     if not args.no_report:  # its folder and workers are checked before anything is printed
         from validation.report.page import reserve_report_folder
-        check_workers(args.workers)
+        check_workers(args.workers, cluster=False)  # the report runs on local processes only
         folder = reserve_report_folder(outputs, args.out)
     print(output.headline_text(solve_batch(headline_cases(D.RAMP_DEG * DEG))))
     if folder is not None:
@@ -519,7 +545,8 @@ def cmd_demo(args, outputs: OutputSet):
 
 
 FLAGS.update({"radius_ft": "--radius-ft", "arc_length_ft": "--ramp-length-ft", "deck_run_ft": "--deck-run-ft",
-              "elevator_rad": "--elevator-deg", "deck_height_ft": "--deck-height-ft", "v0_kt": "--deck-run-ft"})
+              "elevator_rad": "--elevator-deg", "deck_height_ft": "--deck-height-ft", "v0_kt": "--deck-run-ft",
+              "aircraft": "--aircraft"})
 
 
 ROLLUP_LAW = "constant-psi"
@@ -611,8 +638,11 @@ def cmd_optimal(args, outputs: OutputSet):
     csv = outputs.reserve(args.csv, "csv") if args.csv else None
     plot = outputs.reserve(args.plot, "plot") if args.plot else None
     from optimal import Mesh, OptimalCase, four_speeds
+    from optimal.problem import check_alpha_max
 
     aircraft = load_aircraft(args.aircraft)
+    if args.alpha_max is not None:  # its whole range (the stall's and the data's), before the law checks its own
+        check_alpha_max(aircraft, args.alpha_max * DEG)
     law = make_law("optimum-alpha", alpha_max_deg=args.alpha_max)
     flyout = Flyout(aircraft, args.ramp * DEG, law, alpha_exit_rad=args.alpha_exit * DEG,
                     q_exit_rad_s=args.q_exit * DEG, max_sink_ft=args.max_sink_ft)
@@ -874,6 +904,17 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _command_parser(parser: argparse.ArgumentParser, args) -> argparse.ArgumentParser:
+    """The parser of the command ``args`` were parsed for (``crosscheck jsbsim``'s for a nested one)."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for dest in ("command", "reference"):
+                sub = action.choices.get(getattr(args, dest, None))
+                if sub is not None:
+                    return _command_parser(sub, args)
+    return parser
+
+
 class Terminated(BaseException):
     """SIGTERM, raised where the program is so that every clean-up on the way out runs (as for SIGINT)."""
 
@@ -886,7 +927,10 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     as_json = "--json" in argv
     try:
-        args = build_parser().parse_args(argv)
+        parser = build_parser()
+        args, unknown = parser.parse_known_args(argv)
+        if unknown:  # said by the command's own parser, which names its help (skijump margin --help)
+            _command_parser(parser, args).error(f"unrecognized arguments: {' '.join(unknown)}")
     except _UsageError as exc:
         _fail(str(exc), EXIT_USAGE, as_json)
     # Ctrl-C as KeyboardInterrupt and SIGTERM as Terminated from here on, so that every clean-up on the way out

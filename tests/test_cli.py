@@ -98,9 +98,9 @@ BASE = ["qsolve", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi"]
     (["qsolve", "--aircraft", "F-15", "--tw", "0.2", "--ramp", "15", "--law", "constant-psi"], 3,
      "(thrust below drag): the aircraft cannot accelerate to trim"),
     (["qsolve", "--aircraft", "F-15", "--tw", "abc", "--ramp", "15", "--law", "constant-psi"], 2,
-     "argument --tw: 'abc' is not a number"),
+     "skijump: error: --tw: 'abc' is not a number (see skijump qsolve --help)"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "fast"], 2,
-     "argument --law: invalid choice: 'fast'"),
+     "skijump: error: --law: invalid choice: 'fast'"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi", "--alpha-max", "20"],
      2, "--alpha-max belongs to --law optimum-alpha"),
     (["qfamily", "--aircraft", "F-15", "--law", "constant-psi", "--vary", "tw", "--values", "1:0:0.1"], 2,
@@ -180,7 +180,7 @@ def no_pitch_file(tmp_path):
 @pytest.mark.parametrize("extra, message", [
     (["--v-exit-kt", "0"], "--v-exit-kt 0 kt is not allowed: it must be in (0, 1000] kt"),
     (["--v-exit-kt", "-20"], "--v-exit-kt -20 kt is not allowed"),
-    (["--v-exit-kt", "100", "--controller", "pid"], "argument --controller: invalid choice: 'pid'"),
+    (["--v-exit-kt", "100", "--controller", "pid"], "skijump: error: --controller: invalid choice: 'pid'"),
     (["--v-exit-kt", "100", "--dt", "0.5"], "--dt 0.5 s is not allowed: it must be in [0.0001, 0.1] s"),
     (["--v-exit-kt", "100", "--thrust-model", "table", "--aircraft", "F-15"], "has no propulsion.thrust_table"),
 ])

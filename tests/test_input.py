@@ -105,7 +105,7 @@ def test_nan_inf_and_huge_numbers_are_refused_naming_the_flag(argv, flag, tmp_pa
      "at most 10,000 in a family"),
     ([*MC, "--runs", "100", "--workers", "1000"], "--workers 1000 is not allowed"),
     ([*MC, "--runs", "1000000000000"], "--runs 1000000000000 is not allowed"),
-    ([*MC, "--runs", "1e12"], "'1e12' is not a whole number"),
+    ([*MC, "--runs", "1e12"], "--runs 1000000000000 is not allowed"),  # 1e12 read as the whole number it is
     (["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100", "--t-max", "1e308"], "--t-max"),
 ])
 def test_unbounded_work_is_refused_with_how_to_ask_for_more(argv, text):
@@ -409,6 +409,68 @@ def test_scheduler_address_is_checked_before_connecting():
     code, _, err = run_here([*MC, "--runs", "100", "--scheduler", "not a url"])
     one_line_error(code, err, 2, "--scheduler 'not a url' is not allowed")
 
+
+
+F16 = ["--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"]
+
+
+@pytest.mark.parametrize("argv, line", [
+    (["qsolve", *A, "--law", "constant-psi", "--tw", "x"],
+     "skijump: error: --tw: 'x' is not a number (see skijump qsolve --help)"),
+    (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--law", "constant-psi", "--ramp", "-inf"],
+     "skijump: error: --ramp: '-inf' is not a finite number (see skijump qsolve --help)"),
+    (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--law", "constant-psi", "--ramp", "-1e-3"],
+     "skijump: error: --ramp -0.001 deg is not allowed: it must be in (0, 60) deg"),
+    ([*MC, "--runs", "1e9"],
+     "skijump: error: --runs 1000000000 is not allowed: it must be in [1, 100000000]; for more, run several "
+     "studies with different seeds"),
+    ([*MC, "--runs", "10", "--seed", "1e20"],
+     "skijump: error: --seed 100000000000000000000 is not allowed: it must be in [0, 9223372036854775807]"),
+    ([*MC, "--runs", "1e99999"],
+     "skijump: error: --runs: '1e99999' is not allowed: it has more than 30 digits (see skijump montecarlo --help)"),
+    (["qsolve", "--aircraft", "", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi"],
+     "skijump: error: --aircraft '' is not allowed: choose one of F-4, A-10, F-15, F-16, or give the path of a "
+     ".toml file"),
+    (["qsolve", "--aircraft", "{tmp}", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi"],
+     "skijump: error: aircraft file '{tmp}' is a folder: give the path of a .toml file in it"),
+    (["report", "--quick", "--out", "{tmp}/r", "--workers", "0"],
+     "skijump: error: --workers 0 is not allowed: it must be in [1, {most}]; this machine has {cores} cores"),
+    (["demo", "--out", "{tmp}/r", "--workers", "0"],
+     "skijump: error: --workers 0 is not allowed: it must be in [1, {most}]; this machine has {cores} cores"),
+    (["margin", *F16, "--p-fail", "0.1", "--runs", "40", "--foo", "3"],
+     "skijump: error: unrecognized arguments: --foo 3 (see skijump margin --help)"),
+    (["crosscheck", "jsbsim", *F16, "--foo"],
+     "skijump: error: unrecognized arguments: --foo (see skijump crosscheck jsbsim --help)"),
+    (["optimal", "--aircraft", "F-16", "--ramp", "12", "--alpha-max", "40"],
+     "skijump: error: --alpha-max 40 deg is not allowed: it must be in (0, 25] deg; above 0 and at most F-16's "
+     "stall alpha, inside its aerodynamic data"),
+    (["optimal", "--aircraft", "F-16", "--ramp", "12", "--alpha-max", "-5"],
+     "skijump: error: --alpha-max -5 deg is not allowed: it must be in (0, 25] deg; above 0 and at most F-16's "
+     "stall alpha, inside its aerodynamic data"),
+])
+def test_usage_errors_are_the_projects_one_line(tmp_path, argv, line):
+    """argparse's errors in the project's form (skijump: error: FLAG: ..., the command's own help); a negative
+    number after a flag is its value; 1e9 is the whole number it is; bounds exactly as they are (--seed's
+    2**63 - 1; optimal's --alpha-max range as the stall and the data allow it together); the report's
+    --workers offers no --scheduler (it has none); an empty --aircraft or a folder said as such. Under --json the
+    error object holds the same message, without the prefix."""
+    from montecarlo.execute import WORKERS_PER_CORE_MAX, cores
+    fill = dict(tmp=tmp_path, most=WORKERS_PER_CORE_MAX * cores(), cores=cores())
+    argv = [a.format(**fill) for a in argv]
+    code, out, err = run_here(argv)
+    assert (code, err) == (2, line.format(**fill) + "\n")
+    if argv[0] not in ("report", "demo"):
+        code, out, err = run_here([*argv, "--json"])
+        assert code == 2 and json.loads(out) == {"error": line.format(**fill).removeprefix("skijump: error: ")}
+
+
+def test_whole_numbers_in_exponent_form_are_read_exactly():
+    """Decimal, not float: 9.223372036854775807e18 is 2**63 - 1 to the last digit (a float would make it 2**63)."""
+    assert whole("1e9") == 10**9 and whole("2.5E3") == 2500 and whole("-0e3") == 0
+    assert whole("9.223372036854775807e18") == 2**63 - 1
+    for text in ("1.5", "1e-3", "nan", "inf", "", "1e30"):
+        with pytest.raises(argparse.ArgumentTypeError):
+            whole(text)
 
 def test_a_closed_pipe_ends_quietly():
     r = subprocess.run(f"{sys.executable} -m skijump.cli qfamily --aircraft F-15 --law constant-psi --vary tw --values "

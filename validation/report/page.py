@@ -813,7 +813,7 @@ def build_report(out_dir, quick: bool = False, tolerances: Mapping | None = None
                  progress: bool = False) -> ReportResult:
     """Compute every section (:func:`compute_report`) and write the page and its CSV tables as the folder
     ``out_dir`` (see :func:`write_report`). The folder and ``workers`` are checked before anything is computed."""
-    check_workers(workers)
+    check_workers(workers, cluster=False)  # the report runs on local processes only
     with output_set(outputs) as outputs:
         folder = reserve_report_folder(outputs, out_dir)
         data = compute_report(quick, workers, with_jsbsim, cache_dir=cache_dir, progress=progress)
