@@ -69,6 +69,14 @@ def failure_curve(critical: np.ndarray, margins_kt: np.ndarray) -> pd.DataFrame:
                          "ci_low": lo, "ci_high": hi})
 
 
+def check_runs_can_show(runs: int, p_fail: float) -> None:
+    """An InputError unless ``runs`` runs with no failure put the Wilson 95 % upper bound at or below ``p_fail``
+    (the least any margin study of that size can show): arithmetic, checked before any run is flown."""
+    if float(wilson_interval(0, runs)[1]) > p_fail:
+        raise InputError(f"{runs} runs cannot show p_fail <= {p_fail:g} at 95 % confidence even with no failure: "
+                         f"use at least {min_runs_to_show(p_fail)} runs")
+
+
 def required_margin(critical: np.ndarray, p_fail: float) -> float:
     """Smallest margin M (kt, >= 0) with the Wilson upper bound of p_fail(M) at most p_fail."""
     n = critical.size
@@ -76,8 +84,7 @@ def required_margin(critical: np.ndarray, p_fail: float) -> float:
     _, hi = wilson_interval(k, n)
     allowed = k[hi <= p_fail]
     if allowed.size == 0:
-        raise InputError(f"{n} runs cannot show p_fail <= {p_fail:g} at 95 % confidence even with no failure: "
-                         f"use at least {min_runs_to_show(p_fail)} runs")
+        check_runs_can_show(n, p_fail)
     k_max = int(allowed.max())  # failures that may remain
     c = np.sort(critical)[::-1]  # largest first
     if not np.isfinite(c[k_max]):
@@ -108,6 +115,7 @@ def margin_study(study: Study, p_fail: float, workers: int | None = None, schedu
     checks.number("p_fail", p_fail, 0.0, 1.0, low_open=True, high_open=True)
     checks.integer("runs", study.runs, 1, MARGIN_RUNS_MAX, how_to_ask="each run of a margin study is a launch-speed "
                    "search")
+    check_runs_can_show(study.runs, p_fail)
     check_chunk(chunk_runs, MARGIN_CHUNK_RUNS * 64)
     workers = check_workers(workers)
     if scheduler is not None:

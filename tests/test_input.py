@@ -4,6 +4,7 @@ at every numeric flag of every command."""
 
 import argparse
 import json
+import math
 import signal
 import subprocess
 import sys
@@ -137,6 +138,27 @@ def test_a_family_too_large_says_its_size_sanely(values, many):
     code, _, err = run_here(["qfamily", "--aircraft", "F-16", "--law", "constant-psi", "--vary", "tw", "--values",
                              values])
     one_line_error(code, err, 2, f"{many}: at most 10,000 in a family; take a larger STEP")
+
+
+def test_margin_refuses_too_few_runs_before_flying_any(monkeypatch):
+    """Zero failures in n runs put the Wilson 95 % upper bound at z^2 / (n + z^2): p_fail 1e-4 needs
+    n >= z^2 (1 - p) / p = 38410.8, so 38411 runs. Arithmetic: refused before a single launch-speed search
+    (the searches are replaced by a failure here, which must not be reached); 38411 runs go on to them."""
+    import montecarlo.margin
+
+    def no_flying(*args, **kwargs):
+        raise RuntimeError("the searches were started")
+
+    monkeypatch.setattr(montecarlo.margin, "run_local", no_flying)
+    z = 1.959963984540054  # the two-sided 95 % normal quantile
+    need = math.ceil(z * z * (1 - 1e-4) / 1e-4)
+    argv = ["margin", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi", "--p-fail",
+            "0.0001", "--thrust-error-sigma", "0.03", "--speed-error-sigma-kt", "3", "--quiet", "--runs"]
+    code, _, err = run_here([*argv, "10000"])
+    one_line_error(code, err, 2, f"10000 runs cannot show p_fail <= 0.0001 at 95 % confidence even with no "
+                                 f"failure: use at least {need} runs")
+    code, _, err = run_here([*argv, str(need)])
+    one_line_error(code, err, 1, "the searches were started")
 
 # ---- 4. signals ------------------------------------------------------------------------------------
 
