@@ -22,6 +22,7 @@ from .dynamics import Plant
 from .engine import fly_batch, resolve_engine
 from .monitor import pass_margin
 from .reference import fly_dop853
+from .results import Outcome
 from .setup import Flyout, Runs
 
 METHODS = ("rk4", "dop853")
@@ -92,9 +93,12 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
     search = replace(flyout, max_sink_ft=max_sink_ft)  # the search's criterion decides
     engine = resolve_engine(engine) if method == "rk4" else engine
 
+    top_kt, top_outcome = np.full(n, -np.inf), np.full(n, -1)  # each case's fastest fly-out so far: its outcome
+
     def evaluate(case_index, v_kt):
         runs = Runs(kt_to_fps(v_kt), tw[case_index], weight[case_index], rho[case_index])
         met = fly_batch(search, runs, dt=dt, engine=engine) if method == "rk4" else fly_dop853(search, runs).metrics
+        _keep_fastest(top_kt, top_outcome, np.asarray(case_index), np.asarray(v_kt, dtype=float), met.outcome)
         return pass_margin(met, max_sink_ft)
 
     if guess_kt is None:
@@ -113,12 +117,34 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
         if not found.found[k]:
             reason += (f" (thrust below drag at the trim point: {trim_along_g[k]:.4g} g along the path in level "
                        "flight at the trim speed, so the trimmed condition cannot be held)" if trim_along_g[k] < 0
-                       else " (it stalls or sinks)")
+                       else f" (at {top_kt[k]:g} kt, the fastest flown, it {_failed_how(top_outcome[k], search)})")
         v = float(found.value[k])
         q = float(q_from_airspeed(kt_to_fps(v), rho[k], weight[k] / ac.wing_area_ft2)) if found.found[k] else math.nan
         out.append(LaunchSpeed(flyout, float(tw[k]), float(weight[k]), atmosphere, max_sink_ft, bool(found.found[k]),
                                v, q, (float(found.low[k]), float(found.high[k])), found.evaluations, reason))
     return out
+
+
+def _keep_fastest(top_kt, top_outcome, case_index, v_kt, outcome) -> None:
+    """Where a case's speed in ``v_kt`` is its fastest yet, keep it in ``top_kt`` and its outcome in ``top_outcome``
+    (per case; a call may fly several speeds of one case)."""
+    order = np.lexsort((v_kt, case_index))  # by case, then speed: each case's fastest last
+    last = order[np.r_[case_index[order][1:] != case_index[order][:-1], True]]
+    faster = v_kt[last] >= top_kt[case_index[last]]
+    top_kt[case_index[last][faster]] = v_kt[last][faster]
+    top_outcome[case_index[last][faster]] = np.asarray(outcome)[last][faster]
+
+
+def _failed_how(outcome: int, flyout: Flyout) -> str:
+    """What a fly-out that fails the search's criterion did, in words (an ``Outcome``)."""
+    if outcome == Outcome.TIMEOUT:
+        return (f"times out: `t_max_s` {flyout.t_max_s:g} s is too short for the fly-out to complete; give a "
+                "later end of time")
+    return {Outcome.STALL: "stalls (alpha above the stall limit)",
+            Outcome.IMPACT: f"comes down to the surface {flyout.exit_height_ft:g} ft below the ramp exit",
+            Outcome.DIVERGED: "diverges (the state stopped being finite)"}.get(
+        outcome, "sinks: theta goes below zero" if flyout.max_sink_ft == 0 else
+        f"sinks more than the {flyout.max_sink_ft:g} ft allowed")
 
 
 def launch_speed(flyout: Flyout, tw: float | None = None, **kwargs) -> LaunchSpeed:

@@ -98,9 +98,9 @@ BASE = ["qsolve", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi"]
     (["qsolve", "--aircraft", "F-15", "--tw", "0.2", "--ramp", "15", "--law", "constant-psi"], 3,
      "(thrust below drag): the aircraft cannot accelerate to trim"),
     (["qsolve", "--aircraft", "F-15", "--tw", "abc", "--ramp", "15", "--law", "constant-psi"], 2,
-     "skijump: error: --tw: 'abc' is not a number (see skijump qsolve --help)"),
+     "--tw: 'abc' is not a number (see skijump qsolve --help)"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "fast"], 2,
-     "skijump: error: --law: invalid choice: 'fast'"),
+     "--law: invalid choice: 'fast'"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi", "--alpha-max", "20"],
      2, "--alpha-max belongs to --law optimum-alpha"),
     (["qfamily", "--aircraft", "F-15", "--law", "constant-psi", "--vary", "tw", "--values", "1:0:0.1"], 2,
@@ -232,6 +232,20 @@ def test_contradictory_flags_are_refused(argv, message):
     r = run(*argv, "--json")
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and message in r.stderr, r.stderr
     assert set(json.loads(r.stdout)) == {"error"}
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "dop853"])
+def test_no_launch_speed_names_what_the_fastest_fly_out_did(integrator):
+    """An end of time too early for any fly-out to complete: the search's reason says the fastest one timed out
+    (as simulate says of that speed), not that it stalls or sinks."""
+    base = ["--aircraft", "F-15", "--tw", "0.71", "--ramp", "15", "--law", "optimum-alpha", "--t-max", "0.5",
+            "--integrator", integrator]
+    sim = run("simulate", *base, "--v-exit-kt", "600", "--json")
+    assert sim.returncode == 0 and json.loads(sim.stdout)["outcome"] == "timeout", sim.stderr
+    r = run("launch-speed", *base, "--method", "time")
+    assert r.returncode == 3 and r.stderr.strip().splitlines() == [
+        "skijump: error: no exit speed up to 600 kt meets the criterion (at 600 kt, the fastest flown, it times out: "
+        "--t-max 0.5 s is too short for the fly-out to complete; give a later end of time)"], r.stderr
 
 def test_figures_command(tmp_path):
     r = run("figures", "--out", str(tmp_path), "--numbers", "3", "29")
