@@ -79,7 +79,7 @@ def number(name: str, value, low=None, high=None, *, low_open=False, high_open=F
         x = float(value)
     except (TypeError, ValueError):
         raise InputError(f"`{name}` {value!r} is not allowed: it must be a number") from None
-    shown = float(_in_shown_unit(np.float64(x), scale))
+    shown = float(_in_shown_unit(np.float64(x), scale)) + 0.0  # -0 shown as 0
     low, high = _bounds_in_shown_unit(low, high, scale)
     u = f" {unit}" if unit else ""
     if not math.isfinite(x):

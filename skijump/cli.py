@@ -128,7 +128,7 @@ def _number(text, option):
         raise InputError(f"{option}: '{text}' is not a number") from None
     if not math.isfinite(value):
         raise InputError(f"{option}: '{text}' is not a finite number")
-    return value
+    return value + 0.0  # -0 is 0
 
 
 def finite(text: str) -> float:
@@ -139,7 +139,7 @@ def finite(text: str) -> float:
         raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"'{text}' is not a finite number")
-    return value
+    return value + 0.0  # -0 is 0: no signed zero in what is printed or echoed
 
 
 WHOLE_DIGITS_MAX = 30

@@ -6,7 +6,7 @@ from aircraft.defaults import EXIT_HEIGHT_FT
 from aircraft.vocabulary import header
 from qdomain import Family, QSolution
 
-from .tables import Column, format_table
+from .tables import Column, format_table, num
 
 __all__ = ["jsonable", "write_atomic", "write_csv_atomic", "write_frame_csv"]
 
@@ -14,7 +14,8 @@ __all__ = ["jsonable", "write_atomic", "write_csv_atomic", "write_frame_csv"]
 def _condition_line(sol: QSolution) -> str:
     c = sol.case
     atm = c.atmosphere
-    return (f"weight {c.weight:,.0f} lb, altitude {atm.altitude_ft:,.0f} ft, ISA{atm.temp_offset_c:+g} C "
+    return (f"weight {num(c.weight, ',.0f')} lb, altitude {num(atm.altitude_ft, ',.0f')} ft, "
+            f"ISA{'+' if atm.temp_offset_c >= 0 else ''}{num(atm.temp_offset_c)} C "
             f"(rho {c.rho:.7f} slug/ft^3), wing loading {c.wing_loading_psf:.1f} lb/ft^2")
 
 
@@ -39,17 +40,17 @@ def qsolve_text(sol: QSolution) -> str:
               "alpha_deg": sol.alpha_launch_rad / DEG, "accel_along_g": sol.accel_along_g,
               "accel_normal_g": sol.accel_normal_g, "dtheta_dq": sol.dtheta_dq}
     lines = [
-        f"{c.aircraft.name}: {c.law.describe(c.ramp_rad)}; T/W {c.tw:g}, ramp {c.ramp_rad / DEG:g} deg",
+        f"{c.aircraft.name}: {c.law.describe(c.ramp_rad)}; T/W {num(c.tw)}, ramp {num(c.ramp_rad / DEG)} deg",
         _condition_line(sol),
         "",
         format_table([launch, trim], POINT_COLUMNS),
         "",
-        (f"launch to trim: {sol.distance_to_trim_ft:,.0f} ft along the path "
-         f"({sol.horizontal_distance_to_trim_ft:,.0f} ft horizontal), climbing {sol.height_gain_ft:,.1f} ft, "
-         f"in {sol.time_to_trim_s:.2f} s"),
+        (f"launch to trim: {num(sol.distance_to_trim_ft, ',.0f')} ft along the path "
+         f"({num(sol.horizontal_distance_to_trim_ft, ',.0f')} ft horizontal), climbing "
+         f"{num(sol.height_gain_ft, ',.1f')} ft, in {num(sol.time_to_trim_s, '.2f')} s"),
     ]
     if sol.sink_ft is not None:
-        lines.append(f"sink below the highest point: {sol.sink_ft:,.2f} ft (the launch speed's criterion)")
+        lines.append(f"sink below the highest point: {num(sol.sink_ft, ',.2f')} ft (the launch speed's criterion)")
     return "\n".join(lines)
 
 
@@ -83,13 +84,13 @@ def family_text(family: Family, max_sink_ft: float = 0.0) -> str:
     criterion = ([f"criterion: sink at most {max_sink_ft:g} ft below the highest point (and the surface "
                   f"{EXIT_HEIGHT_FT:g} ft below the exit not reached)"] if max_sink_ft > 0 else [])
     if family.vary in ("elevator", "q-exit"):  # a stick-fixed family: its setting and exit rate in the table
-        head = (f"{first.aircraft.name}: stick fixed, {family.vary} varied; T/W {first.tw:g}, "
-                f"ramp {first.ramp_rad / DEG:g} deg")
+        head = (f"{first.aircraft.name}: stick fixed, {family.vary} varied; T/W {num(first.tw)}, "
+                f"ramp {num(first.ramp_rad / DEG)} deg")
         columns = [Column("elevator_deg", "elevator (deg)", "{:g}"), Column("q_exit_deg_s", "q exit (deg/s)", "{:g}"),
                    *FAMILY_COLUMNS[2:-1], *sink, FAMILY_COLUMNS[-1]]
         return "\n".join([head, _condition_line(solutions[0]), *criterion, "",
                           format_table(_rows(solutions), columns)])
-    fixed = (f"ramp {first.ramp_rad / DEG:g} deg" if family.vary == "tw" else f"T/W {first.tw:g}")
+    fixed = (f"ramp {num(first.ramp_rad / DEG)} deg" if family.vary == "tw" else f"T/W {num(first.tw)}")
     law = first.law.describe(first.ramp_rad if family.vary == "tw" else None)
     head = f"{first.aircraft.name}: {law}; {fixed}"
     columns = [*FAMILY_COLUMNS[:-1], *sink, FAMILY_COLUMNS[-1]]

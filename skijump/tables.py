@@ -7,6 +7,17 @@ from dataclasses import dataclass
 from aircraft.vocabulary import decimals
 
 
+def unsigned_zero(text: str) -> str:
+    """A formatted number without a signed zero: one that rounds to zero (-0, -0.00, -1e-300 to 2 decimals) is
+    shown without its minus sign."""
+    return text.lstrip("-") if text.startswith("-") and not any(ch in "123456789" for ch in text) else text
+
+
+def num(value: float, spec: str = "g") -> str:
+    """``format(value, spec)`` for people: never a signed zero (``unsigned_zero``)."""
+    return unsigned_zero(format(value, spec))
+
+
 @dataclass(frozen=True)
 class Column:
     """A column of ``row[key]`` under ``header``; numbers shown with ``fmt``, by default the vocabulary's decimals
@@ -24,9 +35,7 @@ class Column:
             return "yes" if value else "no"
         if isinstance(value, str):
             return value
-        text = (self.fmt or decimals(self.key)).format(value)
-        # no negative zero: a value that rounds to zero is shown without a sign
-        return text.lstrip("-") if text.startswith("-") and not any(ch in "123456789" for ch in text) else text
+        return unsigned_zero((self.fmt or decimals(self.key)).format(value))
 
 
 def format_table(rows: Sequence[dict], columns: Sequence[Column]) -> str:

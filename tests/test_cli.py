@@ -247,6 +247,31 @@ def test_no_launch_speed_names_what_the_fastest_fly_out_did(integrator):
         "skijump: error: no exit speed up to 600 kt meets the criterion (at 600 kt, the fastest flown, it times out: "
         "--t-max 0.5 s is too short for the fly-out to complete; give a later end of time)"], r.stderr
 
+
+def negative_zeros(text: str) -> list[str]:
+    """Every number in ``text`` written with a minus sign whose value is zero (-0, -0.0, -0.00)."""
+    import re
+    found = re.findall(r"(?<![\d.])-\d[\d,]*(?:\.\d*)?(?:e[-+]?\d+)?", text)
+    return [t for t in found if float(t.replace(",", "")) == 0]
+
+
+@pytest.mark.parametrize("argv", [
+    ["qsolve", "--aircraft", "F-15", "--tw", "0.71", "--ramp", "15", "--law", "constant-psi", "--altitude-ft", "-0",
+     "--temp-offset-c", "-0"],
+    ["qsolve", "--aircraft", "F-15", "--tw", "0.71", "--ramp", "1e-300", "--law", "constant-psi"],
+    ["qfamily", "--aircraft", "F-15", "--law", "constant-psi", "--vary", "tw", "--values", "0.7", "-0",
+     "--altitude-ft", "-0", "--temp-offset-c", "-0"],
+    ["qsolve", "--aircraft", "F-15", "--tw", "0.71", "--ramp", "-0", "--law", "constant-psi"],
+])
+def test_no_negative_zero_is_printed(argv):
+    """-0 given, or a result that rounds to zero from below (a 1e-300 deg ramp's path is -1e-300 ft long): shown
+    as 0 in the tables, the summary lines, the error lines and the JSON."""
+    assert negative_zeros("x -0 ft, ISA-0 C, -0.00 s, -1.5, -0.01, 10-0") == ["-0", "-0", "-0.00"]  # the finder
+    for extra in ([], ["--json"]):
+        r = run(*argv, *extra)
+        assert not negative_zeros(r.stdout + r.stderr), (r.stdout, r.stderr)
+        assert r.returncode in (0, 2) and "Traceback" not in r.stderr
+
 def test_figures_command(tmp_path):
     r = run("figures", "--out", str(tmp_path), "--numbers", "3", "29")
     assert r.returncode == 0, r.stderr
