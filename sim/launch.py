@@ -128,6 +128,8 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
 def _keep_fastest(top_kt, top_outcome, case_index, v_kt, outcome) -> None:
     """Where a case's speed in ``v_kt`` is its fastest yet, keep it in ``top_kt`` and its outcome in ``top_outcome``
     (per case; a call may fly several speeds of one case)."""
+    if case_index.size == 0:
+        return
     order = np.lexsort((v_kt, case_index))  # by case, then speed: each case's fastest last
     last = order[np.r_[case_index[order][1:] != case_index[order][:-1], True]]
     faster = v_kt[last] >= top_kt[case_index[last]]
