@@ -15,7 +15,10 @@ from .errors import InputError
 
 
 def _bound(x: float) -> str:
-    """A bound as written: whole numbers in full (1000000, not 1e+06), others shortest."""
+    """A bound as written: whole numbers in full (1000000, not 1e+06; an int exactly, 2**63 - 1 as
+    9223372036854775807), others shortest."""
+    if isinstance(x, int | np.integer):
+        return str(int(x))
     return str(int(x)) if float(x).is_integer() and abs(x) < 1e16 else f"{x:g}"
 
 
@@ -76,7 +79,7 @@ def number(name: str, value, low=None, high=None, *, low_open=False, high_open=F
         x = float(value)
     except (TypeError, ValueError):
         raise InputError(f"`{name}` {value!r} is not allowed: it must be a number") from None
-    shown = float(_in_shown_unit(np.float64(x), scale))
+    shown = float(_in_shown_unit(np.float64(x), scale)) + 0.0  # -0 shown as 0
     low, high = _bounds_in_shown_unit(low, high, scale)
     u = f" {unit}" if unit else ""
     if not math.isfinite(x):

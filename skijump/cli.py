@@ -8,6 +8,7 @@ at the end, or not at all.
 """
 
 import argparse
+import decimal
 import json
 import math
 import os
@@ -69,11 +70,22 @@ class _UsageError(Exception):
     """argparse refused the command line; main reports it like any other bad input."""
 
 
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*(e[-+]?\d+)?|\.\d+(e[-+]?\d+)?|inf|infinity|nan)$", re.IGNORECASE)
+"""What argparse takes as a value, not a flag, after an option: every negative number float() reads (-1e-3, -inf,
+-nan; argparse's own pattern has only -1 and -1.5, so ``--ramp -inf`` was "expected one argument")."""
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (no usage dump); main adds the JSON error object under --json."""
+    """argparse with one-line errors (no usage dump) in the project's form, ``skijump: error: ...`` (main adds the
+    prefix, and the JSON error object under --json), naming the command's own help."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER  # argparse reads it to tell a value from a flag
 
     def error(self, message):
-        raise _UsageError(f"{self.prog}: error: {message} (see {self.prog} --help)")
+        message = re.sub(r"^argument (\S+?)(/\S+)?: ", r"\1: ", message)  # "--tw: ...", as the project's own
+        raise _UsageError(f"{message} (see {self.prog} --help)")
 
 
 def _fail(message: str, code: int, as_json: bool):
@@ -95,9 +107,12 @@ def _values(text_list):
             start, stop, step = (_number(p, "--values") for p in parts)
             if step <= 0 or stop < start:
                 raise InputError(f"--values: range '{text}' needs STEP > 0 and STOP >= START")
-            count = int(math.floor((stop - start) / step + 1e-9)) + 1
-            if len(out) + count > D.FAMILY_MAX:
-                raise InputError(f"--values: '{text}' makes {count:,} members: at most {D.FAMILY_MAX:,} in a family; "
+            steps = (stop - start) / step  # a tiny STEP makes 1e+298 of them, or more than a float holds
+            count = math.floor(steps + 1e-9) + 1 if steps < 1e15 else None  # counted exactly where it can be
+            if count is None or len(out) + count > D.FAMILY_MAX:
+                many = (f"{count:,}" if count is not None else f"about {steps:.3g}" if math.isfinite(steps)
+                        else "more than 1e+308")
+                raise InputError(f"--values: '{text}' makes {many} members: at most {D.FAMILY_MAX:,} in a family; "
                                  "take a larger STEP")
             out += [round(start + i * step, 12) for i in range(count)]
         else:
@@ -114,7 +129,7 @@ def _number(text, option):
         raise InputError(f"{option}: '{text}' is not a number") from None
     if not math.isfinite(value):
         raise InputError(f"{option}: '{text}' is not a finite number")
-    return value
+    return value + 0.0  # -0 is 0
 
 
 def finite(text: str) -> float:
@@ -125,15 +140,29 @@ def finite(text: str) -> float:
         raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"'{text}' is not a finite number")
-    return value
+    return value + 0.0  # -0 is 0: no signed zero in what is printed or echoed
+
+
+WHOLE_DIGITS_MAX = 30
+"""The most digits a whole number written in exponent form may have (1e30): far above every bound of the
+command line (--seed's is 2**63 - 1, 19 digits), small enough that 1e999999 is not written out in full."""
 
 
 def whole(text: str) -> int:
-    """argparse type: a whole number written as one (1000, not 1e3)."""
+    """argparse type: a whole number, written as one (1000) or in exponent form (1e3, 2.5e6); 1.5 is not one."""
     try:
         return int(text)
     except ValueError:
+        pass
+    try:  # exactly, in decimal: 1e9 is 1000000000, 9.223372036854775807e18 is not rounded by a float
+        value = decimal.Decimal(text.strip())
+    except decimal.InvalidOperation:
+        value = None
+    if value is None or not value.is_finite() or value != value.to_integral_value():
         raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+    if value.adjusted() >= WHOLE_DIGITS_MAX:
+        raise argparse.ArgumentTypeError(f"'{text}' is not allowed: it has more than {WHOLE_DIGITS_MAX} digits")
+    return int(value)
 
 
 def path(text: str) -> Path:
@@ -345,10 +374,12 @@ def cmd_qfamily(args, outputs: OutputSet):
     # the varied quantity at its default in the base case: solve_family replaces it (and names --values)
     if args.vary in ("elevator", "q-exit") and args.law != "stick-fixed":
         raise InputError(f"--vary {args.vary} varies the stick-fixed law: give --law stick-fixed")
-    if args.vary == "elevator" and args.elevator_deg is None:
-        args.elevator_deg = "0"  # each member's setting comes from --values
+    if args.vary == "elevator" and args.elevator_deg is not None:
+        raise InputError("--vary elevator takes its settings from --values; do not give --elevator-deg")
     if args.vary == "q-exit" and args.q_exit is not None:
         raise InputError("--vary q-exit takes its exit pitch rates from --values; do not give --q-exit")
+    if args.vary == "elevator":
+        args.elevator_deg = "0"  # each member's setting comes from --values
     if _elevator(getattr(args, "elevator_deg", None)) == "best":
         raise InputError("--elevator-deg best is searched for one case (qsolve, simulate, launch-speed): give a "
                          "number to qfamily")
@@ -375,6 +406,9 @@ def _time(args, name):
 
 
 def _flyout(args) -> Flyout:
+    if _time(args, "integrator") == "dop853" and args.dt is not None:
+        raise InputError("--integrator dop853 chooses its own steps (adaptive, to a tolerance): --dt is the RK4 "
+                         "step and conflicts with it; give one of them")
     aircraft = load_aircraft(args.aircraft)
     # a law that sets the effector flies with the effector where it puts it (no controller)
     default = HeldEffector.name if LAWS[args.law].pitch_dynamics else DEFAULT_CONTROLLER
@@ -440,6 +474,9 @@ def cmd_launch_speed(args, outputs: OutputSet):
 
 def _study(args, **nominal):
     """The Monte Carlo study of the command line, and the nominal Q-domain launch speed."""
+    if _time(args, "integrator") != "rk4":
+        raise InputError(f"--integrator {args.integrator}: {args.command} flies its runs in RK4 batches (step --dt); "
+                         "the DOP853 reference flies one fly-out at a time (simulate, launch-speed)")
     errors = ErrorModel(args.thrust_error_sigma, args.weight_error_sigma, args.speed_error_sigma_kt,
                         args.temp_offset_sigma_c)
     return nominal_study(_flyout(args), args.tw, errors, args.runs, args.seed,
@@ -523,7 +560,7 @@ def cmd_demo(args, outputs: OutputSet):
     folder = None
     if not args.no_report:  # its folder, workers and cache are checked before anything is printed
         from validation.report.page import reserve_report_folder
-        check_workers(args.workers)
+        check_workers(args.workers, cluster=False)  # the report runs on local processes only
         folder = reserve_report_folder(outputs, args.out)
         cache_dir = _cache_dir(args)
     print(output.headline_text(solve_batch(headline_cases(D.RAMP_DEG * DEG))))
@@ -538,7 +575,8 @@ def cmd_demo(args, outputs: OutputSet):
 
 
 FLAGS.update({"radius_ft": "--radius-ft", "arc_length_ft": "--ramp-length-ft", "deck_run_ft": "--deck-run-ft",
-              "elevator_rad": "--elevator-deg", "deck_height_ft": "--deck-height-ft", "v0_kt": "--deck-run-ft"})
+              "elevator_rad": "--elevator-deg", "deck_height_ft": "--deck-height-ft", "v0_kt": "--deck-run-ft",
+              "aircraft": "--aircraft"})
 
 
 ROLLUP_LAW = "constant-psi"
@@ -628,8 +666,11 @@ def _add_rollup(sub):
 def cmd_optimal(args, outputs: OutputSet):
     csv, plot = _reserve(args, outputs, "csv", "plot")
     from optimal import Mesh, OptimalCase, four_speeds
+    from optimal.problem import check_alpha_max
 
     aircraft = load_aircraft(args.aircraft)
+    if args.alpha_max is not None:  # its whole range (the stall's and the data's), before the law checks its own
+        check_alpha_max(aircraft, args.alpha_max * DEG)
     law = make_law("optimum-alpha", alpha_max_deg=args.alpha_max)
     flyout = Flyout(aircraft, args.ramp * DEG, law, alpha_exit_rad=args.alpha_exit * DEG,
                     q_exit_rad_s=args.q_exit * DEG, max_sink_ft=args.max_sink_ft)
@@ -893,6 +934,17 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _command_parser(parser: argparse.ArgumentParser, args) -> argparse.ArgumentParser:
+    """The parser of the command ``args`` were parsed for (``crosscheck jsbsim``'s for a nested one)."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for dest in ("command", "reference"):
+                sub = action.choices.get(getattr(args, dest, None))
+                if sub is not None:
+                    return _command_parser(sub, args)
+    return parser
+
+
 class Terminated(BaseException):
     """SIGTERM, raised where the program is so that every clean-up on the way out runs (as for SIGINT)."""
 
@@ -905,10 +957,17 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     as_json = "--json" in argv
     try:
-        args = build_parser().parse_args(argv)
+        parser = build_parser()
+        args, unknown = parser.parse_known_args(argv)
+        if unknown:  # said by the command's own parser, which names its help (skijump margin --help)
+            _command_parser(parser, args).error(f"unrecognized arguments: {' '.join(unknown)}")
     except _UsageError as exc:
         _fail(str(exc), EXIT_USAGE, as_json)
-    previous = signal.signal(signal.SIGTERM, _terminate)
+    # Ctrl-C as KeyboardInterrupt and SIGTERM as Terminated from here on, so that every clean-up on the way out
+    # runs (the console script's early handlers, skijump.entry, only covered the imports and the parsing)
+    previous = {signal.SIGTERM: signal.signal(signal.SIGTERM, _terminate)}
+    if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:  # a background job's ignored Ctrl-C stays ignored
+        previous[signal.SIGINT] = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         with OutputSet() as outputs:  # committed together at the end, or not at all
             args.func(args, outputs)
@@ -932,7 +991,8 @@ def main(argv=None) -> int:
         _fail(f"internal error: {type(exc).__name__}: {exc} (set SKIJUMP_DEBUG=1 for the traceback)",
               EXIT_FAILURE, as_json)
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
     return EXIT_OK
 
 

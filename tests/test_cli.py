@@ -99,9 +99,9 @@ BASE = ["qsolve", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi"]
     (["qsolve", "--aircraft", "F-15", "--tw", "0.2", "--ramp", "15", "--law", "constant-psi"], 3,
      "(thrust below drag): the aircraft cannot accelerate to trim"),
     (["qsolve", "--aircraft", "F-15", "--tw", "abc", "--ramp", "15", "--law", "constant-psi"], 2,
-     "argument --tw: 'abc' is not a number"),
+     "--tw: 'abc' is not a number (see skijump qsolve --help)"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "fast"], 2,
-     "argument --law: invalid choice: 'fast'"),
+     "--law: invalid choice: 'fast'"),
     (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi", "--alpha-max", "20"],
      2, "--alpha-max belongs to --law optimum-alpha"),
     (["qfamily", "--aircraft", "F-15", "--law", "constant-psi", "--vary", "tw", "--values", "1:0:0.1"], 2,
@@ -181,7 +181,7 @@ def no_pitch_file(tmp_path):
 @pytest.mark.parametrize("extra, message", [
     (["--v-exit-kt", "0"], "--v-exit-kt 0 kt is not allowed: it must be in (0, 1000] kt"),
     (["--v-exit-kt", "-20"], "--v-exit-kt -20 kt is not allowed"),
-    (["--v-exit-kt", "100", "--controller", "pid"], "argument --controller: invalid choice: 'pid'"),
+    (["--v-exit-kt", "100", "--controller", "pid"], "skijump: error: --controller: invalid choice: 'pid'"),
     (["--v-exit-kt", "100", "--dt", "0.5"], "--dt 0.5 s is not allowed: it must be in [0.0001, 0.1] s"),
     (["--v-exit-kt", "100", "--thrust-model", "table", "--aircraft", "F-15"], "has no propulsion.thrust_table"),
 ])
@@ -209,6 +209,69 @@ def test_launch_speed_bad_combinations():
     r = run(*base, "--method", "time", "--max-sink-ft", "-1")
     assert r.returncode == 2 and "--max-sink-ft -1 ft is not allowed: it must be in [0, 10000] ft" in r.stderr
 
+
+FLY = ["--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["simulate", *FLY, "--v-exit-kt", "110", "--integrator", "dop853", "--dt", "0.05"],
+     "--integrator dop853 chooses its own steps (adaptive, to a tolerance): --dt is the RK4 step and conflicts"),
+    (["launch-speed", *FLY, "--method", "time", "--integrator", "dop853", "--dt", "0.01"],
+     "--integrator dop853 chooses its own steps"),
+    (["montecarlo", *FLY, "--margin-kt", "5", "--runs", "20", "--seed", "1", "--integrator", "dop853"],
+     "--integrator dop853: montecarlo flies its runs in RK4 batches (step --dt)"),
+    (["margin", *FLY, "--p-fail", "0.1", "--runs", "40", "--integrator", "dop853"],
+     "--integrator dop853: margin flies its runs in RK4 batches"),
+    (["qfamily", "--aircraft", "F-16", "--law", "stick-fixed", "--vary", "elevator", "--values=-5:5:5",
+      "--elevator-deg", "3"], "--vary elevator takes its settings from --values; do not give --elevator-deg"),
+    (["qfamily", "--aircraft", "F-16", "--law", "stick-fixed", "--vary", "elevator", "--values=-5:5:5",
+      "--elevator-deg", "best"], "do not give --elevator-deg"),
+])
+def test_contradictory_flags_are_refused(argv, message):
+    """A flag the command would drop (the RK4 step beside the adaptive DOP853; a setting beside the settings
+    varied) or a DOP853 asked of a command that flies RK4 batches (and would echo dop853): exit 2, one line."""
+    r = run(*argv, "--json")
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and message in r.stderr, r.stderr
+    assert set(json.loads(r.stdout)) == {"error"}
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "dop853"])
+def test_no_launch_speed_names_what_the_fastest_fly_out_did(integrator):
+    """An end of time too early for any fly-out to complete: the search's reason says the fastest one timed out
+    (as simulate says of that speed), not that it stalls or sinks."""
+    base = ["--aircraft", "F-15", "--tw", "0.71", "--ramp", "15", "--law", "optimum-alpha", "--t-max", "0.5",
+            "--integrator", integrator]
+    sim = run("simulate", *base, "--v-exit-kt", "600", "--json")
+    assert sim.returncode == 0 and json.loads(sim.stdout)["outcome"] == "timeout", sim.stderr
+    r = run("launch-speed", *base, "--method", "time")
+    assert r.returncode == 3 and r.stderr.strip().splitlines() == [
+        "skijump: error: no exit speed up to 600 kt meets the criterion (at 600 kt, the fastest flown, it times out: "
+        "--t-max 0.5 s is too short for the fly-out to complete; give a later end of time)"], r.stderr
+
+
+def negative_zeros(text: str) -> list[str]:
+    """Every number in ``text`` written with a minus sign whose value is zero (-0, -0.0, -0.00)."""
+    import re
+    found = re.findall(r"(?<![\d.])-\d[\d,]*(?:\.\d*)?(?:e[-+]?\d+)?", text)
+    return [t for t in found if float(t.replace(",", "")) == 0]
+
+
+@pytest.mark.parametrize("argv", [
+    ["qsolve", "--aircraft", "F-15", "--tw", "0.71", "--ramp", "15", "--law", "constant-psi", "--altitude-ft", "-0",
+     "--temp-offset-c", "-0"],
+    ["qsolve", "--aircraft", "F-15", "--tw", "0.71", "--ramp", "1e-300", "--law", "constant-psi"],
+    ["qfamily", "--aircraft", "F-15", "--law", "constant-psi", "--vary", "tw", "--values", "0.7", "-0",
+     "--altitude-ft", "-0", "--temp-offset-c", "-0"],
+    ["qsolve", "--aircraft", "F-15", "--tw", "0.71", "--ramp", "-0", "--law", "constant-psi"],
+])
+def test_no_negative_zero_is_printed(argv):
+    """-0 given, or a result that rounds to zero from below (a 1e-300 deg ramp's path is -1e-300 ft long): shown
+    as 0 in the tables, the summary lines, the error lines and the JSON."""
+    assert negative_zeros("x -0 ft, ISA-0 C, -0.00 s, -1.5, -0.01, 10-0") == ["-0", "-0", "-0.00"]  # the finder
+    for extra in ([], ["--json"]):
+        r = run(*argv, *extra)
+        assert not negative_zeros(r.stdout + r.stderr), (r.stdout, r.stderr)
+        assert r.returncode in (0, 2) and "Traceback" not in r.stderr
 
 def test_figures_command(tmp_path):
     r = run("figures", "--out", str(tmp_path), "--numbers", "3", "29")

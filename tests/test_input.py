@@ -4,6 +4,7 @@ at every numeric flag of every command."""
 
 import argparse
 import json
+import math
 import os
 import signal
 import stat
@@ -110,13 +111,59 @@ def test_nan_inf_and_huge_numbers_are_refused_naming_the_flag(argv, flag, tmp_pa
      "at most 10,000 in a family"),
     ([*MC, "--runs", "100", "--workers", "1000"], "--workers 1000 is not allowed"),
     ([*MC, "--runs", "1000000000000"], "--runs 1000000000000 is not allowed"),
-    ([*MC, "--runs", "1e12"], "'1e12' is not a whole number"),
+    ([*MC, "--runs", "1e12"], "--runs 1000000000000 is not allowed"),  # 1e12 read as the whole number it is
     (["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100", "--t-max", "1e308"], "--t-max"),
 ])
 def test_unbounded_work_is_refused_with_how_to_ask_for_more(argv, text):
     code, _, err = run_here(argv)
     one_line_error(code, err, 2, text)
 
+
+
+@pytest.mark.parametrize("dt", ["0", "-0.01"])
+@pytest.mark.parametrize("argv", [
+    ["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "100"],
+    ["launch-speed", *A, "--law", "constant-psi", "--method", "time"],
+    [*MC, "--runs", "20"],
+    ["margin", *A, "--law", "constant-psi", "--p-fail", "0.1", "--runs", "40"],
+])
+def test_every_command_states_the_step_range(argv, dt):
+    """A step of zero or below: every command (compiled engine or numpy) says the range, [0.0001, 0.1] s
+    (aircraft.defaults DT_MIN_S, DT_MAX_S)."""
+    code, _, err = run_here([*argv, "--dt", dt])
+    one_line_error(code, err, 2, f"--dt {dt} s is not allowed: it must be in [0.0001, 0.1] s")
+
+
+@pytest.mark.parametrize("values, many", [
+    ("0.4:0.41:1e-300", "makes about 1e+298 members"),  # 0.01 / 1e-300: the count in 3 figures, not 299 digits
+    ("0:1e300:1e-300", "makes more than 1e+308 members"),  # the count overflows a float
+    ("0:1:0.0001", "makes 10,001 members"),  # one past the limit: exact
+])
+def test_a_family_too_large_says_its_size_sanely(values, many):
+    code, _, err = run_here(["qfamily", "--aircraft", "F-16", "--law", "constant-psi", "--vary", "tw", "--values",
+                             values])
+    one_line_error(code, err, 2, f"{many}: at most 10,000 in a family; take a larger STEP")
+
+
+def test_margin_refuses_too_few_runs_before_flying_any(monkeypatch):
+    """Zero failures in n runs put the Wilson 95 % upper bound at z^2 / (n + z^2): p_fail 1e-4 needs
+    n >= z^2 (1 - p) / p = 38410.8, so 38411 runs. Arithmetic: refused before a single launch-speed search
+    (the searches are replaced by a failure here, which must not be reached); 38411 runs go on to them."""
+    import montecarlo.margin
+
+    def no_flying(*args, **kwargs):
+        raise RuntimeError("the searches were started")
+
+    monkeypatch.setattr(montecarlo.margin, "run_local", no_flying)
+    z = 1.959963984540054  # the two-sided 95 % normal quantile
+    need = math.ceil(z * z * (1 - 1e-4) / 1e-4)
+    argv = ["margin", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi", "--p-fail",
+            "0.0001", "--thrust-error-sigma", "0.03", "--speed-error-sigma-kt", "3", "--quiet", "--runs"]
+    code, _, err = run_here([*argv, "10000"])
+    one_line_error(code, err, 2, f"10000 runs cannot show p_fail <= 0.0001 at 95 % confidence even with no "
+                                 f"failure: use at least {need} runs")
+    code, _, err = run_here([*argv, str(need)])
+    one_line_error(code, err, 1, "the searches were started")
 
 # ---- 4. signals ------------------------------------------------------------------------------------
 
@@ -220,6 +267,43 @@ def test_a_signal_stops_a_study_on_threads(tmp_path):
     assert proc.returncode == 143 and err.strip() == "skijump: error: terminated", err
     assert list(tmp_path.iterdir()) == []
 
+
+
+def _console_script():
+    """The ``skijump`` console script as pip writes it, from pyproject's entry point (module:function)."""
+    import tomllib
+    target = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text())["project"]["scripts"]["skijump"]
+    module, function = target.split(":")
+    return f"import sys; from {module} import {function}; sys.exit({function}())"
+
+
+def _numpy_loaded(pid):
+    try:
+        return "_multiarray_umath" in Path(f"/proc/{pid}/maps").read_text()
+    except OSError:
+        return False
+
+
+@pytest.mark.parametrize("sig, status, word", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143,
+                                                                                      "terminated")])
+@pytest.mark.parametrize("when", ["at 0.2 s", "mid-import"])
+@pytest.mark.parametrize("how", ["console script", "python -m skijump"])
+def test_a_signal_during_the_imports_is_one_line(tmp_path, sig, status, word, when, how):
+    """Ctrl-C or SIGTERM while numpy, scipy and the project are still being imported (the first seconds): the
+    same one line and status as later, the JSON error object under --json, no traceback."""
+    start = ["-c", _console_script()] if how == "console script" else ["-m", "skijump"]
+    proc = subprocess.Popen([sys.executable, *start, *MC, "--runs", "2000000", "--workers", "1", "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_as_from_a_shell,
+                            cwd=tmp_path)
+    if when == "at 0.2 s":
+        time.sleep(0.2)
+    else:  # numpy is in, scipy, numba and the project are still to come
+        while not _numpy_loaded(proc.pid) and proc.poll() is None:
+            time.sleep(0.005)
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == status and err == f"skijump: error: {word}\n", (proc.returncode, err)
+    assert json.loads(out) == {"error": word}
 
 @pytest.mark.slow
 def test_workers_die_with_their_parent_even_on_sigkill(tmp_path):
@@ -472,6 +556,68 @@ def test_scheduler_address_is_checked_before_connecting():
     code, _, err = run_here([*MC, "--runs", "100", "--scheduler", "not a url"])
     one_line_error(code, err, 2, "--scheduler 'not a url' is not allowed")
 
+
+
+F16 = ["--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"]
+
+
+@pytest.mark.parametrize("argv, line", [
+    (["qsolve", *A, "--law", "constant-psi", "--tw", "x"],
+     "skijump: error: --tw: 'x' is not a number (see skijump qsolve --help)"),
+    (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--law", "constant-psi", "--ramp", "-inf"],
+     "skijump: error: --ramp: '-inf' is not a finite number (see skijump qsolve --help)"),
+    (["qsolve", "--aircraft", "F-15", "--tw", "0.7", "--law", "constant-psi", "--ramp", "-1e-3"],
+     "skijump: error: --ramp -0.001 deg is not allowed: it must be in (0, 60) deg"),
+    ([*MC, "--runs", "1e9"],
+     "skijump: error: --runs 1000000000 is not allowed: it must be in [1, 100000000]; for more, run several "
+     "studies with different seeds"),
+    ([*MC, "--runs", "10", "--seed", "1e20"],
+     "skijump: error: --seed 100000000000000000000 is not allowed: it must be in [0, 9223372036854775807]"),
+    ([*MC, "--runs", "1e99999"],
+     "skijump: error: --runs: '1e99999' is not allowed: it has more than 30 digits (see skijump montecarlo --help)"),
+    (["qsolve", "--aircraft", "", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi"],
+     "skijump: error: --aircraft '' is not allowed: choose one of F-4, A-10, F-15, F-16, or give the path of a "
+     ".toml file"),
+    (["qsolve", "--aircraft", "{tmp}", "--tw", "0.7", "--ramp", "15", "--law", "constant-psi"],
+     "skijump: error: aircraft file '{tmp}' is a folder: give the path of a .toml file in it"),
+    (["report", "--quick", "--out", "{tmp}/r", "--workers", "0"],
+     "skijump: error: --workers 0 is not allowed: it must be in [1, {most}]; this machine has {cores} cores"),
+    (["demo", "--out", "{tmp}/r", "--workers", "0"],
+     "skijump: error: --workers 0 is not allowed: it must be in [1, {most}]; this machine has {cores} cores"),
+    (["margin", *F16, "--p-fail", "0.1", "--runs", "40", "--foo", "3"],
+     "skijump: error: unrecognized arguments: --foo 3 (see skijump margin --help)"),
+    (["crosscheck", "jsbsim", *F16, "--foo"],
+     "skijump: error: unrecognized arguments: --foo (see skijump crosscheck jsbsim --help)"),
+    (["optimal", "--aircraft", "F-16", "--ramp", "12", "--alpha-max", "40"],
+     "skijump: error: --alpha-max 40 deg is not allowed: it must be in (0, 25] deg; above 0 and at most F-16's "
+     "stall alpha, inside its aerodynamic data"),
+    (["optimal", "--aircraft", "F-16", "--ramp", "12", "--alpha-max", "-5"],
+     "skijump: error: --alpha-max -5 deg is not allowed: it must be in (0, 25] deg; above 0 and at most F-16's "
+     "stall alpha, inside its aerodynamic data"),
+])
+def test_usage_errors_are_the_projects_one_line(tmp_path, argv, line):
+    """argparse's errors in the project's form (skijump: error: FLAG: ..., the command's own help); a negative
+    number after a flag is its value; 1e9 is the whole number it is; bounds exactly as they are (--seed's
+    2**63 - 1; optimal's --alpha-max range as the stall and the data allow it together); the report's
+    --workers offers no --scheduler (it has none); an empty --aircraft or a folder said as such. Under --json the
+    error object holds the same message, without the prefix."""
+    from montecarlo.execute import WORKERS_PER_CORE_MAX, cores
+    fill = dict(tmp=tmp_path, most=WORKERS_PER_CORE_MAX * cores(), cores=cores())
+    argv = [a.format(**fill) for a in argv]
+    code, out, err = run_here(argv)
+    assert (code, err) == (2, line.format(**fill) + "\n")
+    if argv[0] not in ("report", "demo"):
+        code, out, err = run_here([*argv, "--json"])
+        assert code == 2 and json.loads(out) == {"error": line.format(**fill).removeprefix("skijump: error: ")}
+
+
+def test_whole_numbers_in_exponent_form_are_read_exactly():
+    """Decimal, not float: 9.223372036854775807e18 is 2**63 - 1 to the last digit (a float would make it 2**63)."""
+    assert whole("1e9") == 10**9 and whole("2.5E3") == 2500 and whole("-0e3") == 0
+    assert whole("9.223372036854775807e18") == 2**63 - 1
+    for text in ("1.5", "1e-3", "nan", "inf", "", "1e30"):
+        with pytest.raises(argparse.ArgumentTypeError):
+            whole(text)
 
 def test_a_closed_pipe_ends_quietly():
     r = subprocess.run(f"{sys.executable} -m skijump.cli qfamily --aircraft F-15 --law constant-psi --vary tw --values "
