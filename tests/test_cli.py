@@ -243,7 +243,7 @@ def test_no_launch_speed_names_what_the_fastest_fly_out_did(integrator):
             "--integrator", integrator]
     sim = run("simulate", *base, "--v-exit-kt", "600", "--json")
     assert sim.returncode == 0 and json.loads(sim.stdout)["outcome"] == "timeout", sim.stderr
-    r = run("launch-speed", *base, "--method", "time")
+    r = run("launch-speed", *base, "--method", "time", "--quiet")  # the error line alone (no progress)
     assert r.returncode == 3 and r.stderr.strip().splitlines() == [
         "skijump: error: no exit speed up to 600 kt meets the criterion (at 600 kt, the fastest flown, it times out: "
         "--t-max 0.5 s is too short for the fly-out to complete; give a later end of time)"], r.stderr
