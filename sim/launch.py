@@ -145,8 +145,8 @@ def _keep_fastest(top_kt, top_outcome, case_index, v_kt, outcome) -> None:
 def _failed_how(outcome: int, flyout: Flyout) -> str:
     """What a fly-out that fails the search's criterion did, in words (an ``Outcome``)."""
     if outcome == Outcome.TIMEOUT:
-        return (f"times out: `t_max_s` {flyout.t_max_s:g} s is too short for the fly-out to complete; give a "
-                "later end of time")
+        return (f"times out: it has not completed by `t_max_s` {flyout.t_max_s:g} s (a later end of time may let "
+                "it; an aircraft that never settles into a climb does not)")
     return {Outcome.STALL: "stalls (alpha above the stall limit)",
             Outcome.IMPACT: f"comes down to the surface {flyout.exit_height_ft:g} ft below the ramp exit",
             Outcome.DIVERGED: "diverges (the state stopped being finite)"}.get(

@@ -246,7 +246,8 @@ def test_no_launch_speed_names_what_the_fastest_fly_out_did(integrator):
     r = run("launch-speed", *base, "--method", "time", "--quiet")  # the error line alone (no progress)
     assert r.returncode == 3 and r.stderr.strip().splitlines() == [
         "skijump: error: no exit speed up to 600 kt meets the criterion (at 600 kt, the fastest flown, it times out: "
-        "--t-max 0.5 s is too short for the fly-out to complete; give a later end of time)"], r.stderr
+        "it has not completed by --t-max 0.5 s (a later end of time may let it; an aircraft that never settles into "
+        "a climb does not))"], r.stderr
 
 
 def negative_zeros(text: str) -> list[str]:
