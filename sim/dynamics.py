@@ -71,14 +71,21 @@ class Plant:
         # The thrust at the trim speed sets the trim speed: a fixed-point iteration (one step when the
         # thrust does not depend on airspeed).
         w_s = runs.weight_lb / ac.wing_area_ft2
+
+        def v_trim_kt(q):
+            # q_trim < 0 where thrust alone carries the weight at alpha_trim (T/W sin(alpha + alpha_e) > 1): no trim
+            # speed (NaN, quietly: the Q domain says "no trim"), and no fly-out of that run completes
+            with np.errstate(invalid="ignore"):
+                return fps_to_kt(airspeed_from_q(q, runs.rho, w_s))
+
         for _ in range(TRIM_ITERATIONS):
-            tau = runs.tw * flyout.propulsion.ratio(fps_to_kt(airspeed_from_q(q_trim, runs.rho, w_s)))
+            tau = runs.tw * flyout.propulsion.ratio(v_trim_kt(q_trim))
             new = np.asarray(trim_q(ac.aero, tau, ac.thrust_angle_rad, alpha_trim), dtype=float)
             converged = np.all(np.abs(new - q_trim) <= 1e-14 * np.abs(new))
             q_trim = new
             if converged:
                 break
-        tau = runs.tw * flyout.propulsion.ratio(fps_to_kt(airspeed_from_q(q_trim, runs.rho, w_s)))
+        tau = runs.tw * flyout.propulsion.ratio(v_trim_kt(q_trim))
         _, cd_trim = ac.aero.coefficients(alpha_trim)
         trim_along = along_path_accel_g(tau, q_trim, alpha_trim, 0.0, ac.thrust_angle_rad, cd_trim)
         return Plant(runs, q_trim, runs.mass_slug, runs.weight_lb, runs.thrust_lb,

@@ -640,7 +640,10 @@ def test_commands_that_succeed_print_nothing_on_stderr():
     for argv in (["qsolve", *A, "--law", "optimum-alpha"], ["simulate", *A, "--law", "optimum-alpha", "--v-exit-kt",
                                                              "80"],
                  ["simulate", *A, "--law", "constant-psi", "--v-exit-kt", "60"],
-                 ["launch-speed", *A, "--law", "constant-psi", "--method", "q", "--json"]):
+                 ["launch-speed", *A, "--law", "constant-psi", "--method", "q", "--json"],
+                 # thrust alone carries the weight at psi (4 sin 15 deg > 1): no trim speed, and no numpy warning
+                 ["simulate", "--aircraft", "F-16", "--tw", "4", "--ramp", "15", "--law", "constant-psi", "--v-exit-kt",
+                  "60"]):
         r = run(*argv)
         assert r.returncode == 0 and r.stderr == "", (argv, r.stderr)
 
