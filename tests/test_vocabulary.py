@@ -6,13 +6,12 @@ import json
 import re
 from pathlib import Path
 
-import pandas as pd
 import pytest
 
 from aircraft import load_aircraft
 from aircraft.vocabulary import TERMS, markdown_table
 from tests.cli import run_in_process
-from tests.keys import keys_of
+from tests.keys import columns_not_in_vocabulary, keys_of, not_in_vocabulary
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 F16 = ["--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"]
@@ -75,11 +74,9 @@ def test_every_key_and_column_is_in_the_vocabulary(name, tmp_path, capsys):
     doc = json.loads(out)
     assert "inputs" in doc, "every command's JSON echoes its inputs"
     assert doc["inputs"]["aircraft"] == argv[argv.index("--aircraft") + 1]
-    unknown = keys_of(doc) - set(TERMS)
-    assert not unknown, f"{name}: keys not in aircraft/vocabulary.py: {sorted(unknown)}"
+    assert not_in_vocabulary(doc) == [], f"{name}: keys not in aircraft/vocabulary.py"
     for csv in tmp_path.glob("*.csv"):
-        columns = set(pd.read_csv(csv, nrows=1).columns)
-        assert not columns - set(TERMS), f"{csv.name}: columns not in the vocabulary: {sorted(columns - set(TERMS))}"
+        assert columns_not_in_vocabulary(csv) == [], f"{csv.name}: columns not in the vocabulary"
         assert not re.search(r"(^|,)-0(\.0*)?(,|$)", csv.read_text(), re.M), f"{csv.name} has a negative zero"
     assert "v_launch_kt" not in keys_of(doc), "the launch speed says which method gave it (v_launch_kt_q, _sim)"
 
