@@ -243,11 +243,16 @@ class OptimumAlpha:
         return AlphaChoice(alpha, normal, along, ch.level)
 
     def flown_alpha(self, aero, tau, alpha_e, q, theta, ramp_rad, q_trim):
-        """The law's alpha (``choose``). The Q-domain solution ends at the trim point; in time the fly-out
-        goes on, and from the trim speed on the law holds alpha_trim (the trimmed condition, from which the
-        aircraft climbs away), as constant psi holds its psi."""
+        """The law as the time domain flies it: ``choose`` below the trim speed, whose launch speed the Q domain
+        finds. From the trim speed on the Q-domain solution has ended and the fly-out goes on: the law holds
+        the pitch attitude of its trim point, psi = alpha_trim (alpha = alpha_trim - theta, within the
+        aerodynamic data's lowest alpha and alpha_max), as the constant-psi law holds its psi. At the trim point
+        that is alpha_trim; faster, it lifts more and the aircraft climbs, and the climb takes alpha off, so it
+        settles into a climb. Holding alpha_trim at any theta instead pulls the harder the faster the exit:
+        from well above the launch speed it zoomed and sank where a slower exit flew away."""
         alpha = self.choose(aero, tau, alpha_e, q, theta).alpha_rad
-        return np.where(q >= q_trim, self.trim_alpha(), alpha)
+        held = np.minimum(np.maximum(self.trim_alpha() - theta, aero.alpha_min_rad), self.alpha_max_rad)
+        return np.where(q >= q_trim, held, alpha)
 
     def attitude_command(self, aero, tau, alpha_e, q, theta, theta_dot, ramp_rad, q_trim):
         return self.flown_alpha(aero, tau, alpha_e, q, theta, ramp_rad, q_trim) + theta, theta_dot()

@@ -159,14 +159,29 @@ def test_completion_holds_for_the_stated_time(fleet):
     assert m.t_end_s[0] - m.t_trim_s[0] >= COMPLETION_HOLD_S - 1e-9
 
 
-def test_a_zoom_above_trim_speed_is_not_a_flyaway(fleet):
-    """Exits far above the optimum-alpha launch speed (the law holds alpha_trim above trim speed) zoom: climbing
-    while slowing down. The first second above trim speed and climbing no longer makes them a flyaway; their
-    verdict is the one their whole flight earns."""
-    ac = fleet["A-10"]
-    fo = Flyout(ac, 18 * DEG, OptimumAlpha(), Ideal())
-    met = fly_rk4(fo, Runs.nominal(fo, [125.0, 130.0], 0.34), dt=0.01).metrics
-    assert all(OUTCOMES[o] == "sink" for o in met.outcome) and np.all(met.min_theta_rad < 0)
+@pytest.mark.parametrize("engine", ["numpy", "compiled"])
+def test_a_faster_exit_does_not_do_worse_with_optimum_alpha(fleet, engine):
+    """Energy, not the method: an aircraft that leaves the ramp faster than its launch speed, with the same law,
+    flies away too. Past its trim speed the optimum-alpha law used to hold alpha_trim at any theta: from well
+    above the launch speed that pulled hard, zoomed and sank (the A-10 at T/W 0.34 off 18 deg: flyaway at 110
+    kt, sink from about 121 kt, theta down to -12.8 deg at 150 kt). It now holds the trim point's pitch
+    attitude, as constant psi does. Every aircraft at its nominal T/W off 12 and 18 deg, the law flown exactly,
+    from just above the Q domain's launch speed to 1.6 times it (the numpy reference: the A-10 off 18 deg); and
+    the A-10 with the default controller."""
+    fleet_tw = (("F-4", 0.52), ("A-10", 0.34), ("F-15", 0.71), ("F-16", 0.57)) if engine == "compiled" else \
+        (("A-10", 0.34),)
+    for name, tw in fleet_tw:
+        ac = fleet[name]
+        for ramp in (12, 18) if engine == "compiled" else (18,):
+            v_q = solve(QCase(ac, tw, ramp * DEG, OptimumAlpha())).v_launch_kt
+            speeds = v_q * np.array([1.002, 1.05, 1.1, 1.2, 1.4, 1.6])
+            fo = Flyout(ac, ramp * DEG, OptimumAlpha(), Ideal())
+            met = fly_batch(fo, Runs.nominal(fo, speeds, tw), engine=engine)
+            outcomes = [OUTCOMES[o] for o in met.outcome]
+            assert outcomes == ["flyaway"] * speeds.size and np.all(met.min_theta_rad >= 0), (name, ramp, outcomes)
+    fo = Flyout(fleet["A-10"], 18 * DEG, OptimumAlpha())
+    met = fly_batch(fo, Runs.nominal(fo, [110.0, 121.0, 130.0, 150.0], 0.34), engine=engine)
+    assert [OUTCOMES[o] for o in met.outcome] == ["flyaway"] * 4 and np.all(met.min_theta_rad > 0)
 
 
 def test_case5_one_default_controller_for_every_command_that_flies():

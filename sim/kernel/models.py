@@ -308,8 +308,8 @@ class _OptimumAlpha:
     per_run = True  # an iterative solve: the kernel solves it run by run (early exit), between vector loops
 
     def flown_alpha(law, aero, tau, alpha_e, q, theta, q_trim):
-        if q >= q_trim:
-            return law.alpha_trim_rad
+        if q >= q_trim:  # the trim point's pitch attitude held (OptimumAlpha.flown_alpha)
+            return min(max(law.alpha_trim_rad - theta, law.alpha_min_rad), law.alpha_max_rad)
         alpha = optimum_alpha_1(law, aero, tau, alpha_e, q, theta)
         return law.alpha_max_rad if alpha != alpha else alpha
 
@@ -726,7 +726,7 @@ def optimum_alpha_rows(law, aero, alpha_e, w, n, lanes, tau_row, q_row, theta_ro
         w[mode_r + i] = mode
         w[x_r + i] = amax if use_newton else amin
         w[lo_r + i], w[hi_r + i] = amin, amax
-        w[out_o + i] = law.alpha_trim_rad
+        w[out_o + i] = min(max(law.alpha_trim_rad - theta, amin), amax)  # trimmed: the trim attitude held
         newton += 1 if use_newton else 0
     for _ in range(_NEWTON_ITERATIONS):  # _newton(_NORMAL, ..., amin, amax, amax, -1.0, _LEVEL_XTOL_RAD), lane by lane
         if newton == 0:

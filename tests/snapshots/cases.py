@@ -28,6 +28,13 @@ re-recorded (2026-12-17): the generated model's pitch-damping term now uses this
 from a +-0.2 % bracket and reuse their JSBSim instances (other points inside the last bracket, so the
 interpolated speeds move within it: 3e-11 relative in the launch speed, 1e-4 in the step-convergence study's
 observed orders). The other 50 records were not re-recorded.
+
+The optimum-alpha law past its trim speed (eighth session, 2026-12-18) holds the trim point's pitch attitude
+instead of alpha_trim at any theta (exits far above the launch speed zoomed and sank). Of the 51 records only the
+optimum-alpha Monte Carlo's changed, and only in percentiles of what happens after the trim crossing: max alpha,
+max load factor and effector saturation a little, and the upper percentiles of min theta (the fastest exits climb
+less steeply: p95 3.38 deg, was 4.19); its run, failure and outcome counts and every launch speed are unchanged.
+That record alone was re-recorded.
 """
 
 import contextlib
