@@ -215,6 +215,10 @@ class QSolution:
         p, c = self.path, self.case
         s0, t0, x0, h0 = ((self.s_launch_nd, self.t_launch_nd, self.x_launch_nd, self.h_launch_nd)
                           if self.feasible else (p.s_nd[0], p.t_nd[0], p.x_nd[0], p.h_nd[0]))
+        at_launch = np.nonzero(p.q == self.q_launch)[0] if self.feasible else ()
+        if len(at_launch):  # the launch point is a row: measured from it, it reads 0 exactly, not 1e-13 ft
+            i = at_launch[0]
+            s0, t0, x0, h0 = p.s_nd[i], p.t_nd[i], p.x_nd[i], p.h_nd[i]
         return pd.DataFrame({
             "q_nd": p.q, "v_kt": c.v_kt(p.q), "theta_deg": p.theta_rad / DEG, "alpha_deg": p.alpha_rad / DEG,
             "psi_deg": p.psi_rad / DEG, "accel_along_g": p.accel_along_g, "accel_normal_g": p.accel_normal_g,

@@ -30,6 +30,10 @@ def test_qsolve_json_and_csv(tmp_path):
             "distance_ft", "x_ft", "h_ft", "t_s"} <= set(path.columns)
     assert path["theta_deg"].iloc[0] == pytest.approx(15.0) and path["theta_deg"].iloc[-1] == 0.0
     assert path["q_nd"].iloc[0] == pytest.approx(data["q_launch"], rel=1e-9)  # CSV keeps 10 digits
+    # measured from the launch, the launch row is at the origin exactly (it read 1e-13 ft, the launch point's
+    # interpolated position against its own row)
+    assert (path[["distance_ft", "x_ft", "h_ft", "t_s"]].iloc[0] == 0.0).all()
+    assert path["distance_ft"].iloc[-1] == pytest.approx(data["distance_to_trim_ft"], rel=1e-9)
     assert not list(tmp_path.glob("*.part"))
 
 
