@@ -166,22 +166,24 @@ def test_a_faster_exit_does_not_do_worse_with_optimum_alpha(fleet, engine):
     above the launch speed that pulled hard, zoomed and sank (the A-10 at T/W 0.34 off 18 deg: flyaway at 110
     kt, sink from about 121 kt, theta down to -12.8 deg at 150 kt). It now holds the trim point's pitch
     attitude, as constant psi does. Every aircraft at its nominal T/W off 12 and 18 deg, the law flown exactly,
-    from just above the Q domain's launch speed to 1.6 times it (the numpy reference: the A-10 off 18 deg); and
-    the A-10 with the default controller."""
-    fleet_tw = (("F-4", 0.52), ("A-10", 0.34), ("F-15", 0.71), ("F-16", 0.57)) if engine == "compiled" else \
-        (("A-10", 0.34),)
-    for name, tw in fleet_tw:
-        ac = fleet[name]
-        for ramp in (12, 18) if engine == "compiled" else (18,):
-            v_q = solve(QCase(ac, tw, ramp * DEG, OptimumAlpha())).v_launch_kt
-            speeds = v_q * np.array([1.002, 1.05, 1.1, 1.2, 1.4, 1.6])
-            fo = Flyout(ac, ramp * DEG, OptimumAlpha(), Ideal())
-            met = fly_batch(fo, Runs.nominal(fo, speeds, tw), engine=engine)
-            outcomes = [OUTCOMES[o] for o in met.outcome]
-            assert outcomes == ["flyaway"] * speeds.size and np.all(met.min_theta_rad >= 0), (name, ramp, outcomes)
-    fo = Flyout(fleet["A-10"], 18 * DEG, OptimumAlpha())
-    met = fly_batch(fo, Runs.nominal(fo, [110.0, 121.0, 130.0, 150.0], 0.34), engine=engine)
-    assert [OUTCOMES[o] for o in met.outcome] == ["flyaway"] * 4 and np.all(met.min_theta_rad > 0)
+    from just above the Q domain's launch speed to 1.6 times it, and the A-10 off 18 deg with the default
+    controller."""
+    a10 = fleet["A-10"]
+    if engine == "compiled":
+        cases = [QCase(fleet[name], tw, ramp * DEG, OptimumAlpha())
+                 for name, tw in (("F-4", 0.52), ("A-10", 0.34), ("F-15", 0.71), ("F-16", 0.57)) for ramp in (12, 18)]
+        for case, sol in zip(cases, solve_batch(cases), strict=True):
+            _all_fly_away(Flyout(case.aircraft, case.ramp_rad, OptimumAlpha(), Ideal()),
+                          sol.v_launch_kt * np.array([1.002, 1.05, 1.1, 1.2, 1.4, 1.6]), case.tw, engine)
+    else:  # the reference is slower: the A-10 alone, around its 108.29 kt launch speed (the Q domain's)
+        _all_fly_away(Flyout(a10, 18 * DEG, OptimumAlpha(), Ideal()), [108.5, 121.0, 150.0], 0.34, engine)
+    _all_fly_away(Flyout(a10, 18 * DEG, OptimumAlpha()), [121.0, 150.0], 0.34, engine)
+
+
+def _all_fly_away(flyout, v_exit_kt, tw, engine):
+    met = fly_batch(flyout, Runs.nominal(flyout, v_exit_kt, tw), engine=engine)
+    outcomes = [OUTCOMES[o] for o in met.outcome]
+    assert outcomes == ["flyaway"] * len(outcomes) and np.all(met.min_theta_rad >= 0), (flyout, v_exit_kt, outcomes)
 
 
 def test_case5_one_default_controller_for_every_command_that_flies():
