@@ -250,9 +250,16 @@ class OptimumAlpha:
         that is alpha_trim; faster, it lifts more and the aircraft climbs, and the climb takes alpha off, so it
         settles into a climb. Holding alpha_trim at any theta instead pulls the harder the faster the exit:
         from well above the launch speed it zoomed and sank where a slower exit flew away."""
-        alpha = self.choose(aero, tau, alpha_e, q, theta).alpha_rad
-        held = np.minimum(np.maximum(self.trim_alpha() - theta, aero.alpha_min_rad), self.alpha_max_rad)
-        return np.where(q >= q_trim, held, alpha)
+        held = np.minimum(np.maximum(self.trim_alpha() - np.asarray(theta, dtype=float), aero.alpha_min_rad),
+                          self.alpha_max_rad)
+        shape = np.broadcast_shapes(held.shape, *(np.shape(v) for v in (tau, alpha_e, q, q_trim)))
+        q, theta, tau, alpha_e, q_trim, alpha = (np.broadcast_to(np.asarray(v, dtype=float), shape).ravel()
+                                                 for v in (q, theta, tau, alpha_e, q_trim, held))
+        alpha = alpha.copy()
+        i = np.nonzero(q < q_trim)[0]
+        if i.size:  # the search only where it is flown (a point's alpha does not depend on its batch)
+            alpha[i] = self.take(i).choose(aero.take(i), tau[i], alpha_e[i], q[i], theta[i]).alpha_rad
+        return alpha.reshape(shape)
 
     def attitude_command(self, aero, tau, alpha_e, q, theta, theta_dot, ramp_rad, q_trim):
         return self.flown_alpha(aero, tau, alpha_e, q, theta, ramp_rad, q_trim) + theta, theta_dot()
