@@ -80,12 +80,10 @@ def check_runs_can_show(runs: int, p_fail: float) -> None:
 def required_margin(critical: np.ndarray, p_fail: float) -> float:
     """Smallest margin M (kt, >= 0) with the Wilson upper bound of p_fail(M) at most p_fail."""
     n = critical.size
+    check_runs_can_show(n, p_fail)  # so that at least k = 0 is allowed (the bound rises with k)
     k = np.arange(n + 1)
     _, hi = wilson_interval(k, n)
-    allowed = k[hi <= p_fail]
-    if allowed.size == 0:
-        check_runs_can_show(n, p_fail)
-    k_max = int(allowed.max())  # failures that may remain
+    k_max = int(k[hi <= p_fail].max())  # failures that may remain
     c = np.sort(critical)[::-1]  # largest first
     if not np.isfinite(c[k_max]):
         raise InfeasibleError(f"more than {k_max} of {n} runs fail at any exit speed up to the search limit: "

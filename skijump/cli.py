@@ -575,8 +575,7 @@ def cmd_demo(args, outputs: OutputSet):
 
 
 FLAGS.update({"radius_ft": "--radius-ft", "arc_length_ft": "--ramp-length-ft", "deck_run_ft": "--deck-run-ft",
-              "elevator_rad": "--elevator-deg", "deck_height_ft": "--deck-height-ft", "v0_kt": "--deck-run-ft",
-              "aircraft": "--aircraft"})
+              "elevator_rad": "--elevator-deg", "deck_height_ft": "--deck-height-ft", "v0_kt": "--deck-run-ft"})
 
 
 ROLLUP_LAW = "constant-psi"
