@@ -67,6 +67,13 @@ SEARCH_REL_TOL = 1e-9
 SPEEDS_PER_ROUND = 8
 """Exit speeds flown per bracket and round of a time-domain launch-speed search."""
 
+FASTER_EXITS = 24
+"""Exit speeds flown above a launch speed to check that every faster exit flies away too (``sim.faster_exits``):
+evenly spaced up to FASTER_EXITS_TOP times the larger of the launch and the trim speed."""
+
+FASTER_EXITS_TOP = 1.25
+"""How far above the larger of the launch and the trim speed the faster exits checked reach (a ratio)."""
+
 REPORT_WORKERS = 2
 """Local worker processes of the report (and the demo that writes it)."""
 

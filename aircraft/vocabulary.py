@@ -162,6 +162,19 @@ TERMS = _terms([
      "effector rate (deg/s)"),
     ("bracket_kt", "kt", "the search's final bracket [fails, flies] (true airspeed)", "bracket (kt)"),
     ("flyouts", "runs", "fly-outs the search flew", "fly-outs"),
+    ("faster_exits", "", "launch-speed: exits faster than the launch speed flown with the same law (the Q "
+                         "domain's: the ideal controller) and criterion, to check that they fly away too",
+     "faster exits"),
+    ("checked", "runs", "faster exits flown (evenly spaced)", "checked"),
+    ("v_exit_kt_low", "kt", "the slowest faster exit flown (true airspeed)", "slowest checked (kt)"),
+    ("v_exit_kt_high", "kt", "the fastest faster exit flown (true airspeed)", "fastest checked (kt)"),
+    ("all_fly_away", "", "every faster exit flown passes the launch-speed criterion", "all fly away"),
+    ("failing", "runs", "faster exits that fail the launch-speed criterion", "failing"),
+    ("v_fail_kt_low", "kt", "the slowest failing faster exit (true airspeed; null: none fails)",
+     "slowest failing (kt)"),
+    ("v_fail_kt_high", "kt", "the fastest failing faster exit (true airspeed; null: none fails): every exit "
+                             "flown above it passes", "fastest failing (kt)"),
+    ("failing_outcomes", "runs", "failing faster exits by outcome", "failing by outcome"),
     # Monte Carlo and margin
     ("run", "", "run index (with the seed it fixes the run's errors)", "run"),
     ("seed", "", "random seed", "seed"),

@@ -17,7 +17,7 @@ from aircraft.defaults import DT_S, ENGINE
 
 from .control import CONTROLLERS, Controller, EffectorHistory, HeldEffector, Ideal, PitchController, ReferenceFollowing
 from .engine import ENGINES, FlyoutResult, fly_batch, fly_rk4, pitch_engine, resolve_engine
-from .launch import METHODS, LaunchSpeed, launch_speed, launch_speeds
+from .launch import METHODS, FasterExits, LaunchSpeed, faster_exits, launch_speed, launch_speeds
 from .monitor import Criteria, FlyoutMonitor, Sample, pass_margin
 from .reference import fly_dop853
 from .results import OUTCOMES, History, Metrics, Outcome
@@ -61,7 +61,8 @@ def fly(flyout: Flyout, runs: Runs, method: str = "rk4", dt: float = DT_S, recor
     raise InputError(f"integrator {method!r}: allowed {', '.join(METHODS)}")
 
 
-__all__ = ["CONTROLLERS", "DT_S", "ENGINES", "METHODS", "OUTCOMES", "Controller", "Criteria", "EffectorHistory",
-           "Flyout", "FlyoutMonitor", "FlyoutResult", "HeldEffector", "History", "Ideal", "LaunchSpeed", "Metrics",
-           "Outcome", "PitchController", "ReferenceFollowing", "Runs", "Sample", "fly", "fly_batch", "fly_dop853",
-           "fly_rk4", "launch_speed", "launch_speeds", "pass_margin", "pitch_engine", "resolve_engine"]
+__all__ = ["CONTROLLERS", "Controller", "Criteria", "DT_S", "ENGINES", "EffectorHistory", "FasterExits", "Flyout",
+           "FlyoutMonitor", "FlyoutResult", "HeldEffector", "History", "Ideal", "LaunchSpeed", "METHODS", "Metrics",
+           "OUTCOMES", "Outcome", "PitchController", "ReferenceFollowing", "Runs", "Sample", "faster_exits", "fly",
+           "fly_batch", "fly_dop853", "fly_rk4", "launch_speed", "launch_speeds", "pass_margin", "pitch_engine",
+           "resolve_engine"]

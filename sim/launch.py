@@ -9,21 +9,31 @@ T/W given).
 """
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
 from aircraft import SEA_LEVEL, Atmosphere, InputError, checks
-from aircraft.constants import kt_to_fps
-from aircraft.defaults import DT_S, ENGINE, MAX_SINK_LIMIT_FT, SEARCH_REL_TOL, SPEEDS_PER_ROUND, V_SEARCH_KT
+from aircraft.constants import fps_to_kt, kt_to_fps
+from aircraft.defaults import (
+    DT_S,
+    ENGINE,
+    FASTER_EXITS,
+    FASTER_EXITS_TOP,
+    MAX_SINK_LIMIT_FT,
+    SEARCH_REL_TOL,
+    SPEEDS_PER_ROUND,
+    V_EXIT_MAX_KT,
+    V_SEARCH_KT,
+)
 from aircraft.progress import bar as progress_bar
-from qdomain import Bracketing, QCase, lowest_passing, q_from_airspeed, solve_batch
+from qdomain import Bracketing, QCase, airspeed_from_q, lowest_passing, q_from_airspeed, solve_batch
 
 from .dynamics import Plant
 from .engine import fly_batch, resolve_engine
 from .monitor import pass_margin
 from .reference import fly_dop853
-from .results import Outcome
+from .results import OUTCOMES, Metrics, Outcome
 from .setup import Flyout, Runs
 
 METHODS = ("rk4", "dop853")
@@ -157,3 +167,80 @@ def _failed_how(outcome: int, flyout: Flyout) -> str:
 def launch_speed(flyout: Flyout, tw: float | None = None, **kwargs) -> LaunchSpeed:
     """The time-domain launch speed of one case (T/W default: the aircraft's nominal); see ``launch_speeds``."""
     return launch_speeds(flyout, flyout.aircraft.nominal_tw if tw is None else tw, **kwargs)[0]
+
+
+@dataclass(frozen=True)
+class FasterExits:
+    """Exits faster than a launch speed, flown with the same law, controller and criterion.
+
+    A launch speed is the lowest exit speed that passes; that every faster exit passes too is what a user reads
+    into it, and it holds only where the law flies every faster exit away. It need not: where no alpha keeps the
+    aircraft accelerating (a steep climb at low thrust) the optimum-alpha law holds alpha_max, and with an
+    alpha_trim below alpha_max exits between the launch and the trim speed may pull up, bleed their speed and
+    sink where a slower exit flies away. This is the check, on a sample of speeds (kt).
+    """
+
+    v_exit_kt: np.ndarray
+    outcome: np.ndarray  # Outcome per speed
+    passes: np.ndarray  # bool per speed: the launch-speed criterion met
+    min_theta_rad: np.ndarray
+    controller: str
+
+    @property
+    def all_pass(self) -> bool:
+        return bool(np.all(self.passes))
+
+    @property
+    def v_pass_above_kt(self) -> float:
+        """The fastest failing speed checked (NaN if none fails): every speed checked above it passes."""
+        failing = self.v_exit_kt[~self.passes]
+        return float(failing.max()) if failing.size else math.nan
+
+    def summary(self) -> dict:
+        failing = self.v_exit_kt[~self.passes]
+        counts = {name: int(np.sum(self.outcome[~self.passes] == o)) for o, name in zip(Outcome, OUTCOMES,
+                                                                                        strict=True)}
+        return {"checked": int(self.v_exit_kt.size), "v_exit_kt_low": float(self.v_exit_kt.min()),
+                "v_exit_kt_high": float(self.v_exit_kt.max()), "controller": self.controller,
+                "all_fly_away": self.all_pass, "failing": int(failing.size),
+                "v_fail_kt_low": float(failing.min()) if failing.size else None,
+                "v_fail_kt_high": float(failing.max()) if failing.size else None,
+                "failing_outcomes": {k: v for k, v in counts.items() if v}}
+
+
+def faster_exits(flyout: Flyout, tw: float, v_launch_kt: float, weight_lb=None, atmosphere: Atmosphere = SEA_LEVEL,
+                 max_sink_ft: float = 0.0, method: str = "rk4", dt: float = DT_S, engine: str = ENGINE,
+                 count: int = FASTER_EXITS, progress: bool = False) -> FasterExits:
+    """``count`` exits evenly spaced above ``v_launch_kt`` (kt) up to FASTER_EXITS_TOP times the larger of it and
+    the law's trim speed, flown as a launch-speed search flies them (``launch_speeds``' arguments): which pass.
+    ``progress``: fly-outs flown on stderr (the DOP853 reference flies them one at a time, seconds each).
+
+    Returns
+    -------
+    FasterExits
+        The speeds (kt), their outcomes and whether each passes the launch-speed criterion.
+    """
+    checks.number("v_launch_kt", v_launch_kt, V_SEARCH_KT[0], V_SEARCH_KT[1], unit="kt")
+    checks.integer("count", count, 1, 10_000)
+    ac = flyout.aircraft
+    search = replace(flyout, max_sink_ft=max_sink_ft)
+    weight = ac.weight_lb if weight_lb is None else float(weight_lb)
+    q_trim = float(Plant.of(search, Runs.nominal(search, [v_launch_kt], tw, weight, atmosphere)).q_trim[0])
+    with np.errstate(invalid="ignore"):  # NaN where the law has no trim speed
+        v_trim_kt = float(fps_to_kt(airspeed_from_q(q_trim, atmosphere.density_slug_ft3, weight / ac.wing_area_ft2)))
+    top = FASTER_EXITS_TOP * max(v_launch_kt, v_trim_kt if math.isfinite(v_trim_kt) else v_launch_kt)
+    top = min(top, V_EXIT_MAX_KT)
+    v = np.linspace(v_launch_kt, top, count + 1)[1:]
+    runs = Runs.nominal(search, v, tw, weight, atmosphere)
+    with progress_bar(count, "faster exits", "fly-outs", progress) as bar:
+        if method == "rk4":
+            met = fly_batch(search, runs, dt=dt, engine=resolve_engine(engine))
+            bar.update(count)
+        else:
+            parts = []
+            for i in range(count):
+                parts.append(fly_dop853(search, runs.take([i])).metrics)
+                bar.update(1)
+            met = Metrics(*(np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(Metrics)))
+    return FasterExits(v, np.asarray(met.outcome), pass_margin(met, max_sink_ft) >= 0, np.asarray(met.min_theta_rad),
+                       flyout.controller.name)

@@ -28,8 +28,9 @@ _EXPORTS = {
     "optimal": ("FourSpeeds", "Mesh", "OptimalCase", "OptimalSolution", "four_speeds", "solve_optimal"),
     "qdomain": ("LAWS", "ConstantPitch", "Family", "Law", "OptimumAlpha", "QCase", "QSolution", "make_law", "solve",
                 "solve_batch", "solve_family"),
-    "sim": ("CONTROLLERS", "EffectorHistory", "Flyout", "FlyoutResult", "Ideal", "LaunchSpeed", "Metrics", "Outcome",
-            "PitchController", "ReferenceFollowing", "Runs", "fly", "launch_speed", "launch_speeds", "pitch_engine"),
+    "sim": ("CONTROLLERS", "EffectorHistory", "FasterExits", "Flyout", "FlyoutResult", "Ideal", "LaunchSpeed",
+            "Metrics", "Outcome", "PitchController", "ReferenceFollowing", "Runs", "faster_exits", "fly",
+            "launch_speed", "launch_speeds", "pitch_engine"),
 }
 """Package -> the names ``skijump`` gives from it. They are imported on first use (PEP 562), not by ``import
 skijump``: the command's entry point (``skijump.entry``) is in this package and must install its signal handling
@@ -80,7 +81,8 @@ __all__ = [
     "ErrorModel", "Family", "Flyout", "FlyoutResult", "Ideal", "InfeasibleError", "InputError", "LaunchSpeed", "Law",
     "MarginResult", "Metrics", "OptimumAlpha", "Outcome", "PitchController", "QCase", "QSolution", "Runs",
     "RuntimeFailure", "SkijumpError", "Study", "StudyResult", "TabulatedThrust", "crosscheck_jsbsim",
-    "failure_curve", "fly", "launch_speed", "launch_speeds", "load_aircraft", "load_aircraft_file", "make_law",
+    "failure_curve", "FasterExits", "faster_exits",
+    "fly", "launch_speed", "launch_speeds", "load_aircraft", "load_aircraft_file", "make_law",
     "make_propulsion", "margin_study", "nominal_study", "pitch_engine", "run_study", "shipped_aircraft_files",
     "shipped_aircraft_names", "solve",
     "solve_batch", "solve_family",

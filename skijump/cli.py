@@ -15,6 +15,7 @@ import os
 import re
 import signal
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 from aircraft import (
@@ -34,7 +35,19 @@ from montecarlo import ErrorModel, margin_study, nominal_study, run_study
 from montecarlo.execute import check_workers
 from qdomain import LAWS, QCase, headline_cases, make_law, solve, solve_batch, solve_family
 from qdomain.family import VARIES
-from sim import CONTROLLERS, ENGINES, METHODS, Flyout, HeldEffector, Runs, fly, launch_speed, pitch_engine
+from sim import (
+    CONTROLLERS,
+    ENGINES,
+    METHODS,
+    Flyout,
+    HeldEffector,
+    Ideal,
+    Runs,
+    faster_exits,
+    fly,
+    launch_speed,
+    pitch_engine,
+)
 
 from . import __version__, output
 
@@ -360,8 +373,18 @@ def cmd_qsolve(args, outputs: OutputSet):
         raise InfeasibleError(sol.reason)
     if csv:
         _csv(sol.path_frame(), csv)
-    summary = {**sol.summary(), **_best_summary(args)}
-    _print_json(args, summary) if args.json else print(output.qsolve_text(sol))
+    summary = {**sol.summary(), **_best_summary(args), "faster_exits": _q_faster_exits(args, sol)}
+    _print_json(args, summary) if args.json else print(output.qsolve_text(sol) + "\n"
+                                                       + output.faster_exits_text(summary["faster_exits"]))
+
+
+def _q_faster_exits(args, sol) -> dict:
+    """The Q-domain launch speed's faster exits (``sim.faster_exits``), flown as the Q domain flies its law: the
+    ideal controller (the law exactly), or the effector held where the law sets it; default time-domain options."""
+    flyout = _flyout(args)
+    flyout = flyout if LAWS[args.law].pitch_dynamics else replace(flyout, controller=Ideal())
+    return faster_exits(flyout, args.tw, sol.v_launch_kt, args.weight_lb, Atmosphere(args.altitude_ft,
+                        args.temp_offset_c), args.max_sink_ft, engine=_time(args, "engine")).summary()
 
 
 def cmd_qfamily(args, outputs: OutputSet):
@@ -401,7 +424,7 @@ whether one was given)."""
 
 
 def _time(args, name):
-    value = getattr(args, name)
+    value = getattr(args, name, None)  # a command without the time-domain flags flies with their defaults
     return TIME_DOMAIN[name] if value is None else value
 
 
@@ -454,12 +477,16 @@ def cmd_launch_speed(args, outputs: OutputSet):
             flags = ", ".join("--" + n.replace("_", "-") for n in given)
             raise InputError(f"--method q is the law flown exactly (the ideal controller's answer): {flags} "
                              f"{'belongs' if len(given) == 1 else 'belong'} to --method time")
-        sol = solve(_case(args, args.tw, args.ramp), max_sink_ft=args.max_sink_ft, engine=_q_engine(args))
+        case = _case(args, args.tw, args.ramp)
+        law = case.law
+        sol = solve(case, max_sink_ft=args.max_sink_ft, engine=_q_engine(args))
         if not sol.feasible:
             raise InfeasibleError(sol.reason)
-        summary = {"method": "q", **sol.summary(), "max_sink_ft": args.max_sink_ft, **_best_summary(args)}
+        summary = {"method": "q", **sol.summary(), "max_sink_ft": args.max_sink_ft, **_best_summary(args),
+                   "faster_exits": _q_faster_exits(args, sol)}
     else:
         flyout = _flyout(args)
+        law = flyout.law
         atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
         found = launch_speed(flyout, args.tw, weight_lb=args.weight_lb, atmosphere=atmosphere,
                              max_sink_ft=args.max_sink_ft, method=_time(args, "integrator"), dt=_time(args, "dt"),
@@ -468,8 +495,12 @@ def cmd_launch_speed(args, outputs: OutputSet):
             raise InfeasibleError(found.reason)
         summary = {**found.summary(), "ramp_deg": args.ramp, "weight_lb": found.weight_lb,
                    "altitude_ft": args.altitude_ft, "temp_offset_c": args.temp_offset_c,
-                   **_effector_summary(flyout), **_best_summary(args)}
-    _print_json(args, summary) if args.json else print(output.launch_speed_text(summary))
+                   **_effector_summary(flyout), **_best_summary(args),
+                   "faster_exits": faster_exits(flyout, args.tw, found.v_launch_kt, found.weight_lb, atmosphere,
+                                                args.max_sink_ft, _time(args, "integrator"), _time(args, "dt"),
+                                                _time(args, "engine"), progress=not args.quiet).summary()}
+    _print_json(args, summary) if args.json else print(output.launch_speed_text(summary, law.option_values(
+        args.ramp * DEG)))
 
 
 def _study(args, **nominal):

@@ -198,15 +198,47 @@ def simulate_text(result, summary: dict) -> str:
     return "\n".join([simulate_title(result), "", format_table([row], SIM_COLUMNS), "", verdict_text(summary)])
 
 
-def launch_speed_text(summary: dict) -> str:
+def law_options_text(options: dict) -> str:
+    """A law's options as ``Law.option_values`` gives them, in words: "alpha_max 15 deg, alpha_trim 15 deg"."""
+    units = (("_deg_s", "deg/s"), ("_deg", "deg"))
+    parts = []
+    for key, value in options.items():
+        if value is None:
+            continue
+        unit = next(((key.removesuffix(suffix), u) for suffix, u in units if key.endswith(suffix)), (key, ""))
+        parts.append(f"{unit[0]} {value:g} {unit[1]}" if isinstance(value, float | int) else f"{unit[0]} {value}")
+    return ", ".join(p.rstrip() for p in parts)
+
+
+def launch_speed_text(summary: dict, law_options: dict | None = None) -> str:
+    """The launch speed in one line, the law's options (``Law.option_values``) beside its name, and the
+    faster-exit check below."""
     sink = "theta never below 0" if summary["max_sink_ft"] == 0 else f"sink <= {summary['max_sink_ft']:g} ft"
+    options = law_options_text(law_options or {})
+    law = f"{summary['law']} ({options})" if options else summary["law"]
+    summary = {**summary, "law": law}
     if summary["method"] == "q":
-        return (f"{summary['aircraft']} {summary['law']}, T/W {summary['tw']:g}, ramp {summary['ramp_deg']:g} deg: "
+        head = (f"{summary['aircraft']} {summary['law']}, T/W {summary['tw']:g}, ramp {summary['ramp_deg']:g} deg: "
                 f"launch speed {summary['v_launch_kt_q']:.2f} kt (Q {summary['q_launch']:.4f}) for {sink}, "
                 f"trim {summary['v_trim_kt']:.2f} kt (Q {summary['q_trim']:.4f}) [Q domain, exact]")
-    return (f"{summary['aircraft']} {summary['law']}, {summary['controller']} controller, T/W {summary['tw']:g}, "
-            f"ramp {summary['ramp_deg']:g} deg: launch speed {summary['v_launch_kt_sim']:.2f} kt "
-            f"(Q {summary['q_launch']:.4f}) for {sink} [time domain, {summary['flyouts']} fly-outs]")
+    else:
+        head = (f"{summary['aircraft']} {summary['law']}, {summary['controller']} controller, T/W {summary['tw']:g}, "
+                f"ramp {summary['ramp_deg']:g} deg: launch speed {summary['v_launch_kt_sim']:.2f} kt "
+                f"(Q {summary['q_launch']:.4f}) for {sink} [time domain, {summary['flyouts']} fly-outs]")
+    return head + "\n" + faster_exits_text(summary["faster_exits"])
+
+
+def faster_exits_text(fe: dict) -> str:
+    """The faster-exit check in words (``sim.FasterExits.summary``)."""
+    flown = (f"{fe['checked']} faster exits from {fe['v_exit_kt_low']:.2f} to {fe['v_exit_kt_high']:.2f} kt "
+             f"({fe['controller']} controller)")
+    if fe["all_fly_away"]:
+        return f"faster exits: all {flown} pass too"
+    how = ", ".join(f"{name} {n}" for name, n in fe["failing_outcomes"].items())
+    return (f"WARNING: faster exits fail: {fe['failing']} of {flown} do not pass ({how}), between "
+            f"{fe['v_fail_kt_low']:.2f} and {fe['v_fail_kt_high']:.2f} kt; every exit flown above "
+            f"{fe['v_fail_kt_high']:.2f} kt passes. This law does not fly away from every exit above its launch "
+            "speed: an exit is safe only above the fastest failing one")
 
 
 def _fmt(x, spec):

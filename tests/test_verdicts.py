@@ -2,6 +2,7 @@
 point, one default controller). Each numbered case of the issue, from its own command line."""
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -9,7 +10,8 @@ import pytest
 from aircraft import DEG
 from aircraft.defaults import COMPLETION_HOLD_S, EXIT_HEIGHT_FT
 from qdomain import ConstantPitch, OptimumAlpha, QCase, path_accels_g, solve, solve_batch
-from sim import OUTCOMES, Flyout, Ideal, PitchController, Runs, fly_batch, fly_rk4, launch_speeds
+from sim import OUTCOMES, Flyout, Ideal, PitchController, Runs, faster_exits, fly_batch, fly_rk4, launch_speeds
+from skijump.output import launch_speed_text
 from tests.cli import run_in_process
 from tests.reference_q import REPORT_AERO, solve_reference
 
@@ -184,6 +186,33 @@ def _all_fly_away(flyout, v_exit_kt, tw, engine):
     met = fly_batch(flyout, Runs.nominal(flyout, v_exit_kt, tw), engine=engine)
     outcomes = [OUTCOMES[o] for o in met.outcome]
     assert outcomes == ["flyaway"] * len(outcomes) and np.all(met.min_theta_rad >= 0), (flyout, v_exit_kt, outcomes)
+
+
+A10_STEEP_OA = ["--aircraft", "A-10", "--tw", "0.34", "--ramp", "18", "--law", "optimum-alpha", "--alpha-max", "18",
+                "--alpha-trim", "10"]
+
+
+def test_a_launch_speed_says_when_faster_exits_fail(fleet):
+    """A launch speed is the lowest exit that passes; that faster exits pass too must be checked, not assumed. The
+    A-10 at T/W 0.34 off 18 deg, optimum alpha with alpha_max 18 and alpha_trim 10 deg: the Q domain's launch speed
+    (99.80 kt) is right, but from 130 kt the law holds alpha_max where no alpha accelerates, pulls up to theta 21.6
+    deg, bleeds its speed and sinks to theta -9.6 deg (flown exactly, also at a step four times finer than the
+    check's); from 1.25 times the trim speed it flies away. The command says so, with the default controller too;
+    with the default law (alpha_trim = alpha_max) every faster exit passes."""
+    summary = json.loads(run("launch-speed", *A10_STEEP_OA, "--method", "q", "--json").stdout)
+    fe = summary["faster_exits"]
+    assert not fe["all_fly_away"] and fe["controller"] == "ideal", fe
+    assert fe["v_fail_kt_low"] < 130.0 < fe["v_fail_kt_high"] < fe["v_exit_kt_high"] and fe["failing"] >= 5
+    assert "WARNING: faster exits fail" in launch_speed_text(summary)
+    flyout = Flyout(fleet["A-10"], 18 * DEG, OptimumAlpha(18 * DEG, 10 * DEG), Ideal())
+    met = fly_batch(flyout, Runs.nominal(flyout, [130.0, fe["v_exit_kt_high"]], 0.34), dt=0.005)
+    assert [OUTCOMES[o] for o in met.outcome] == ["sink", "flyaway"] and met.min_theta_rad[0] < -5 * DEG
+    # the default controller's launch speed (118.51 kt, launch-speed --method time): 130-141 kt sink there too
+    controlled = faster_exits(replace(flyout, controller=PitchController()), 0.34, 118.51)
+    assert not controlled.all_pass and controlled.v_pass_above_kt > 130.0
+    default_law = Flyout(fleet["A-10"], 18 * DEG, OptimumAlpha(), Ideal())
+    assert faster_exits(default_law, 0.34, solve(QCase(fleet["A-10"], 0.34, 18 * DEG, OptimumAlpha())).v_launch_kt
+                        ).all_pass
 
 
 def test_case5_one_default_controller_for_every_command_that_flies():

@@ -35,6 +35,10 @@ optimum-alpha Monte Carlo's changed, and only in percentiles of what happens aft
 max load factor and effector saturation a little, and the upper percentiles of min theta (the fastest exits climb
 less steeply: p95 3.38 deg, was 4.19); its run, failure and outcome counts and every launch speed are unchanged.
 That record alone was re-recorded.
+
+The ninth session (2026-12-18) added ``faster_exits`` to ``qsolve`` and ``launch-speed`` (exits faster than the
+launch speed flown to check that they pass too): a key of its own, left out of the comparison like ``inputs``;
+nothing recorded changed.
 """
 
 import contextlib
@@ -50,7 +54,7 @@ SNAPSHOT = HERE / "redesign.json"
 VOLATILE = {"elapsed_s", "runs_per_s", "model_path", "version", "workers", "out"}
 # Keys added after the recording, which describe the inputs or restate a recorded number: ``inputs`` (issue 12)
 # and ``psi_launch_deg`` (issue 14: ramp + alpha at launch, both recorded).
-ADDED = {"inputs", "psi_launch_deg"}
+ADDED = {"inputs", "psi_launch_deg", "faster_exits"}
 ADDED_TO_MARGIN = {"ramp_deg", "weight_lb", "altitude_ft", "temp_offset_c", "max_sink_ft", "errors_1sigma"}
 
 NOMINAL_TW = {"F-4": "0.52", "A-10": "0.34", "F-15": "0.71", "F-16": "0.57"}
