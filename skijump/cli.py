@@ -83,9 +83,11 @@ class _UsageError(Exception):
     """argparse refused the command line; main reports it like any other bad input."""
 
 
-NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*(e[-+]?\d+)?|\.\d+(e[-+]?\d+)?|inf|infinity|nan)$", re.IGNORECASE)
+_NUMBER = r"(\d+\.?\d*(e[-+]?\d+)?|\.\d+(e[-+]?\d+)?|inf|infinity|nan)"
+NEGATIVE_NUMBER = re.compile(rf"^-{_NUMBER}(:[-+]?{_NUMBER}){{0,2}}$", re.IGNORECASE)
 """What argparse takes as a value, not a flag, after an option: every negative number float() reads (-1e-3, -inf,
--nan; argparse's own pattern has only -1 and -1.5, so ``--ramp -inf`` was "expected one argument")."""
+-nan; argparse's own pattern has only -1 and -1.5, so ``--ramp -inf`` was "expected one argument"), and a range
+START:STOP[:STEP] that starts with one (``--values -20:-4:4``)."""
 
 
 class _Parser(argparse.ArgumentParser):

@@ -31,7 +31,7 @@ def qsolve_text(sol: QSolution) -> str:
     c = sol.case
     path = sol.path
     at_trim = type(c.law).pitch_dynamics  # effector laws reach the trim Q on their own path, not at theta 0
-    trim = {"point": "trim", "q": sol.q_trim, "v_kt": sol.v_trim_kt,
+    trim = {"point": "at trim Q" if at_trim else "trim", "q": sol.q_trim, "v_kt": sol.v_trim_kt,
             "theta_deg": float(path.theta_rad[-1]) / DEG if at_trim else 0.0,
             "alpha_deg": (float(path.alpha_rad[-1]) if at_trim else c.alpha_trim_rad) / DEG,
             "accel_along_g": float(path.accel_along_g[-1]),
@@ -49,6 +49,9 @@ def qsolve_text(sol: QSolution) -> str:
          f"({num(sol.horizontal_distance_to_trim_ft, ',.0f')} ft horizontal), climbing "
          f"{num(sol.height_gain_ft, ',.1f')} ft, in {num(sol.time_to_trim_s, '.2f')} s"),
     ]
+    if at_trim:  # the row is the path at the trim Q, where the pitching motion has not yet settled
+        lines.append(f"at the trim Q the path is not yet trimmed: the moment trim there is alpha "
+                     f"{num(c.alpha_trim_rad / DEG, '.3f')} deg in level flight")
     if sol.sink_ft is not None:
         lines.append(f"sink below the highest point: {num(sol.sink_ft, ',.2f')} ft (the launch speed's criterion)")
     return "\n".join(lines)

@@ -30,16 +30,20 @@ def test_progress_away_from_a_terminal_is_whole_lines_on_stderr():
 
 
 def test_a_time_domain_launch_speed_search_shows_the_fly_outs_it_flies():
-    """launch-speed --method time (a DOP853 search takes minutes): fly-outs flown on stderr, JSON alone on stdout;
-    --quiet silences it."""
+    """launch-speed --method time (a DOP853 search takes minutes): fly-outs flown on stderr, the search's and then
+    the faster-exit check's, JSON alone on stdout; --quiet silences it."""
     argv = ["launch-speed", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi", "--method",
             "time", "--json"]
     r = run(*argv)
     assert r.returncode == 0, r.stderr
     found = json.loads(r.stdout)
     lines = r.stderr.strip().splitlines()
-    assert lines and all(line.startswith("launch-speed search: ") for line in lines), r.stderr
-    assert f"{found['flyouts']} fly-outs" in lines[-1], (lines[-1], found["flyouts"])
+    search = [line for line in lines if line.startswith("launch-speed search: ")]
+    check = lines[len(search):]
+    assert search and lines[:len(search)] == search, r.stderr
+    assert check and all(line.startswith("faster exits: ") for line in check), r.stderr
+    assert f"{found['flyouts']} fly-outs" in search[-1], (search[-1], found["flyouts"])
+    assert f"{found['faster_exits']['checked']}/{found['faster_exits']['checked']} fly-outs" in check[-1], check
     quiet = run(*argv, "--quiet")
     assert quiet.returncode == 0 and quiet.stderr == "" and json.loads(quiet.stdout) == found
 

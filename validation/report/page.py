@@ -483,8 +483,10 @@ def ground_section(quick: bool, with_jsbsim: bool) -> tuple[Section, list, dict]
                         buf.getvalue()))
     ramps, radii, tol = ((12.0,), (600.0, 1000.0), 2e-2) if quick else (RAMPS_DEG, RADII_FT, REL_TOL)
     frame = tradeoff(ramps, radii, rel_tol=tol)
-    sec.tables.append(("Shortest deck run that flies out, exit state and peak gear loads, by ramp angle and radius",
-                       frame, "ground_tradeoff.csv"))
+    sec.tables.append(("Shortest deck run that flies out, exit state and peak gear loads, by ramp angle and radius "
+                       f"(the search's passing end, its bracket {100 * tol:g} % of the deck run wide: a deck run "
+                       "that flies out, at most that much longer than the shortest; `skijump rollup "
+                       "--find-deck-run` searches to 0.1 %)", frame, "ground_tradeoff.csv"))
     fig = tradeoff_figure(frame)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
@@ -611,10 +613,22 @@ def _cell(value, column: str) -> str:
     if isinstance(value, float | np.floating):
         if math.isnan(value):
             return "-"
-        signed = any(word in column for word in SIGNED)
-        text = f"{value:+.4g}" if signed else f"{value:.4g}"
-        return text.replace("-0", "0", 1) if float(text) == 0 else text
+        return four_figures(float(value), any(word in column for word in SIGNED))
     return html.escape(str(value))
+
+
+def four_figures(value: float, signed: bool = False) -> str:
+    """Four significant figures, trailing zeros kept (85.60, not 85.6): fixed notation from 0.001 to a million
+    (thousands separated: 25,160), scientific outside it; zero as 0."""
+    sign = "+" if signed else ""
+    if value == 0 or not math.isfinite(value):
+        return "0" if value == 0 else str(value)
+    size = abs(value)
+    if 1e-3 <= size < 1e6:
+        text = f"{value:{sign},.{max(0, 3 - math.floor(math.log10(size)))}f}"
+    else:
+        text = f"{value:{sign}.3e}"
+    return text
 
 
 def _table_html(caption: str, frame: pd.DataFrame) -> str:
