@@ -24,6 +24,7 @@ from aircraft.defaults import (
     SPEEDS_PER_ROUND,
     T_MAX_S,
 )
+from aircraft.progress import bar as progress_bar
 from qdomain import Bracketing, ConstantPitch, Law, QCase, lowest_passing, solve
 from sim import Controller, Flyout, FlyoutResult, PitchController, Runs, fly, pass_margin
 
@@ -193,9 +194,11 @@ def deck_run_guess_ft(rollup: Rollup, tw: float, weight_lb: float, atmosphere: A
 
 def shortest_deck_run(rollup: Rollup, tw=None, weight_lb=None, atmosphere: Atmosphere = SEA_LEVEL,
                       method: str = "rk4", ground_dt_s: float = GROUND_DT_S, flyout_dt_s: float = DT_S,
-                      rel_tol: float = DECK_SEARCH_REL_TOL, per_round: int = SPEEDS_PER_ROUND) -> DeckRun:
+                      rel_tol: float = DECK_SEARCH_REL_TOL, per_round: int = SPEEDS_PER_ROUND,
+                      progress: bool = False) -> DeckRun:
     """The shortest deck run (ft) whose rollup flies out: the time-domain launch-speed search
-    (qdomain.search.lowest_passing) driven by the deck run, ``per_round`` deck runs flown together."""
+    (qdomain.search.lowest_passing) driven by the deck run, ``per_round`` deck runs flown together;
+    ``progress``: rollups flown on stderr."""
     checks.number("rel_tol", rel_tol, 1e-8, 0.1)
     ac = rollup.ground.aircraft
     tw = ac.nominal_tw if tw is None else float(tw)
@@ -207,11 +210,13 @@ def shortest_deck_run(rollup: Rollup, tw=None, weight_lb=None, atmosphere: Atmos
     def evaluate(case_index, deck_ft):
         res = fly_rollup(rollup, deck_ft, tw, weight, atmosphere, method, ground_dt_s, flyout_dt_s)
         flown[0] += len(deck_ft)
+        bar.update(len(deck_ft))
         return flyout_margin(res, rollup.max_sink_ft)
 
     guess = deck_run_guess_ft(rollup, tw, weight, atmosphere)
-    found = lowest_passing(evaluate, [guess], Bracketing(limits=(DECK_RUN_MIN_FT, DECK_RUN_MAX_FT)), rel_tol,
-                           per_round, quantity="deck run", unit="ft")
+    with progress_bar(None, "deck-run search", "rollups", progress) as bar:
+        found = lowest_passing(evaluate, [guess], Bracketing(limits=(DECK_RUN_MIN_FT, DECK_RUN_MAX_FT)), rel_tol,
+                               per_round, quantity="deck run", unit="ft")
     ok = bool(found.found[0])
     at = None
     if ok:

@@ -642,7 +642,8 @@ def cmd_rollup(args, outputs: OutputSet):
     rollup = Rollup(ground, _law(law_args), controller, args.deck_height_ft, args.max_sink_ft)
     atmosphere = Atmosphere(args.altitude_ft, args.temp_offset_c)
     if args.find_deck_run:
-        found = shortest_deck_run(rollup, args.tw, args.weight_lb, atmosphere, args.integrator)
+        found = shortest_deck_run(rollup, args.tw, args.weight_lb, atmosphere, args.integrator,
+                                  progress=not args.quiet)
         if not found.found:
             raise InfeasibleError(found.reason)
         result = found.at
@@ -692,6 +693,7 @@ def _add_rollup(sub):
     p.add_argument("--csv", type=path, metavar="PATH",
                    help="write the history (ground run with gear loads and strokes, then the fly-out)")
     p.add_argument("--plot", type=png_path, metavar="PATH.png", help="draw the history")
+    _add_quiet(p)
     p.set_defaults(func=cmd_rollup)
 
 
@@ -807,7 +809,8 @@ def _add_errors(p, runs_default=None):
                    help="1-sigma temperature error, deg C (default 0)")
     p.add_argument("--max-sink-ft", type=finite, default=0.0,
                    help="a run fails if it loses more height than this, ft (default 0: theta never below zero)")
-    p.add_argument("--workers", type=whole, help="local worker processes (default: one per core)")
+    p.add_argument("--workers", type=whole, help="local workers: threads of the compiled kernel, processes with "
+                   "--engine numpy (default: one per core)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="a Dask scheduler (tcp://host:8786) instead of local workers (default: local)")
     _add_quiet(p)

@@ -328,6 +328,10 @@ def crosscheck_text(r) -> str:
             {"what": "same fly-out: max |theta difference|", "value": f"{r['max_dtheta_deg']:.2e}", "unit": "deg"},
             {"what": "same fly-out: max |airspeed difference|", "value": f"{r['max_dv_kt']:.2e}", "unit": "kt"},
             {"what": "same fly-out: max |height difference|", "value": f"{r['max_dh_ft']:.2e}", "unit": "ft"}]
+    if "v_launch_kt_q_clean" in r:  # the stock f16: its gap below is measured from the elevator-0 polar's
+        rows[0]["what"] = "launch speed, Q domain (trimmed polar)"
+        rows.insert(0, {"what": "launch speed, Q domain (elevator-0 polar)",
+                        "value": speed.format(r["v_launch_kt_q_clean"]), "unit": "kt"})
     if "max_dalpha_deg" in r:
         rows.append({"what": "same fly-out: max |alpha difference|", "value": f"{r['max_dalpha_deg']:.2e}",
                      "unit": "deg"})

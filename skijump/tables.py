@@ -35,7 +35,10 @@ class Column:
             return "yes" if value else "no"
         if isinstance(value, str):
             return value
-        return unsigned_zero((self.fmt or decimals(self.key)).format(value))
+        spec = self.fmt or decimals(self.key)
+        text = unsigned_zero(spec.format(value))
+        # a signed format shows a zero as +0.00 whichever side it rounds from (not 0.00 beside +0.00)
+        return "+" + text if "{:+" in spec and text[0].isdigit() else text
 
 
 def format_table(rows: Sequence[dict], columns: Sequence[Column]) -> str:
