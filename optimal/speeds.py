@@ -8,6 +8,7 @@ import math
 from dataclasses import dataclass, replace
 
 from aircraft.constants import deg_out
+from aircraft.progress import bar as progress_bar
 from qdomain import ConstantPitch, OptimumAlpha, QCase, solve
 from sim import PitchController, launch_speed
 
@@ -60,30 +61,42 @@ class FourSpeeds:
         return (self.v_controller_kt - self.optimal.v_launch_kt) / gap if gap > 0 else math.nan
 
 
-def four_speeds(case: OptimalCase) -> FourSpeeds:
+def four_speeds(case: OptimalCase, progress: bool = False) -> FourSpeeds:
     """Solve ``case`` by optimal control and beside it the Q-domain bound and the two controller speeds.
 
     The optimal problem, the Q domain and the controller all fly the optimum-alpha law with the case's alpha
-    limit as its alpha_max (and trim alpha); constant psi holds psi = the ramp angle.
+    limit as its alpha_max (and trim alpha); constant psi holds psi = the ramp angle. ``progress``: the steps
+    done on stderr.
     """
     f = case.flyout
     law = OptimumAlpha(case.alpha_limit_rad)
     case = replace(case, flyout=replace(f, law=law))
-    warm = warm_start(case)
-    sol = solve_optimal(case, warm)
-    ac = f.aircraft
-    q = solve(QCase(ac, case.tw, f.ramp_rad, law, case.atmosphere,
-                    ac.weight_lb if case.weight_lb is None else case.weight_lb))
-    psi = launch_speed(replace(f, law=ConstantPitch(), controller=PitchController()), case.tw,
-                       weight_lb=case.weight_lb, atmosphere=case.atmosphere, max_sink_ft=f.max_sink_ft)
-    reasons = {"optimal": sol.reason, "q_optimum_alpha": q.reason, "controller": warm.controller_reason
-               if not warm.controller_found else "", "constant_psi": "" if psi.found else psi.reason}
-    v_follow = math.nan
-    if sol.found:  # the optimum made a technique: its reference followed by feed-forward and feedback
-        follow = launch_speed(replace(case.flyout, controller=sol.reference_following()), case.tw,
-                              weight_lb=case.weight_lb, atmosphere=case.atmosphere, max_sink_ft=f.max_sink_ft,
-                              guess_kt=sol.v_launch_kt)
-        v_follow = follow.v_launch_kt if follow.found else math.nan
-        reasons["reference_following"] = "" if follow.found else follow.reason
+    with progress_bar(5, "optimal", "steps", progress) as bar:
+        bar.set_postfix_str("warm start: the default controller's launch speed")
+        warm = warm_start(case)
+        bar.update(1)
+        bar.set_postfix_str("optimal control (IPOPT)")
+        sol = solve_optimal(case, warm)
+        bar.update(1)
+        ac = f.aircraft
+        bar.set_postfix_str("Q domain")
+        q = solve(QCase(ac, case.tw, f.ramp_rad, law, case.atmosphere,
+                        ac.weight_lb if case.weight_lb is None else case.weight_lb))
+        bar.update(1)
+        bar.set_postfix_str("constant psi")
+        psi = launch_speed(replace(f, law=ConstantPitch(), controller=PitchController()), case.tw,
+                           weight_lb=case.weight_lb, atmosphere=case.atmosphere, max_sink_ft=f.max_sink_ft)
+        bar.update(1)
+        reasons = {"optimal": sol.reason, "q_optimum_alpha": q.reason, "controller": warm.controller_reason
+                   if not warm.controller_found else "", "constant_psi": "" if psi.found else psi.reason}
+        v_follow = math.nan
+        bar.set_postfix_str("the optimum followed as a reference")
+        if sol.found:  # the optimum made a technique: its reference followed by feed-forward and feedback
+            follow = launch_speed(replace(case.flyout, controller=sol.reference_following()), case.tw,
+                                  weight_lb=case.weight_lb, atmosphere=case.atmosphere, max_sink_ft=f.max_sink_ft,
+                                  guess_kt=sol.v_launch_kt)
+            v_follow = follow.v_launch_kt if follow.found else math.nan
+            reasons["reference_following"] = "" if follow.found else follow.reason
+        bar.update(1)
     return FourSpeeds(case, sol, q.v_launch_kt if q.feasible else math.nan, warm.controller_v_launch_kt,
                       psi.v_launch_kt if psi.found else math.nan, v_follow, reasons)

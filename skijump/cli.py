@@ -710,7 +710,7 @@ def cmd_optimal(args, outputs: OutputSet):
                     q_exit_rad_s=args.q_exit * DEG, max_sink_ft=args.max_sink_ft)
     case = OptimalCase(flyout, aircraft.nominal_tw if args.tw is None else args.tw, Mesh(args.nodes),
                        alpha_max_rad=None if args.alpha_max is None else args.alpha_max * DEG)
-    speeds = four_speeds(case)
+    speeds = four_speeds(case, progress=not args.quiet)
     sol = speeds.optimal
     if not sol.found:
         raise (InfeasibleError if sol.infeasible else RuntimeFailure)(
@@ -753,6 +753,7 @@ def _add_optimal(sub):
     p.add_argument("--csv", type=path, metavar="PATH", help="write the optimal trajectory (every collocation point)")
     p.add_argument("--plot", type=png_path, metavar="PATH.png",
                    help="alpha, effector, theta and airspeed: optimal control against the default controller")
+    _add_quiet(p)
     p.set_defaults(func=cmd_optimal)
 
 
