@@ -17,7 +17,7 @@ from aircraft import InfeasibleError, InputError, checks
 from aircraft.constants import deg_out
 from aircraft.defaults import ENGINE, MARGIN_CHUNK_RUNS, MARGIN_RUNS_MAX, MARGIN_SEARCH_REL_TOL
 from aircraft.progress import bar as progress_bar
-from sim import launch_speeds, resolve_engine
+from sim import faster_exits, launch_speeds, resolve_engine
 
 from .execute import check_chunk, check_scheduler, check_workers, connect, run_dask, run_local
 from .runner import chunk_ranges
@@ -155,5 +155,19 @@ def margin_study(study: Study, p_fail: float, workers: int | None = None, schedu
         "critical_margin_percentiles_kt": {f"p{p}": float(np.percentile(crit, p)) if np.all(np.isfinite(crit))
                                            else None for p in (50, 90, 99)},
     }
+    summary["faster_exits"] = _nominal_faster_exits(study, engine)
     return MarginResult(study, p_fail, m_req, curve, table, summary)
+
+
+def _nominal_faster_exits(study: Study, engine: str) -> dict | None:
+    """The faster-exit check (``sim.faster_exits``) of the nominal run, at its own time-domain launch speed. A
+    run's critical margin is its launch speed less V_q, which takes every faster exit of the run to pass; where
+    the nominal run's do not, the margin is not one. None where the nominal run has no launch speed."""
+    f = study.flyout
+    found = launch_speeds(f, study.tw, study.weight_lb, study.atmosphere, f.max_sink_ft, dt=study.dt_s,
+                          engine=engine)[0]
+    if not found.found:
+        return None
+    return faster_exits(f, study.tw, found.v_launch_kt, study.weight_lb, study.atmosphere, f.max_sink_ft,
+                        dt=study.dt_s, engine=engine).summary()
 

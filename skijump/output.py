@@ -296,6 +296,8 @@ def margin_text(s: dict) -> str:
         f"at zero margin p_fail is {s['p_fail_at_zero_margin']:.4g}; critical margin median "
         f"{_fmt(s['critical_margin_percentiles_kt']['p50'], '{:.2f}')} kt, 99th percentile "
         f"{_fmt(s['critical_margin_percentiles_kt']['p99'], '{:.2f}')} kt; {s['elapsed_s']:.1f} s",
+        *([] if s.get("faster_exits") is None else
+          ["the nominal run at its own launch speed: " + faster_exits_text(s["faster_exits"])]),
     ])
 
 
