@@ -99,7 +99,8 @@ def nominal_study(flyout: Flyout, tw: float, errors: ErrorModel, runs: int, seed
     Returns
     -------
     (Study, float)
-        The study and V_q in kt. Raises InfeasibleError when the nominal case has no launch speed.
+        The study and V_q in kt (None where the Q domain has none and ``v_exit_kt`` is given). Raises
+        InfeasibleError when the nominal case has no Q-domain launch speed and the exit speed is relative to it.
     """
     if margin_kt is not None and v_exit_kt is not None:
         raise InputError("give `margin_kt` or `v_exit_kt`, not both")
@@ -108,8 +109,10 @@ def nominal_study(flyout: Flyout, tw: float, errors: ErrorModel, runs: int, seed
     if margin_kt is not None:
         checks.number("margin_kt", margin_kt, -V_EXIT_MAX_KT, V_EXIT_MAX_KT, unit="kt")
     q = solve(QCase(flyout.aircraft, tw, flyout.ramp_rad, flyout.law, atmosphere, weight_lb))
-    if not q.feasible:
+    if not q.feasible and v_exit_kt is None:  # at an exit speed given, the runs are flown whatever V_q is
         raise InfeasibleError(f"the nominal case is infeasible: {q.reason}")
+    if not q.feasible:
+        return Study(flyout, tw, q.case.weight, atmosphere, v_exit_kt, errors, runs, seed, dt_s), None
     v = v_exit_kt if v_exit_kt is not None else q.v_launch_kt + (margin_kt or 0.0)
     if margin_kt is not None and not 0.0 < v <= V_EXIT_MAX_KT:
         raise InputError(f"`margin_kt` {margin_kt:g} kt is not allowed: V_q + margin must be in (0, "

@@ -151,6 +151,10 @@ class QSolution:
     h_launch_nd: float
     path: QPath | None = None
     sink_ft: float | None = None  # with a sink allowed (a law that sets the effector): the launch path's sink
+    misses_ramp: bool = False
+    """Not feasible only because the path back from the trim point never reaches the ramp angle: that rules out
+    the exits on that path, not an exit whose own path reaches the trim speed otherwise (one at or above the trim
+    speed starts there); the time domain, flying the law exactly, answers for those."""
 
     @property
     def v_trim_kt(self) -> float:

@@ -285,23 +285,27 @@ def _no_launch(case, q_trim, sol, i, arc, j, path) -> QSolution:
         a = arc.sol
         q, theta_deg = float(a.y[j, 0]), a.y[j, 1] / DEG
         if a.status[j] == TERMINAL_EVENT and a.event[j] == 3:
-            reason = (f"infeasible: going back from the trim point the path reaches at most theta = "
-                      f"{theta_deg:.3f} deg (Q = {q:.4g}), below the ramp angle {ramp_deg:g} deg: no exit "
-                      "from this ramp leads to the trim point under this law")
+            reason = (f"no Q-domain launch speed: going back from the trim point the path reaches at most theta = "
+                      f"{theta_deg:.3f} deg (Q = {q:.4g}), below the ramp angle {ramp_deg:g} deg, so no exit from "
+                      "this ramp lies on the path that leads to the trim point under this law")
         elif a.status[j] == TERMINAL_EVENT and a.event[j] == 2:
-            reason = (f"infeasible: theta only reaches {theta_deg:.3f} deg where Q falls to {q:.3g}; "
+            reason = (f"no Q-domain launch speed: going back from the trim point theta only reaches "
+                      f"{theta_deg:.3f} deg where Q falls to {q:.3g}; "
                       f"the ramp angle {ramp_deg:g} deg is never reached")
         else:
-            reason = (f"infeasible: the path through the turning point did not reach the ramp angle "
+            reason = (f"no Q-domain launch speed: the path through the turning point did not reach the ramp angle "
                       f"{ramp_deg:g} deg (stopped at theta = {theta_deg:.3f} deg, Q = {q:.4g})")
     elif sol.status[i] == REACHED_END:
-        reason = (f"infeasible: theta only reaches {sol.y[i, 0] / DEG:.3f} deg down to Q = {sol.x[i]:.3g}; "
+        reason = (f"no Q-domain launch speed: going back from the trim point theta only reaches "
+                  f"{sol.y[i, 0] / DEG:.3f} deg down to Q = {sol.x[i]:.3g}; "
                   f"the ramp angle {ramp_deg:g} deg is never reached")
     elif sol.status[i] == TERMINAL_EVENT:
         reason = "internal: stopped before the ramp angle"  # cannot happen: stop angle >= ramp
     else:
         reason = f"infeasible: the integration did not converge (stopped at Q = {sol.x[i]:.4g})"
-    return replace(_infeasible(case, reason, q_trim), path=path)
+    # every reason but the last two: the path back from trim misses the ramp (QSolution.misses_ramp)
+    misses = j is not None or sol.status[i] == REACHED_END
+    return replace(_infeasible(case, reason, q_trim), path=path, misses_ramp=misses)
 
 
 def _path(members, sol, i, q_trim, arc, j) -> QPath:

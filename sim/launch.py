@@ -118,8 +118,11 @@ def launch_speeds(flyout: Flyout, tw, weight_lb=None, atmosphere: Atmosphere = S
     if guess_kt is None:
         qs = solve_batch([QCase(ac, t, flyout.ramp_rad, flyout.law, atmosphere, w)
                           for t, w in zip(tw, weight, strict=True)])
-        guess = np.array([q.v_launch_kt * math.sqrt(atmosphere.density_slug_ft3 / r) if q.feasible
-                          else 0.5 * sum(V_SEARCH_KT) for q, r in zip(qs, rho, strict=True)])
+        # where the Q domain has no launch speed, start at its trim speed: an exit there starts trimmed in speed,
+        # and a search started far above it meets only the long phugoids of fast exits, which time out
+        guess = np.array([(q.v_launch_kt if q.feasible else q.v_trim_kt if np.isfinite(q.v_trim_kt) and
+                           q.v_trim_kt > 0 else 0.5 * sum(V_SEARCH_KT)) * math.sqrt(atmosphere.density_slug_ft3 / r)
+                          for q, r in zip(qs, rho, strict=True)])
     else:
         guess = np.broadcast_to(np.asarray(guess_kt, dtype=float), (n,)).copy()
     with progress_bar(None, "launch-speed search", "fly-outs", progress) as bar:

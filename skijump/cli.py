@@ -372,7 +372,7 @@ def cmd_qsolve(args, outputs: OutputSet):
     case = _case(args, args.tw, args.ramp)
     sol = solve(case, max_sink_ft=args.max_sink_ft, engine=_q_engine(args))
     if not sol.feasible:
-        raise InfeasibleError(sol.reason)
+        raise InfeasibleError(_q_no_launch(args, sol))
     if csv:
         _csv(sol.path_frame(), csv)
     summary = {**sol.summary(), **_best_summary(args), "faster_exits": _q_faster_exits(args, sol)}
@@ -380,12 +380,33 @@ def cmd_qsolve(args, outputs: OutputSet):
                                                        + output.faster_exits_text(summary["faster_exits"]))
 
 
+def _q_flyout(args) -> Flyout:
+    """The Q domain's law in the time domain: flown exactly (the ideal controller), or with the effector held
+    where the law sets it; the default time-domain options."""
+    flyout = _flyout(args)
+    return flyout if LAWS[args.law].pitch_dynamics else replace(flyout, controller=Ideal())
+
+
+def _q_no_launch(args, sol) -> str:
+    """Why the Q domain has no launch speed; where its path back from trim only misses the ramp
+    (``QSolution.misses_ramp``), with the answer another way: the law flown exactly in the time domain."""
+    if not sol.misses_ramp:
+        return sol.reason
+    found = launch_speed(_q_flyout(args), args.tw, weight_lb=args.weight_lb,
+                         atmosphere=Atmosphere(args.altitude_ft, args.temp_offset_c), max_sink_ft=args.max_sink_ft,
+                         engine=_time(args, "engine"))
+    flown = "flown exactly in the time domain (launch-speed --method time --controller ideal)"
+    if not found.found:
+        return f"{sol.reason}; {flown} no exit flies away either: {found.reason}"
+    trim = (f", the trim speed being {sol.v_trim_kt:.2f} kt" if math.isfinite(sol.v_trim_kt) else "")
+    return (f"{sol.reason}; {flown} the lowest exit that flies away is {found.v_launch_kt:.2f} kt{trim}: an exit "
+            "whose own path reaches the trim speed (one at or above it starts there) is not on that path")
+
+
 def _q_faster_exits(args, sol) -> dict:
     """The Q-domain launch speed's faster exits (``sim.faster_exits``), flown as the Q domain flies its law: the
     ideal controller (the law exactly), or the effector held where the law sets it; default time-domain options."""
-    flyout = _flyout(args)
-    flyout = flyout if LAWS[args.law].pitch_dynamics else replace(flyout, controller=Ideal())
-    return faster_exits(flyout, args.tw, sol.v_launch_kt, args.weight_lb, Atmosphere(args.altitude_ft,
+    return faster_exits(_q_flyout(args), args.tw, sol.v_launch_kt, args.weight_lb, Atmosphere(args.altitude_ft,
                         args.temp_offset_c), args.max_sink_ft, engine=_time(args, "engine")).summary()
 
 
@@ -483,7 +504,7 @@ def cmd_launch_speed(args, outputs: OutputSet):
         law = case.law
         sol = solve(case, max_sink_ft=args.max_sink_ft, engine=_q_engine(args))
         if not sol.feasible:
-            raise InfeasibleError(sol.reason)
+            raise InfeasibleError(_q_no_launch(args, sol))
         summary = {"method": "q", **sol.summary(), "max_sink_ft": args.max_sink_ft, **_best_summary(args),
                    "faster_exits": _q_faster_exits(args, sol)}
     else:

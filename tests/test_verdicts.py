@@ -2,6 +2,7 @@
 point, one default controller). Each numbered case of the issue, from its own command line."""
 
 import json
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -231,15 +232,30 @@ def test_case5_one_default_controller_for_every_command_that_flies():
 def test_families_no_longer_drop_decelerating_cases(fleet):
     """Every family and figure used to leave out the cases that decelerate first: the report's ramp family of
     the A-10 (6 to 20 deg at its nominal T/W) is now whole for constant psi, and whole to 18 deg for optimum
-    alpha. From 20 deg optimum alpha is infeasible: going back from trim it holds level flight where it can,
-    and its path never climbs past 18.55 deg; the time domain flying that law finds no launch speed either."""
+    alpha. From 20 deg optimum alpha has no Q-domain launch speed: going back from trim it holds level flight
+    where it can, and its path never climbs past 18.55 deg. That rules out the exits on that path, not the
+    others, and the time domain answers for them: flying the law exactly, no exit below the trim speed flies
+    away and one just above it does (it starts trimmed in speed); with the default controller, which rotates
+    from alpha 0, about 111 kt does. Its search used to start at 310 kt, where fast exits climb on a long
+    phugoid and time out, and found none up to 600 kt; it now starts at the trim speed. The command's answer
+    says all this."""
     ac = fleet["A-10"]
     psi = solve_batch([QCase(ac, 0.34, r * DEG, ConstantPitch()) for r in range(6, 21, 2)])
     opt = solve_batch([QCase(ac, 0.34, r * DEG, OptimumAlpha()) for r in range(6, 21, 2)])
     assert all(s.feasible for s in psi) and all(s.feasible for s in opt[:-1])
-    assert not opt[-1].feasible and "at most theta = 18.55" in opt[-1].reason and "under this law" in opt[-1].reason
-    found = launch_speeds(Flyout(ac, 20 * DEG, OptimumAlpha(), Ideal()), [0.34], dt=0.01, rel_tol=1e-6)[0]
-    assert not found.found
+    assert not opt[-1].feasible and opt[-1].misses_ramp and "at most theta = 18.55" in opt[-1].reason
+    v_trim = opt[-1].v_trim_kt
+    r = run("launch-speed", "--aircraft", "A-10", "--tw", "0.34", "--ramp", "20", "--law", "optimum-alpha",
+            "--method", "q")
+    found = re.search(r"flown exactly in the time domain .* the lowest exit that flies away is ([0-9.]+) kt", r.stderr)
+    assert r.returncode == 3 and r.stderr.count("no Q-domain launch speed") == 1 and found, r.stderr
+    assert v_trim < float(found.group(1)) < 1.01 * v_trim, (found.group(1), v_trim)
+    ideal = Flyout(ac, 20 * DEG, OptimumAlpha(), Ideal())
+    met = fly_batch(ideal, Runs.nominal(ideal, [0.98 * v_trim, 0.995 * v_trim, 1.02 * v_trim, 1.2 * v_trim], 0.34),
+                    dt=0.005)  # at a step of its own: below the trim speed none flies away, above it they do
+    assert [OUTCOMES[o] == "flyaway" for o in met.outcome] == [False, False, True, True], met.outcome
+    controlled = launch_speeds(Flyout(ac, 20 * DEG, OptimumAlpha(), PitchController()), [0.34])[0]
+    assert controlled.found and 105 < controlled.v_launch_kt < v_trim, controlled.v_launch_kt
 
 
 def _trim_along_g_closed_form(ac, tw, psi_rad):
