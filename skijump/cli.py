@@ -677,7 +677,10 @@ def cmd_rollup(args, outputs: OutputSet):
     if csv:
         _csv(frame, csv)
     if plot:
-        save_figure(rollup_figure(frame, output.rollup_text(summary).splitlines()[0]), plot.tmp)
+        lines = output.rollup_text(summary).splitlines()
+        outcome = next((line for line in lines if line.startswith("fly-out: ")), "")
+        save_figure(rollup_figure(frame, output.wrap(lines[0], 110) + ("\n" + output.wrap(outcome, 110) if outcome
+                                  else ""), -args.deck_height_ft), plot.tmp)
     _print_json(args, summary) if args.json else print(output.rollup_text(summary))
 
 

@@ -66,9 +66,10 @@ def tradeoff_figure(frame: pd.DataFrame):
     return fig
 
 
-def rollup_figure(frame, title: str):
+def rollup_figure(frame, title: str, surface_ft: float | None = None):
     """Brake release to the fly-out's end: height, airspeed, pitch attitude and rate, and the gear loads as a
-    ratio of their static loads, against time."""
+    ratio of their static loads, against time; ``surface_ft``: the surface below (the sea), ft above the deck
+    (negative), drawn in the height panel."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -76,7 +77,7 @@ def rollup_figure(frame, title: str):
     ground = frame[frame["phase"] == "ground"]
     panels = [
         (axes[0, 0], frame, [("h_ft", "CG height above the deck")], "height (ft)"),
-        (axes[0, 1], frame, [("v_kt", "airspeed")], "airspeed (kt)"),
+        (axes[0, 1], frame, [("v_kt", "true airspeed")], "true airspeed (kt)"),
         (axes[1, 0], frame, [("theta_deg", "theta"), ("psi_deg", "psi (pitch attitude)"), ("alpha_deg", "alpha")],
          "angle (deg)"),
         (axes[1, 1], frame, [("q_deg_s", "pitch rate")], "q (deg/s)"),
@@ -92,9 +93,12 @@ def rollup_figure(frame, title: str):
         ax.grid(True, alpha=0.3)
         if len(series) > 1:
             ax.legend(fontsize=8)
+    if surface_ft is not None:
+        axes[0, 0].axhline(surface_ft, color="tab:blue", lw=1.2, ls="--", label="surface (impact below it)")
+        axes[0, 0].legend(fontsize=8)
     for ax in axes[2]:
         ax.set_xlabel("time from brake release (s)")
-    fig.suptitle(title)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
 

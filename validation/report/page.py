@@ -548,7 +548,9 @@ def _margin_png(curves, p_fail) -> bytes:
     return buf.getvalue()
 
 
-LIBRARIES = ("numpy", "scipy", "pandas", "matplotlib", "jsbsim", "pyarrow", "tqdm", "numba", "dask", "distributed")
+LIBRARIES = ("numpy", "scipy", "pandas", "matplotlib", "jsbsim", "pyarrow", "tqdm", "numba", "dask", "distributed",
+             "casadi")
+"""The libraries whose versions the report lists (casadi's wheel carries the IPOPT it solves with)."""
 
 
 def git_commit() -> str:
