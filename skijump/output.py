@@ -238,10 +238,11 @@ def faster_exits_text(fe: dict) -> str:
     if fe["all_fly_away"]:
         return f"faster exits: all {flown} pass too"
     how = ", ".join(f"{name} {n}" for name, n in fe["failing_outcomes"].items())
+    above = ("the fastest flown fails too, so no speed checked is shown safe" if fe["v_fail_kt_high"] >=
+             fe["v_exit_kt_high"] else f"every exit flown above {fe['v_fail_kt_high']:.2f} kt passes")
     return (f"WARNING: faster exits fail: {fe['failing']} of {flown} do not pass ({how}), between "
-            f"{fe['v_fail_kt_low']:.2f} and {fe['v_fail_kt_high']:.2f} kt; every exit flown above "
-            f"{fe['v_fail_kt_high']:.2f} kt passes. This law does not fly away from every exit above its launch "
-            "speed: an exit is safe only above the fastest failing one")
+            f"{fe['v_fail_kt_low']:.2f} and {fe['v_fail_kt_high']:.2f} kt; {above}. This law does not pass from "
+            "every exit above its launch speed: an exit is safe only above the fastest failing one")
 
 
 def _fmt(x, spec):
