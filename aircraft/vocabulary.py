@@ -162,8 +162,9 @@ TERMS = _terms([
      "effector rate (deg/s)"),
     ("bracket_kt", "kt", "the search's final bracket [fails, flies] (true airspeed)", "bracket (kt)"),
     ("flyouts", "runs", "fly-outs the search flew", "fly-outs"),
-    ("faster_exits", "", "launch-speed: exits faster than the launch speed flown with the same law (the Q "
-                         "domain's: the ideal controller) and criterion, to check that they fly away too",
+    ("faster_exits", "", "qsolve, launch-speed, margin (its nominal run): exits faster than the launch speed "
+                         "flown with the same law, controller (the Q domain's: ideal) and criterion, to check "
+                         "that they pass too",
      "faster exits"),
     ("checked", "runs", "faster exits flown (evenly spaced)", "checked"),
     ("v_exit_kt_low", "kt", "the slowest faster exit flown (true airspeed)", "slowest checked (kt)"),
