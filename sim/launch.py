@@ -223,7 +223,7 @@ def faster_exits(flyout: Flyout, tw: float, v_launch_kt: float, weight_lb=None, 
     FasterExits
         The speeds (kt), their outcomes and whether each passes the launch-speed criterion.
     """
-    checks.number("v_launch_kt", v_launch_kt, V_SEARCH_KT[0], V_SEARCH_KT[1], unit="kt")
+    checks.number("v_launch_kt", v_launch_kt, 0.0, V_EXIT_MAX_KT, low_open=True, unit="kt")
     checks.integer("count", count, 1, 10_000)
     ac = flyout.aircraft
     search = replace(flyout, max_sink_ft=max_sink_ft)

@@ -399,8 +399,10 @@ def _q_no_launch(args, sol) -> str:
     if not found.found:
         return f"{sol.reason}; {flown} no exit flies away either: {found.reason}"
     trim = (f", the trim speed being {sol.v_trim_kt:.2f} kt" if math.isfinite(sol.v_trim_kt) else "")
-    return (f"{sol.reason}; {flown} the lowest exit that flies away is {found.v_launch_kt:.2f} kt{trim}: an exit "
-            "whose own path reaches the trim speed (one at or above it starts there) is not on that path")
+    lowest = (f"every exit down to {found.v_launch_kt:.2f} kt, the lowest searched, flies away" if found.reason
+              else f"the lowest exit that flies away is {found.v_launch_kt:.2f} kt")
+    return (f"{sol.reason}; {flown} {lowest}{trim}: an exit whose own path reaches the trim speed (one at or above "
+            "it starts there) is not on that path")
 
 
 def _q_faster_exits(args, sol) -> dict:

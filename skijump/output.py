@@ -228,6 +228,9 @@ def launch_speed_text(summary: dict, law_options: dict | None = None) -> str:
         head = (f"{summary['aircraft']} {summary['law']}, {summary['controller']} controller, T/W {summary['tw']:g}, "
                 f"ramp {summary['ramp_deg']:g} deg: launch speed {summary['v_launch_kt_sim']:.2f} kt "
                 f"(Q {summary['q_launch']:.4f}) for {sink} [time domain, {summary['flyouts']} fly-outs]")
+        if summary.get("reason"):  # found at the search's lowest speed: slower exits were not flown
+            head += (f"\n{summary['v_launch_kt_sim']:.2f} kt is the lowest exit speed the search flies, and it passes: "
+                     "slower exits were not flown")
     return head + "\n" + faster_exits_text(summary["faster_exits"])
 
 

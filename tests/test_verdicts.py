@@ -216,6 +216,19 @@ def test_a_launch_speed_says_when_faster_exits_fail(fleet):
                         ).all_pass
 
 
+def test_the_faster_exit_check_and_the_search_limit_at_high_thrust():
+    """A launch speed below the search's 20 kt (the F-16 at T/W 2 off 30 deg: 8.57 kt in the Q domain) is checked
+    like any other; at T/W 3 off 30 deg the time-domain search passes at its lowest speed, 20 kt, and says so
+    rather than calling 20 kt the launch speed of slower exits it never flew."""
+    q = json.loads(run("qsolve", "--aircraft", "F-16", "--tw", "2", "--ramp", "30", "--law", "optimum-alpha",
+                       "--json").stdout)
+    assert q["v_launch_kt_q"] < 20 and q["faster_exits"]["all_fly_away"], q["faster_exits"]
+    assert q["v_launch_kt_q"] < q["faster_exits"]["v_exit_kt_low"] < 20
+    r = run("launch-speed", "--aircraft", "F-16", "--tw", "3", "--ramp", "30", "--law", "optimum-alpha", "--method",
+            "time", "--quiet")
+    assert r.returncode == 0 and "20.00 kt is the lowest exit speed the search flies, and it passes" in r.stdout
+
+
 def test_case5_one_default_controller_for_every_command_that_flies():
     base = ["--aircraft", "F-16", "--tw", "0.57", "--ramp", "15", "--law", "constant-psi"]
     cmds = [["launch-speed", *base, "--method", "time"], ["simulate", *base, "--v-exit-kt", "110"],
