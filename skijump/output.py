@@ -20,7 +20,7 @@ def _condition_line(sol: QSolution) -> str:
 
 
 POINT_COLUMNS = [
-    Column("point", "point"), Column("q", "Q", "{:.4f}"), Column("v_kt", "V (kt)", "{:.2f}"),
+    Column("point", "point"), Column("q", "Q", "{:.4f}"), Column("v_kt", "TAS (kt)", "{:.2f}"),
     Column("theta_deg", "theta (deg)"), Column("alpha_deg", "alpha (deg)"),
     Column("accel_along_g", "along-path accel (g)", "{:.3f}"),
     Column("accel_normal_g", "normal accel (g)", "{:.3f}"), Column("dtheta_dq", "dtheta/dQ (rad)"),
@@ -59,8 +59,8 @@ def qsolve_text(sol: QSolution) -> str:
 
 FAMILY_COLUMNS = [
     Column("tw", "T/W", "{:.3g}"), Column("ramp_deg", "ramp (deg)", "{:g}"),
-    Column("q_launch", "Q launch", "{:.4f}"), Column("v_launch_kt_q", "V launch (kt)", "{:.2f}"),
-    Column("q_trim", "Q trim", "{:.4f}"), Column("v_trim_kt", "V trim (kt)", "{:.2f}"),
+    Column("q_launch", "Q launch", "{:.4f}"), Column("v_launch_kt_q", "TAS launch (kt)", "{:.2f}"),
+    Column("q_trim", "Q trim", "{:.4f}"), Column("v_trim_kt", "TAS trim (kt)", "{:.2f}"),
     Column("alpha_launch_deg", "alpha launch (deg)"),
     Column("accel_along_g", "along accel (g)", "{:.3f}"), Column("accel_normal_g", "normal accel (g)", "{:.3f}"),
     Column("dtheta_dq", "dtheta/dQ (rad)"), Column("note", "note"),
@@ -102,8 +102,8 @@ def family_text(family: Family, max_sink_ft: float = 0.0) -> str:
 
 HEADLINE_COLUMNS = [
     Column("aircraft", "aircraft"), Column("tw", "T/W", "{:.2f}"), Column("law", "law"),
-    Column("q_launch", "Q launch", "{:.4f}"), Column("v_launch_kt_q", "V launch (kt)", "{:.2f}"),
-    Column("q_trim", "Q trim", "{:.4f}"), Column("v_trim_kt", "V trim (kt)", "{:.2f}"),
+    Column("q_launch", "Q launch", "{:.4f}"), Column("v_launch_kt_q", "TAS launch (kt)", "{:.2f}"),
+    Column("q_trim", "Q trim", "{:.4f}"), Column("v_trim_kt", "TAS trim (kt)", "{:.2f}"),
     Column("alpha_launch_deg", "alpha launch (deg)", "{:.3f}"),
     Column("distance_to_trim_ft", "to trim (ft)", "{:,.1f}"), Column("time_to_trim_s", "to trim (s)", "{:.2f}"),
     Column("note", "note"),
@@ -363,7 +363,7 @@ def crosscheck_text(r) -> str:
 
 
 ROLLUP_COLUMNS = [
-    Column("deck_run_ft", "deck run (ft)", "{:,.1f}"), Column("v_exit_kt", "V exit (kt)", "{:.2f}"),
+    Column("deck_run_ft", "deck run (ft)", "{:,.1f}"), Column("v_exit_kt", "TAS exit (kt)", "{:.2f}"),
     Column("theta_exit_deg", "theta exit (deg)", "{:.3f}"), Column("alpha_exit_deg", "alpha exit (deg)", "{:.3f}"),
     Column("q_exit_deg_s", "q exit (deg/s)", "{:+.3f}"), Column("h_exit_ft", "CG height (ft)"),
     Column("t_ground_s", "ground run (s)", "{:.2f}"),

@@ -41,7 +41,7 @@ def test_qsolve_text_has_units():
     r = run("qsolve", "--aircraft", "F-16", "--tw", "0.57", "--ramp", "12", "--law", "constant-psi",
             "--altitude-ft", "3000", "--temp-offset-c", "15", "--weight-lb", "30000")
     assert r.returncode == 0, r.stderr
-    for unit in ("V (kt)", "alpha (deg)", "(g)", "dtheta/dQ (rad)", "ft", " s"):
+    for unit in ("TAS (kt)", "alpha (deg)", "(g)", "dtheta/dQ (rad)", "ft", " s"):
         assert unit in r.stdout
     assert "weight 30,000 lb" in r.stdout and "ISA+15 C" in r.stdout
 
@@ -73,7 +73,7 @@ def test_demo_prints_the_headline_table():
     assert r.returncode == 0, r.stderr
     for name in ("F-4", "A-10", "F-15", "F-16"):
         assert name in r.stdout
-    assert "V launch (kt)" in r.stdout and r.stdout.count("  optimum-alpha  ") == 4
+    assert "TAS launch (kt)" in r.stdout and r.stdout.count("  optimum-alpha  ") == 4
 
 
 @pytest.fixture
