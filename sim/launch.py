@@ -207,7 +207,7 @@ class FasterExits:
                 "v_exit_kt_high": float(self.v_exit_kt.max()), "controller": self.controller,
                 "all_fly_away": self.all_pass, "failing": int(failing.size),
                 "v_fail_kt_low": float(failing.min()) if failing.size else None,
-                "v_fail_kt_high": float(failing.max()) if failing.size else None,
+                "v_fail_kt_high": None if self.all_pass else self.v_pass_above_kt,
                 "failing_outcomes": {k: v for k, v in counts.items() if v}}
 
 

@@ -3,7 +3,7 @@
 from aircraft import jsonable, write_atomic, write_csv_atomic, write_frame_csv
 from aircraft.constants import DEG, deg_out, fps_to_kt
 from aircraft.defaults import EXIT_HEIGHT_FT
-from aircraft.vocabulary import header
+from aircraft.vocabulary import TERMS, header
 from qdomain import Family, QSolution
 
 from .tables import Column, format_table, num
@@ -202,15 +202,16 @@ def simulate_text(result, summary: dict) -> str:
 
 
 def law_options_text(options: dict) -> str:
-    """A law's options as ``Law.option_values`` gives them, in words: "alpha_max 15 deg, alpha_trim 15 deg"."""
-    units = (("_deg_s", "deg/s"), ("_deg", "deg"))
+    """A law's options as ``Law.option_values`` gives them, in words with the vocabulary's units: "alpha_max 15
+    deg, alpha_trim 15 deg" (the key's unit suffix read as its unit)."""
     parts = []
     for key, value in options.items():
         if value is None:
             continue
-        unit = next(((key.removesuffix(suffix), u) for suffix, u in units if key.endswith(suffix)), (key, ""))
-        parts.append(f"{unit[0]} {value:g} {unit[1]}" if isinstance(value, float | int) else f"{unit[0]} {value}")
-    return ", ".join(p.rstrip() for p in parts)
+        unit = TERMS[key].unit if key in TERMS else ""
+        name = key.removesuffix("_" + unit.replace("/", "_")) if unit else key
+        parts.append(f"{name} {value:g} {unit}".rstrip() if isinstance(value, float | int) else f"{name} {value}")
+    return ", ".join(parts)
 
 
 def launch_speed_text(summary: dict, law_options: dict | None = None) -> str:
